@@ -499,15 +499,22 @@ def empty_db(out: Path) -> Path:
     return FunctionalCoverage().export(out)
 
 
+#: The files :func:`merge` writes into its output folder.
+MERGE_OUTPUTS = ("functional.xml", "campaign.xml", "empty.xml")
+
+
 def merge(run_dirs: Sequence[Path], out: Path, campaigns: Sequence[Path] = ()) -> dict[str, Any]:
     """Merge every run database of ``run_dirs`` and the campaigns into ``out``.
 
     Writes ``out/functional.xml`` (cocotb-coverage's merge_coverage) and
     ``out/functional.json``; returns the JSON document.
     """
-    # A previous merge's output inside one of the folders is not a run.
+    # A previous merge's output is not a run.  Only the files a merge writes are
+    # skipped: the runs may well live in a folder below ``out`` (make qualify
+    # keeps them in out/functional-runs/<variant>/).
     outdir = out.resolve()
-    files = [f for f in run_files(run_dirs) if outdir not in f.resolve().parents]
+    own = {outdir / n for n in MERGE_OUTPUTS}
+    files = [f for f in run_files(run_dirs) if f.resolve() not in own]
     out.mkdir(parents=True, exist_ok=True)
     for f in files:
         read_xml(f)  # a clear error on a file that is not a database

@@ -193,6 +193,21 @@ def test_merge_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["coverage", "merge", str(tmp_path / "bad.xml"), "-o", str(tmp_path / "o3")]) == 2
 
 
+def test_merge_counts_runs_in_a_folder_below_the_output(tmp_path: Path) -> None:
+    """REQ-MATCH-3: make qualify's layout, runs in OUT/functional-runs/<variant>/ merged
+    into OUT: every run counts (an earlier merge dropped them all), and merging twice
+    gives the same document (the merge's own files are not runs)."""
+    out = tmp_path / "coverage"
+    for i, variant in enumerate(("base", "hardened")):
+        c = fc.FunctionalCoverage()
+        frame(c, 0, i)
+        c.export(out / "functional-runs" / variant / f"run{i}.xml")
+    first = fc.merge([out / "functional-runs"], out)
+    assert first["runs"] == 2
+    assert fc.merge([out / "functional-runs"], out) == first
+    assert fc.merge([out], out)["runs"] == 2
+
+
 def test_run_file_names_are_unique_per_job() -> None:
     """REQ-MATCH-1: one file per testcase, shape and seed (and process)."""
     env = {
