@@ -645,8 +645,10 @@ class Builder:
             cj = inp.code
             types = [str(t) for t in cj.get("types") or ("line", "toggle", "branch", "user")]
 
-            def n_holes(m: dict[str, Any]) -> int:  # holes listed plus those cut off
-                return len(m.get("holes") or []) + int(m.get("holes_more") or 0)
+            def n_holes(m: dict[str, Any]) -> int:  # uncovered points (a toggle hole has many)
+                return sum(int(h.get("points", 1)) for h in m.get("holes") or []) + int(
+                    m.get("holes_more") or 0
+                )
 
             def cell(d: dict[str, Any] | None) -> str:
                 if not d or not d.get("total"):
@@ -686,7 +688,8 @@ class Builder:
                         str(mod),
                         str(h.get("type")),
                         f"{h.get('file')}:{h.get('line')}",
-                        str(h.get("what")),
+                        str(h.get("what"))
+                        + (f" ({h['points']} transitions)" if h.get("type") == "toggle" else ""),
                     ]
                     for mod, h in holes[:MAX_ROWS]
                 ]

@@ -134,6 +134,16 @@ def functional_point(name: str, doc: dict[str, Any] | None) -> Point:
     return Point(name, round(100.0 * covered / len(bins), 2), holes)
 
 
+def code_hole_name(module: str, hole: dict[str, Any]) -> str:
+    """``code:<module>:<type>:<file>:<line>:<what>``, the name a waiver matches: the
+    file relative to the repository, ``what`` a line or branch point's kind (``if``,
+    ``else``, ``case``, ...), a cover's name, or a toggled signal (all its bits)."""
+    return (
+        f"code:{module}:{hole.get('type', '')}:{hole.get('file', '')}:"
+        f"{hole.get('line', '')}:{hole.get('what', '')}"
+    )
+
+
 def code_point(name: str, doc: dict[str, Any] | None) -> Point:
     """``code:<module>`` in code/summary.json: its line percentage and its holes."""
     module = name.partition(":")[2]
@@ -145,10 +155,7 @@ def code_point(name: str, doc: dict[str, Any] | None) -> Point:
     m = mods[module]
     line = m.get("line") or {}
     total, cov = int(line.get("total", 0)), int(line.get("covered", 0))
-    holes = [
-        ("code", f"code:{module}:{h.get('type', '')}:{h.get('file', '')}:{h.get('line', '')}")
-        for h in m.get("holes", [])
-    ]
+    holes = [("code", code_hole_name(module, h)) for h in m.get("holes", [])]
     return Point(name, round(100.0 * cov / total, 2) if total else 100.0, holes)
 
 

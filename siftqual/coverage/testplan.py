@@ -159,10 +159,13 @@ def load_waivers(path: Path | None) -> tuple[list[Waiver], list[str]]:
     good: list[Waiver] = []
     problems: list[str] = []
     for i, w in enumerate(raw):
-        if not isinstance(w, dict) or not isinstance(w.get("what"), str) or not w["what"]:
+        what = w.get("what") if isinstance(w, dict) else None
+        # One rationale may cover several named holes: `what` is a pattern or a list.
+        patterns = [what] if isinstance(what, str) else what if isinstance(what, list) else []
+        if not patterns or not all(isinstance(x, str) and x for x in patterns):
             problems.append(f"waiver {i} of {path}: no 'what' (the hole it waives)")
             continue
-        name = f"waiver {i} ({w['what']})"
+        name = f"waiver {i} ({patterns[0]}{', ...' if len(patterns) > 1 else ''})"
         rationale = w.get("rationale")
         approver = w.get("approved_by")
         req = w.get("requirement")
@@ -175,7 +178,7 @@ def load_waivers(path: Path | None) -> tuple[list[Waiver], list[str]]:
         if req is not None and (not isinstance(req, str) or not _REQ_ID.fullmatch(req)):
             problems.append(f"{name}: rejected, requirement {req!r} is not a REQ ID")
             continue
-        good.append(Waiver(w["what"], rationale.strip(), approver.strip(), req))
+        good += [Waiver(x, rationale.strip(), approver.strip(), req) for x in patterns]
     return good, problems
 
 

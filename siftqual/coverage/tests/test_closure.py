@@ -214,6 +214,49 @@ def test_hole_without_waiver_then_waived(consistent: dict[str, Path]) -> None:
     assert doc["holes"][0]["waived"] is True
 
 
+def test_code_holes_are_named_by_module_file_line_and_what(consistent: dict[str, Path]) -> None:
+    """REQ-TX-1: a code hole's name is repository-relative (a waiver holds in any clone);
+    one waiver may list several holes; a toggle hole is one signal, all its bits."""
+    modules = {
+        c[5:] for e in load_testplan(TESTPLAN) for c in e.coverpoints if c.startswith("code:")
+    }
+    tx = "dut/eth/rtl/eth_udp_tx.sv"
+    holes = {
+        "eth_udp_tx": [
+            {"type": "line", "file": tx, "line": 166, "what": "elsif", "points": 1},
+            {"type": "toggle", "file": tx, "line": 35, "what": "s_eth_dst_mac_i", "points": 96},
+        ]
+    }
+    code_doc = _code(consistent["dir"] / "s2.json", modules, holes)
+    rc, doc = _run(consistent, code=code_doc)
+    assert rc == 1
+    names = {h["what"] for h in doc["holes"]}
+    assert names == {
+        f"code:eth_udp_tx:line:{tx}:166:elsif",
+        f"code:eth_udp_tx:toggle:{tx}:35:s_eth_dst_mac_i",
+    }
+    waivers = consistent["dir"] / "waivers.yaml"
+    waivers.write_text(
+        yaml.safe_dump(
+            {
+                "waivers": [
+                    {
+                        "what": [
+                            "code:eth_udp_tx:line:*/eth_udp_tx.sv:166:elsif",
+                            "code:eth_udp_tx:toggle:*:s_eth_dst_mac_i",
+                        ],
+                        "rationale": "both unreachable for a stated reason",
+                        "approved_by": "verification lead",
+                    }
+                ]
+            }
+        )
+    )
+    rc, doc = _run(consistent, code=code_doc, waivers=waivers)
+    assert rc == 0, doc["problems"]
+    assert all(h["waived"] for h in doc["holes"])
+
+
 def test_waiver_without_rationale_is_rejected(consistent: dict[str, Path]) -> None:
     """REQ-MATCH-3: a waiver with no rationale does not apply, and the check says so."""
     func = _functional(consistent["dir"] / "f2.json", ("features.count.zero",))

@@ -131,10 +131,15 @@ def test_summary_lists_modules_with_holes(merged: Path) -> None:
         for m in s["modules"]:
             assert 0 <= m[t]["covered"] <= m[t]["total"]
     assert kp["line"]["total"] > 0 and kp["toggle"]["total"] > 0 and kp["branch"]["total"] > 0
-    assert kp["holes"] and len(kp["holes"]) <= code.HOLE_CAP
-    assert all(set(h) == {"type", "file", "line", "what"} for h in kp["holes"])
+    assert kp["holes"]
+    assert all({"type", "file", "line", "what", "points"} <= set(h) for h in kp["holes"])
+    assert all(not Path(h["file"]).is_absolute() for h in kp["holes"])  # repository-relative
+    # every uncovered point is in a hole (none cut off: the closure waives by them)
     uncovered = sum(kp[t]["total"] - kp[t]["covered"] for t in s["types"])
-    assert len(kp["holes"]) + kp["holes_more"] == uncovered
+    assert sum(h["points"] for h in kp["holes"]) == uncovered
+    toggles = [h for h in kp["holes"] if h["type"] == "toggle"]
+    assert all(h["points"] == len(h["bits"]) and "[" not in h["what"] for h in toggles)
+    assert len({(h["file"], h["line"], h["what"]) for h in toggles}) == len(toggles)
     # the bind file's own logic is not design code: only its covers count
     cover = mods["match_kp_filter_cover"]
     assert cover["user"]["total"] == 5 and cover["toggle"]["total"] == 0
