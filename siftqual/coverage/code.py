@@ -255,9 +255,7 @@ def _holes(uncovered: list[dict[str, str]]) -> list[dict[str, Any]]:
                 "bits": sorted(bits),
             }
         )
-    return sorted(
-        out, key=lambda h: (HOLE_ORDER.index(h["type"]), h["file"], h["line"], h["what"])
-    )
+    return sorted(out, key=lambda h: (HOLE_ORDER.index(h["type"]), h["file"], h["line"], h["what"]))
 
 
 def summarize(
