@@ -15,6 +15,7 @@ import contextlib
 import hashlib
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -39,6 +40,23 @@ WAVES_ARGS = ["--trace-fst", "--trace-structs"]
 COVERAGE_ARGS = ["--coverage-line", "--coverage-toggle", "--coverage-expr", "--coverage-user"]
 #: Name of the file a coverage build's simulator writes in its working directory.
 COVERAGE_FILE = "coverage.dat"
+#: The control file of an internals build (testlist ``internals: true``): the TMR
+#: copies and the RAM arrays open to VPI for upset injection, as
+#: dut/match/dv/match_dv.py ``internals_vlt`` writes it for the pytest builds.
+INTERNALS_VLT = (
+    "`verilator_config\n"
+    'public_flat_rw -module "prim_tmr_reg" -var "q*_q"\n'
+    'public_flat_rw -module "match_bank_ram" -var "mem"\n'
+)
+
+
+def internals_vlt(build_dir: Path) -> Path:
+    """Write :data:`INTERNALS_VLT` into ``build_dir`` (unchanged files are not rewritten)."""
+    path = build_dir / "internals.vlt"
+    build_dir.mkdir(parents=True, exist_ok=True)
+    if not path.exists() or path.read_text() != INTERNALS_VLT:  # rewriting would rebuild
+        path.write_text(INTERNALS_VLT)
+    return path
 
 
 def build_key(
@@ -47,24 +65,27 @@ def build_key(
     params: dict[str, int],
     waves: bool,
     coverage: list[str] | None = None,
+    internals: bool = False,
 ) -> str:
     """Short hash naming the build directory of one (toplevel, sources, params, waves).
 
     ``coverage`` is None for a normal build (whose key is unchanged), else
     the coverage build's extra Verilator options (flags and defines).
+    ``internals``: the build adds :data:`INTERNALS_VLT` (a key of its own;
+    a normal build's key is unchanged).
     """
     args = BUILD_ARGS + (WAVES_ARGS if waves else [])
     if coverage is not None:
         args = args + coverage
-    text = json.dumps(
-        {
-            "top": toplevel,
-            "src": [str(s) for s in sources],
-            "params": dict(sorted(params.items())),
-            "args": args,
-        },
-        sort_keys=True,
-    )
+    shape: dict[str, Any] = {
+        "top": toplevel,
+        "src": [str(s) for s in sources],
+        "params": dict(sorted(params.items())),
+        "args": args,
+    }
+    if internals:
+        shape["internals"] = INTERNALS_VLT
+    text = json.dumps(shape, sort_keys=True)
     return hashlib.sha1(text.encode()).hexdigest()[:12]
 
 
@@ -105,10 +126,12 @@ def build(
     log: Path,
     waves: bool = False,
     coverage: list[str] | None = None,
+    internals: bool = False,
 ) -> str | None:
     """Verilate and compile one shape into ``build_dir``; None, or why it failed.
 
     ``coverage``: extra Verilator options of a coverage build (None: none).
+    ``internals``: add :data:`INTERNALS_VLT` to the sources (upset injection).
 
     The cocotb runner's make step is incremental, so an unchanged build is
     a few seconds' check, not a rebuild.
@@ -122,10 +145,13 @@ def build(
         log.write_text(f"missing sources: {missing}\n")
         return f"missing source {missing[0]}"
     runner = get_runner("verilator")
+    vlts = [ports_vlt(build_dir, toplevel)]
+    if internals:
+        vlts.append(internals_vlt(build_dir))
     try:
         with build_lock(build_dir):
             runner.build(
-                sources=[ports_vlt(build_dir, toplevel), *sources],
+                sources=[*vlts, *sources],
                 hdl_toplevel=toplevel,
                 build_dir=build_dir,
                 parameters=params,
@@ -169,9 +195,28 @@ def _parse_results(path: Path, testcase: str) -> tuple[str, float | None, str]:
         if el is not None:
             msg = (el.get("message") or el.text or tag).strip().splitlines()
             return status, sim, msg[0][:300] if msg else tag
-    if case.find("skipped") is not None:
-        return "error", sim, "testcase skipped"
+    el = case.find("skipped")
+    if el is not None:
+        # Only a test's own run-time skip (pytest.skip(reason), which cocotb 2.1
+        # scores as skipped) gets here: a testcase named in the filter ignores
+        # a decorator's skip=True.  Reported with its reason, never as a pass.
+        msg = (el.get("message") or el.text or "").strip().splitlines()
+        return "skip", sim, msg[0][:300] if msg else "testcase skipped"
     return "pass", sim, ""
+
+
+def _skip_reason(log: Path, testcase: str) -> str | None:
+    """The reason a skipped testcase gave, from cocotb's "skipping <test>: <reason>" line.
+
+    cocotb's results file holds only "Test was skipped"; the log has the reason.
+    """
+    try:
+        text = log.read_text(errors="replace")
+    except OSError:
+        return None
+    ansi = re.compile(r"\x1b\[[0-9;]*m")
+    m = re.search(rf"skipping\s+\S*\b{re.escape(testcase)}: (.+)", ansi.sub("", text))
+    return m.group(1).strip()[:300] if m else None
 
 
 def _kill_group(proc: subprocess.Popen[bytes]) -> None:
@@ -185,7 +230,7 @@ def run_job(spec: dict[str, Any]) -> dict[str, Any]:
     ``spec`` keys: id, module, test_dir, testcase, toplevel, build_dir,
     params, seed, timeout, log, work_dir, waves, and optionally coverage
     (where to copy the coverage build's coverage.dat).  The result holds id,
-    status (pass/fail/error/timeout), duration (s), sim_time_ns, message,
+    status (pass/skip/fail/error/timeout), duration (s), sim_time_ns, message,
     waves (the FST path when recorded) and coverage (the copied .dat, or
     None).
     """
@@ -236,6 +281,8 @@ def run_job(spec: dict[str, Any]) -> dict[str, Any]:
     status, sim, msg = _parse_results(results, spec["testcase"])
     if status == "pass" and proc.returncode != 0:
         status, msg = "error", f"simulator exited with status {proc.returncode}"
+    if status == "skip":
+        msg = _skip_reason(log, spec["testcase"]) or msg
     fst = work / "dump.fst"
     return {
         "coverage": _collect_coverage(spec, work),

@@ -23,13 +23,15 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from junitparser import Error, Failure, JUnitXml, TestCase, TestSuite
+from junitparser import Error, Failure, JUnitXml, Skipped, TestCase, TestSuite
 
 from siftqual.errors import SiftqualError
 from siftqual.uvm_env.regress import jobs
 from siftqual.uvm_env.regress.testlist import REPO, Entry, params_text
 
 BUILD_ROOT = REPO / "build" / "regress"
+#: Job statuses that are not a failure: a pass, and a testcase's own skip.
+OK = ("pass", "skip")
 DEFAULT_RTL_ROOT = REPO / "dut"
 #: SVA cover properties bound into the coverage builds (coverage/sva/).
 COVER_BINDS = REPO / "coverage" / "sva" / "match_cover.sv"
@@ -63,7 +65,7 @@ class Result:
     testcase: str
     params: dict[str, int]
     seed: int
-    status: str  #: pass, fail, error or timeout
+    status: str  #: pass, skip (the testcase skipped itself, with its reason), fail, error, timeout
     duration: float
     sim_time_ns: float | None
     message: str
@@ -94,8 +96,8 @@ class Options:
     coverage: bool = False  #: coverage builds; each job's coverage.dat to <out>/coverage/
 
 
-def select(entries: list[Entry], opt: Options) -> tuple[list[Job], list[Entry]]:
-    """The jobs to run, and the selected entries that cannot run (their ``error`` set)."""
+def _chosen(entries: list[Entry], opt: Options) -> list[Entry]:
+    """The entries ``opt`` selects (profile or ``--test``, ``--testcase``), on any variant."""
     if opt.test is not None:
         chosen = [e for e in entries if e.name == opt.test]
         if not chosen:
@@ -107,9 +109,30 @@ def select(entries: list[Entry], opt: Options) -> tuple[list[Job], list[Entry]]:
         chosen = [e for e in chosen if opt.testcase in e.testcases]
         if not chosen:
             raise SiftqualError(f"--testcase {opt.testcase}: not in the selected entries")
+    return chosen
+
+
+def runs_on(entry: Entry, variant: str) -> bool:
+    """Whether ``entry`` runs on ``variant`` (an entry without ``variants`` runs on all)."""
+    return not entry.variants or variant in entry.variants
+
+
+def not_scheduled(entries: list[Entry], opt: Options) -> list[Entry]:
+    """The selected entries that ``opt.variant`` leaves out (their testlist ``variants``)."""
+    return [e for e in _chosen(entries, opt) if not runs_on(e, opt.variant)]
+
+
+def select(entries: list[Entry], opt: Options) -> tuple[list[Job], list[Entry]]:
+    """The jobs to run, and the selected entries that cannot run (their ``error`` set).
+
+    An entry whose ``variants`` leave out ``opt.variant`` is neither: it is not
+    scheduled at all (:func:`not_scheduled` names them).
+    """
     out: list[Job] = []
     broken: list[Entry] = []
-    for e in chosen:
+    for e in _chosen(entries, opt):
+        if not runs_on(e, opt.variant):
+            continue
         if e.error is not None:
             broken.append(e)
             continue
@@ -166,8 +189,9 @@ def coverage_args(entry: Entry) -> list[str]:
 def _build_dir(job: Job, rtl_root: Path, waves: bool, coverage: bool = False) -> Path:
     srcs = _sources(job.entry, rtl_root, coverage)
     cov = coverage_args(job.entry) if coverage else None
-    key = jobs.build_key(job.entry.toplevel, srcs, job.params, waves, cov)
-    tag = ("-cov" if coverage else "") + ("-waves" if waves else "")
+    internals = job.entry.internals
+    key = jobs.build_key(job.entry.toplevel, srcs, job.params, waves, cov, internals)
+    tag = ("-int" if internals else "") + ("-cov" if coverage else "") + ("-waves" if waves else "")
     return BUILD_ROOT / f"{job.entry.toplevel}-{key}{tag}"
 
 
@@ -185,6 +209,8 @@ def reproduce_command(job: Job, opt: Options) -> str:
         "--params",
         params_text(job.params),
     ]
+    if opt.variant != "base":
+        cmd += ["--variant", opt.variant]
     if opt.coverage:
         cmd.append("--coverage")
     if opt.rtl_root.resolve() != DEFAULT_RTL_ROOT.resolve():
@@ -342,6 +368,8 @@ def _junit(results: list[Result], path: Path, profile: str) -> None:
         )
         if r.status == "fail":
             case.result = [Failure(r.message or "failed")]
+        elif r.status == "skip":
+            case.result = [Skipped(r.message or "skipped")]
         elif r.status in ("error", "timeout"):
             case.result = [Error(r.message or r.status, type_=r.status)]
         out = f"log: {r.log}"
@@ -374,7 +402,7 @@ def run(entries: list[Entry], opt: Options) -> tuple[int, list[Result], Path]:
     if not opt.rtl_root.is_dir():
         raise SiftqualError(f"--rtl-root {opt.rtl_root}: no such directory")
     selected, broken = select(entries, opt)
-    if not selected and not broken:
+    if not selected and not broken and not not_scheduled(entries, opt):
         raise SiftqualError(f"profile {opt.profile}: no test selected")
     # Connect before building: an unreachable scheduler should cost seconds, not builds.
     client = connect(opt.dask) if opt.dask else None
@@ -396,6 +424,13 @@ def _run(
     t_start = time.monotonic()
     title = f"regress {opt.test or opt.profile}"
     results: list[Result] = []
+    # Entries for other variants: one line each, no job, no result row.
+    unscheduled = not_scheduled(entries, opt)
+    for e in unscheduled:
+        print(
+            f"not scheduled on variant {opt.variant}: {e.name} (runs on {', '.join(e.variants)})",
+            flush=True,
+        )
 
     for e in broken:
         msg = f"testlist entry {e.name}: {e.error}"
@@ -421,6 +456,7 @@ def _run(
             out / "builds" / f"{bdir.name}.log",
             waves=opt.waves,
             coverage=coverage_args(j0.entry) if opt.coverage else None,
+            internals=j0.entry.internals,
         )
         say(
             f"build {j0.entry.toplevel} {params_text(j0.params)} -> {bdir.relative_to(REPO)}"
@@ -461,7 +497,7 @@ def _run(
     finally:
         progress.close()
 
-    failing = [r for r in results if r.status != "pass" and r.testcase != "testlist"]
+    failing = [r for r in results if r.status not in OK and r.testcase != "testlist"]
     if failing and opt.rerun_failures and not opt.waves:
         _rerun_with_waves(failing, by_id, opt, out, print)
     for r in failing:
@@ -470,7 +506,9 @@ def _run(
 
     results.sort(key=lambda r: r.id)
     _junit(results, out / "junit.xml", opt.test or opt.profile)
-    counts = {s: sum(r.status == s for r in results) for s in ("pass", "fail", "error", "timeout")}
+    counts = {
+        s: sum(r.status == s for r in results) for s in ("pass", "skip", "fail", "error", "timeout")
+    }
     summary = {
         "profile": opt.profile,
         "test": opt.test,
@@ -478,16 +516,23 @@ def _run(
         "executor": f"dask {opt.dask}" if opt.dask else f"local -j {opt.jobs}",
         "duration_s": round(time.monotonic() - t_start, 2),
         "counts": counts,
+        "variant": opt.variant,
+        "not_scheduled": [{"test": e.name, "variants": list(e.variants)} for e in unscheduled],
         "builds": [str(b) for b in builds],
         "coverage": str(out / "coverage") if opt.coverage else None,
         "results": [asdict(r) for r in results],
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    bad = [r for r in results if r.status != "pass"]
+    bad = [r for r in results if r.status not in OK]
+    skipped = f", {counts['skip']} skipped" if counts["skip"] else ""
     print(
-        f"{title}: {counts['pass']} passed, {counts['fail']} failed, {counts['error']} error(s),"
-        f" {counts['timeout']} timed out in {summary['duration_s']:.1f} s; results in {out}"
+        f"{title}: {counts['pass']} passed{skipped}, {counts['fail']} failed,"
+        f" {counts['error']} error(s), {counts['timeout']} timed out"
+        f" in {summary['duration_s']:.1f} s; results in {out}"
     )
+    for r in results:
+        if r.status == "skip":
+            print(f"SKIP {r.id}: {r.message}")
     if opt.coverage:
         dats = sum(r.coverage is not None for r in results)
         print(f"coverage: {dats} coverage.dat file(s) in {out / 'coverage'}")
@@ -528,6 +573,7 @@ def _rerun_with_waves(
                 bdir,
                 out / "builds" / f"{bdir.name}.log",
                 waves=True,
+                internals=j.entry.internals,
             )
         err = built[bdir]
         if err is not None:

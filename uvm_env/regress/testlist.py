@@ -34,6 +34,8 @@ _ENTRY_KEYS = {
     "seeds",
     "profiles",
     "timeout",
+    "internals",
+    "variants",
 }
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_.-]*$")
 
@@ -52,6 +54,10 @@ class Entry:
     seeds: tuple[int, ...]
     profiles: tuple[str, ...]
     timeout: float
+    #: The build opens the TMR copies and RAM arrays to VPI (upset injection).
+    internals: bool = False
+    #: The siftqual.variants the entry runs on; empty: every variant.
+    variants: tuple[str, ...] = ()
     #: Why the entry cannot run (missing module or testcase), or None.
     error: str | None = field(default=None, compare=False)
 
@@ -94,6 +100,18 @@ def _str_list(where: str, key: str, value: Any) -> tuple[str, ...]:
         if not isinstance(v, str) or not _NAME.match(v):
             raise SiftqualError(f"{where}: '{key}' holds a bad name {v!r}")
     return tuple(value)
+
+
+def _variants(where: str, value: Any) -> tuple[str, ...]:
+    from siftqual.variants import VARIANTS
+
+    names = _str_list(where, "variants", value)
+    bad = [v for v in names if v not in VARIANTS]
+    if bad:
+        raise SiftqualError(
+            f"{where}: unknown variant(s) {', '.join(bad)} (choose from {', '.join(VARIANTS)})"
+        )
+    return tuple(dict.fromkeys(names))
 
 
 def _param_sets(where: str, value: Any) -> tuple[dict[str, int], ...]:
@@ -193,6 +211,10 @@ def load(path: Path | None = None) -> list[Entry]:
             raise SiftqualError(f"{where}: 'test_dir' must be a path")
         tdir = (REPO / test_dir).resolve()
         testcases = _str_list(where, "testcases", e["testcases"])
+        internals = e.get("internals", False)
+        if not isinstance(internals, bool):
+            raise SiftqualError(f"{where}: 'internals' must be true or false, not {internals!r}")
+        variants = _variants(where, e["variants"]) if "variants" in e else ()
         entries.append(
             Entry(
                 name=e["name"],
@@ -205,6 +227,8 @@ def load(path: Path | None = None) -> list[Entry]:
                 seeds=_int_list(where, "seeds", e.get("seeds", [1])),
                 profiles=profiles,
                 timeout=float(timeout),
+                internals=internals,
+                variants=variants,
                 error=_missing(tdir, e["module"], testcases),
             )
         )
