@@ -14,7 +14,19 @@
 #   seeds      COCOTB_RANDOM_SEED values, one job each (--seeds N overrides)
 #   profiles   smoke and/or nightly
 #   timeout    seconds per job
-# Jobs = testcases x params x seeds; one build per (toplevel, sources, params).
+#   internals  true: the build adds a Verilator control file opening the TMR
+#              copies (prim_tmr_reg q*_q) and the RAM arrays (match_bank_ram
+#              mem) to VPI for upset injection; a build of its own
+#              (build/regress/<top>-<hash>-int), never shared with the
+#              ports-only builds (default false)
+#   variants   siftqual/variants.py names (base, tmr, ecc, hardened) the entry
+#              runs on; with any other --variant it is not scheduled at all and
+#              the run prints one "not scheduled on variant V" line for it (no
+#              job, neither pass nor fail).  Default: every variant.
+# Jobs = testcases x params x seeds; one build per (toplevel, sources, params,
+# internals).
+# A testcase may skip itself at run time (pytest.skip(reason), e.g. a check the
+# variant does not have); its job is reported as skip with the reason, not a failure.
 
 defaults:
   test_dir: dut/match/dv
@@ -103,6 +115,20 @@ tests:
     params: [{LimitMax: 64, P: 1}]
     profiles: [smoke]
     timeout: 600
+
+  # Upsets struck into the TMR copies and RAM bits (REQ-HARD-1..8): needs the
+  # internals build and a hardened variant (uncorrectable_flagged skips itself
+  # without Ecc).
+  - name: top_upsets
+    module: test_match_top
+    toplevel: match_top
+    sources: top
+    testcases: [upsets_repaired, uncorrectable_flagged]
+    params: [{LimitMax: 64, P: 4}]
+    internals: true
+    variants: [tmr, ecc, hardened]
+    profiles: [smoke, nightly]
+    timeout: 900
 
   # ---- nightly: every block test and match_top on its three builds
   - name: l1_dist
