@@ -3,8 +3,9 @@
 One Verilator build per variant and shape, with exactly the enumerated fault
 sites writable (:meth:`SiteTable.vlt`) and the illegal-state checkers of
 fault_injection/harness/fi_checks.sv bound in; cached under
-build/fault_injection/sim/ by a hash of the RTL, the harness, the site table
-and the Verilator version.  The golden run and the injections are separate
+build/fault_injection/sim/ by a hash of the RTL, the harness (with the
+stimulus header it includes, dut/match/dv/harness/sq_stimulus.h), the site
+table and the Verilator version.  The golden run and the injections are separate
 calls of one binary: ``golden`` once per campaign, ``inject`` once per batch
 of faults, each batch one process that forks a child per fault.
 """
@@ -24,7 +25,7 @@ import numpy as np
 from siftqual.cocotb_build import build_lock
 from siftqual.errors import SiftqualError
 from siftqual.fault_injection.sites import SiteTable
-from siftqual.harness import REG, rtl_sources
+from siftqual.harness import REG, STIMULUS_HEADER, rtl_sources
 from siftqual.paths import REPO_ROOT
 from siftqual.toolchain import verilator_env, verilator_executable, verilator_version
 
@@ -64,7 +65,7 @@ def build(table: SiteTable, writable: frozenset[str] = frozenset()) -> Binary:
     and costs about three times the simulation speed.
     """
     h = hashlib.sha256()
-    for p in [*rtl_sources(), HARNESS, CHECKS]:
+    for p in [*rtl_sources(), HARNESS, STIMULUS_HEADER, CHECKS]:
         h.update(p.name.encode() + p.read_bytes())
     h.update(table.to_json().encode() + repr(verilator_version()).encode())
     h.update(repr(sorted(writable)).encode())
@@ -137,6 +138,8 @@ def _verilate(out: Path, table: SiteTable) -> None:
         str(os.cpu_count() or 2),
         "-CFLAGS",
         "-O2",
+        "-CFLAGS",
+        f"-I{STIMULUS_HEADER.parent}",
         str(out / "sites.vlt"),
         *map(str, rtl_sources()),
         str(CHECKS),

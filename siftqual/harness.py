@@ -3,8 +3,8 @@
 `siftqual sim` and `make bench` use it for full-size workloads: no Python in
 the simulation loop, stimulus and results exchanged as files
 (dut/match/dv/harness/match_top_tb.cpp documents both formats).  Builds are
-cached under ``build/harness/`` by a hash of the RTL, the harness, the
-parameters and the Verilator version.
+cached under ``build/harness/`` by a hash of the RTL, the harness (with its
+header sq_stimulus.h), the parameters and the Verilator version.
 """
 
 from __future__ import annotations
@@ -31,6 +31,9 @@ RTL_DIRS = (
     REPO_ROOT / "dut" / "prim" / "rtl",
 )
 HARNESS = REPO_ROOT / "dut" / "match" / "dv" / "harness" / "match_top_tb.cpp"
+#: The stimulus replay both C++ harnesses include (this one and
+#: fault_injection/harness/fi_tb.cpp); its folder goes on the include path.
+STIMULUS_HEADER = HARNESS.parent / "sq_stimulus.h"
 BUILD_ROOT = REPO_ROOT / "build" / "harness"
 
 #: REQ-REG-1 addresses.
@@ -186,7 +189,7 @@ def build(limit_max: int = 4096, ways: int = 1, variant: str = "base") -> Path:
     if not any(p.name == "match_top.sv" for p in sources):
         raise SiftqualError("dut/match/rtl/match_top.sv is missing: the RTL is not built yet")
     h = hashlib.sha256()
-    for p in [*sources, HARNESS]:
+    for p in [*sources, HARNESS, STIMULUS_HEADER]:
         h.update(p.name.encode() + p.read_bytes())
     h.update(f"{limit_max}/{ways}/{verilator_version()}".encode())
     if extra:  # the base variant keeps its old cache key
@@ -228,6 +231,8 @@ def _verilate(
         str(os.cpu_count() or 2),
         "-CFLAGS",
         "-O2",
+        "-CFLAGS",
+        f"-I{STIMULUS_HEADER.parent}",
         *map(str, sources),
         str(HARNESS),
     ]

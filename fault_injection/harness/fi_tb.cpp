@@ -25,7 +25,8 @@
 //   Python side's (fault_injection/classify.py).
 //
 // The workload replay is the one of dut/match/dv/harness/match_top_tb.cpp
-// (same stimulus file, same backpressure generator, same completion rule),
+// (same stimulus file and backpressure generator, both from its
+// sq_stimulus.h, and the same completion rule),
 // so a golden run here and a harness run there see the same cycles.
 
 #include <fcntl.h>
@@ -44,6 +45,7 @@
 
 #include "Vmatch_top.h"
 #include "Vmatch_top___024root.h"
+#include "sq_stimulus.h"
 #include "verilated.h"
 #include "verilated_syms.h"
 
@@ -53,8 +55,6 @@ void Vmatch_top___024root___eval_settle(Vmatch_top___024root* vlSelf);
 
 namespace {
 
-constexpr int kRecordBytes = 225;
-constexpr uint32_t kStatusAddr = 0x68;
 constexpr uint64_t kQuietCycles = 64;
 constexpr uint32_t kLastReg = 0x7C;  // REQ-REG-1: the dump covers every register
 
@@ -63,52 +63,22 @@ constexpr uint32_t kLastReg = 0x7C;  // REQ-REG-1: the dump covers every registe
   exit(2);
 }
 
-// ---- Stimulus (format of match_top_tb.cpp) --------------------------------
+// ---- Stimulus (format of match_top_tb.cpp, reader in sq_stimulus.h) --------
 
-struct Op {
-  uint8_t code;
-  uint8_t kind_or_addr;
-  uint32_t value;
-  uint8_t data[kRecordBytes];
-};
-
-bool read_exact(FILE* f, void* p, size_t n) { return fread(p, 1, n, f) == n; }
+using sq::Op;
+using sq::read_exact;
 
 std::vector<Op> load_stimulus(const char* path, uint32_t* seed, uint32_t* stall) {
-  FILE* f = fopen(path, "rb");
-  if (!f) die("cannot open the stimulus file");
-  char magic[8];
-  if (!read_exact(f, magic, 8) || memcmp(magic, "SQSTIM01", 8) != 0 || !read_exact(f, seed, 4) ||
-      !read_exact(f, stall, 4))
-    die("not a stimulus file");
   std::vector<Op> ops;
-  for (;;) {
-    Op op{};
-    if (!read_exact(f, &op.code, 1) || op.code == 0) break;
-    bool ok = true;
-    switch (op.code) {
-      case 1: ok = read_exact(f, &op.kind_or_addr, 1) && read_exact(f, &op.value, 4); break;
-      case 2: ok = read_exact(f, &op.kind_or_addr, 1) && read_exact(f, op.data, kRecordBytes); break;
-      case 3:
-      case 4: ok = read_exact(f, &op.value, 4); break;
-      default: ok = false;
-    }
-    if (!ok) die("malformed stimulus op");
-    ops.push_back(op);
+  uint8_t bad_code = 0;
+  switch (sq::load_stimulus(path, &ops, seed, stall, &bad_code)) {
+    case sq::StimulusError::kNone: break;
+    case sq::StimulusError::kOpen: die("cannot open the stimulus file");
+    case sq::StimulusError::kNotStimulus: die("not a stimulus file");
+    case sq::StimulusError::kMalformedOp: die("malformed stimulus op");
   }
-  fclose(f);
   return ops;
 }
-
-struct Rng {  // xorshift64*, as match_top_tb.cpp
-  uint64_t s;
-  uint32_t next() {
-    s ^= s >> 12;
-    s ^= s << 25;
-    s ^= s >> 27;
-    return static_cast<uint32_t>((s * 2685821657736338717ULL) >> 32);
-  }
-};
 
 // ---- Sites -------------------------------------------------------------------
 
@@ -225,7 +195,7 @@ struct Bench {
   std::unique_ptr<Vmatch_top> top;
   std::vector<Op> ops;
   uint32_t stall = 0;
-  Rng rng{};
+  sq::Rng rng{};
   uint64_t cycle = 0, quiet = 0;
   size_t pc = 0;
   uint32_t wait = 0;
@@ -241,7 +211,7 @@ struct Bench {
   Bench(const char* stim_path) : ctx(new VerilatedContext), top(new Vmatch_top(ctx.get())) {
     uint32_t seed = 0;
     ops = load_stimulus(stim_path, &seed, &stall);
-    rng.s = seed * 0x9E3779B97F4A7C15ULL + 1;
+    rng = sq::stall_rng(seed);
     top->clk_i = 0;
     top->rst_ni = 0;
     top->eval();
@@ -249,40 +219,9 @@ struct Bench {
     top->eval();
   }
 
-  void set_data(const uint8_t* bytes) {
-    for (int w = 0; w < (1800 + 31) / 32; ++w) top->kp_data_i[w] = 0;
-    for (int k = 0; k < kRecordBytes; ++k) {
-      const int bit = (kRecordBytes - 1 - k) * 8;
-      top->kp_data_i[bit / 32] |= static_cast<uint32_t>(bytes[k]) << (bit % 32);
-    }
-  }
-
   // One clock cycle; true when the workload is complete.
   bool step() {
-    top->clk_i = 0;
-    top->reg_we_i = 0;
-    top->reg_addr_i = kStatusAddr;
-    top->eth_tready_i = stall == 0 || (rng.next() % 100) >= stall;
-    if (wait == 0 && !beat_pending && pc < ops.size()) {
-      const Op& op = ops[pc];
-      switch (op.code) {
-        case 1:
-          top->reg_we_i = 1;
-          top->reg_addr_i = op.kind_or_addr;
-          top->reg_wdata_i = op.value;
-          ++pc;
-          break;
-        case 2:
-          top->kp_kind_i = op.kind_or_addr;
-          set_data(op.data);
-          beat_pending = true;
-          break;
-        case 3: wait = op.value; ++pc; break;
-        case 4: wait = op.value; in_reset = true; ++pc; break;
-      }
-    }
-    top->kp_valid_i = beat_pending;
-    top->rst_ni = !in_reset;
+    sq::drive_inputs(top.get(), ops, rng, stall, pc, wait, in_reset, beat_pending);
     top->eval();
     if (trace) record_accesses();
     const bool kp_fire = top->kp_valid_i && top->kp_ready_o && !in_reset;

@@ -14,6 +14,8 @@
 // frame) | 'S' u64 cycle (a SOF accepted) | 'E' u64 cycle (a FRAME_END
 // packet's last byte accepted) | 'R' u8 addr u32 value (register dump at the
 // end, 0x00..0x7C, REQ-REG-1) | 'T' u64 total cycles | 'X' u64 reason (0 done, 1 timeout).
+// The stimulus reader, the backpressure generator and the record packing
+// are in sq_stimulus.h, shared with fault_injection/harness/fi_tb.cpp.
 
 #include <cstdint>
 #include <cstdio>
@@ -23,76 +25,31 @@
 #include <vector>
 
 #include "Vmatch_top.h"
+#include "sq_stimulus.h"
 #include "verilated.h"
 
 namespace {
 
-constexpr int kRecordBytes = 225;
-constexpr uint32_t kStatusAddr = 0x68;  // REQ-REG-1 STATUS: bit 0 frame open, bit 2 transmitting
-constexpr uint64_t kQuietCycles = 64;   // and the output idle this long: the core is done
+using sq::Op;
 
-struct Op {
-  uint8_t code;
-  uint8_t kind_or_addr;
-  uint32_t value;
-  uint8_t data[kRecordBytes];
-};
-
-bool read_exact(FILE* f, void* p, size_t n) { return fread(p, 1, n, f) == n; }
+using sq::kStatusAddr;
+constexpr uint64_t kQuietCycles = 64;  // STATUS idle and the output idle this long: the core is done
 
 std::vector<Op> load(const char* path, uint32_t* seed, uint32_t* stall) {
-  FILE* f = fopen(path, "rb");
-  if (!f) {
-    perror(path);
-    exit(2);
-  }
-  char magic[8];
-  if (!read_exact(f, magic, 8) || memcmp(magic, "SQSTIM01", 8) != 0 || !read_exact(f, seed, 4) ||
-      !read_exact(f, stall, 4)) {
-    fprintf(stderr, "%s: not a stimulus file\n", path);
-    exit(2);
-  }
   std::vector<Op> ops;
-  for (;;) {
-    Op op{};
-    if (!read_exact(f, &op.code, 1) || op.code == 0) break;
-    bool ok = true;
-    switch (op.code) {
-      case 1: ok = read_exact(f, &op.kind_or_addr, 1) && read_exact(f, &op.value, 4); break;
-      case 2: ok = read_exact(f, &op.kind_or_addr, 1) && read_exact(f, op.data, kRecordBytes); break;
-      case 3:
-      case 4: ok = read_exact(f, &op.value, 4); break;
-      default: ok = false;
-    }
-    if (!ok) {
-      fprintf(stderr, "%s: malformed op %u\n", path, op.code);
+  uint8_t bad_code = 0;
+  switch (sq::load_stimulus(path, &ops, seed, stall, &bad_code)) {
+    case sq::StimulusError::kNone: break;
+    case sq::StimulusError::kOpen: perror(path); exit(2);
+    case sq::StimulusError::kNotStimulus:
+      fprintf(stderr, "%s: not a stimulus file\n", path);
       exit(2);
-    }
-    ops.push_back(op);
+    case sq::StimulusError::kMalformedOp:
+      fprintf(stderr, "%s: malformed op %u\n", path, bad_code);
+      exit(2);
   }
-  fclose(f);
   return ops;
 }
-
-// Big-endian record bytes into Verilator's 32-bit words (word 0 = bits 31..0).
-void set_data(Vmatch_top* top, const uint8_t* bytes) {
-  for (int w = 0; w < (1800 + 31) / 32; ++w) top->kp_data_i[w] = 0;
-  for (int k = 0; k < kRecordBytes; ++k) {
-    int bit = (kRecordBytes - 1 - k) * 8;
-    top->kp_data_i[bit / 32] |= static_cast<uint32_t>(bytes[k]) << (bit % 32);
-  }
-}
-
-// xorshift64*: a fixed, portable stall pattern for a given seed.
-struct Rng {
-  uint64_t s;
-  uint32_t next() {
-    s ^= s >> 12;
-    s ^= s << 25;
-    s ^= s >> 27;
-    return static_cast<uint32_t>((s * 2685821657736338717ULL) >> 32);
-  }
-};
 
 }  // namespace
 
@@ -113,7 +70,7 @@ int main(int argc, char** argv) {
 
   auto ctx = std::make_unique<VerilatedContext>();
   auto top = std::make_unique<Vmatch_top>(ctx.get());
-  Rng rng{seed * 0x9E3779B97F4A7C15ULL + 1};
+  sq::Rng rng = sq::stall_rng(seed);
 
   std::vector<uint8_t> frame;
   uint64_t cycle = 0, quiet = 0;
@@ -135,30 +92,7 @@ int main(int argc, char** argv) {
   uint8_t reason = 0;
   for (;;) {
     // Inputs for this cycle, set while the clock is low.
-    top->clk_i = 0;
-    top->reg_we_i = 0;
-    top->reg_addr_i = kStatusAddr;  // polled: rdata is STATUS from the previous cycle on
-    top->eth_tready_i = stall == 0 || (rng.next() % 100) >= stall;
-    if (wait == 0 && !beat_pending && pc < ops.size()) {
-      const Op& op = ops[pc];
-      switch (op.code) {
-        case 1:
-          top->reg_we_i = 1;
-          top->reg_addr_i = op.kind_or_addr;
-          top->reg_wdata_i = op.value;
-          ++pc;
-          break;
-        case 2:
-          top->kp_kind_i = op.kind_or_addr;
-          set_data(top.get(), op.data);
-          beat_pending = true;
-          break;
-        case 3: wait = op.value; ++pc; break;
-        case 4: wait = op.value; in_reset = true; ++pc; break;
-      }
-    }
-    top->kp_valid_i = beat_pending;
-    top->rst_ni = !in_reset;
+    sq::drive_inputs(top.get(), ops, rng, stall, pc, wait, in_reset, beat_pending);
     top->eval();
     const bool kp_fire = top->kp_valid_i && top->kp_ready_o && !in_reset;
     const bool eth_fire = top->eth_tvalid_o && top->eth_tready_i && !in_reset;
