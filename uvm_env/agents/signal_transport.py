@@ -49,6 +49,8 @@ class SignalKpSource:
         self._idle.set()
         self.busy_cycles = 0  #: cycles with valid high and ready low
         self._gap = 0
+        self._pace = 0
+        self._since = 0  # cycles since the last beat was accepted
         self._rng = random.Random(1)
         dut.kp_valid_i.value = 0
         cocotb.start_soon(self._loop())
@@ -65,6 +67,11 @@ class SignalKpSource:
         self._gap = max(0, min(99, int(percent)))
         self._rng = random.Random(seed)
 
+    def set_pace(self, cycles: int) -> None:
+        """At least ``cycles`` idle cycles after each accepted beat: a sparse source like
+        the keypoint detector, which finds a keypoint far less often than every cycle."""
+        self._pace = max(0, int(cycles))
+
     async def drained(self) -> None:
         """Until every queued beat has been accepted."""
         while self._queue or self._cur is not None:
@@ -79,6 +86,8 @@ class SignalKpSource:
         dut = self.dut
         while True:
             gap = self._gap and self._cur is None and self._rng.random() * 100 < self._gap
+            gap = gap or self._since < self._pace
+            self._since += 1
             if self._cur is None and self._queue and not gap:
                 self._cur = self._queue.popleft()
                 dut.kp_valid_i.value = 1
@@ -93,6 +102,7 @@ class SignalKpSource:
             if ready and self._cur is not None:
                 self._accepted.put_nowait(self._cur)
                 self._cur = None
+                self._since = 0
                 if not self._queue:
                     dut.kp_valid_i.value = 0
                     self._idle.set()

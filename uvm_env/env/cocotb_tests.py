@@ -28,6 +28,7 @@ async def _run(dut: Any, test: type) -> None:
     ctx["transports"] = await open_transports(dut, env("SIFTQUAL_UVM_TRANSPORT", "signal"))
     ctx["seed"] = int(cocotb.RANDOM_SEED)
     ctx["limit_max"] = int(params.get("LimitMax", 4096))
+    ctx["hw_variant"] = int(bool(params.get("Tmr", 0))) | int(bool(params.get("Ecc", 0))) << 1
     ctx["stall"] = int(env("SIFTQUAL_UVM_STALL")) if env("SIFTQUAL_UVM_STALL") else None
     ctx["fault"] = env("SIFTQUAL_UVM_FAULT") or None
     ctx["fault_frame"] = int(env("SIFTQUAL_UVM_FAULT_FRAME", "1"))
@@ -70,3 +71,21 @@ async def MalformedStreamTest(dut: Any) -> None:  # noqa: N802
 async def RegisterChangeTest(dut: Any) -> None:  # noqa: N802
     """See :class:`tests.RegisterChangeTest`."""
     await _run(dut, uvm_tests.RegisterChangeTest)
+
+
+@cocotb.test()
+async def ConfigExtremesTest(dut: Any) -> None:  # noqa: N802
+    """See :class:`tests.ConfigExtremesTest`."""
+    await _run(dut, uvm_tests.ConfigExtremesTest)
+
+
+@cocotb.test()
+async def RegisterReadbackTest(dut: Any) -> None:  # noqa: N802
+    """See :class:`tests.RegisterReadbackTest`."""
+    await _run(dut, uvm_tests.RegisterReadbackTest)
+
+
+@cocotb.test()
+async def SparseStreamTest(dut: Any) -> None:  # noqa: N802
+    """See :class:`tests.SparseStreamTest`."""
+    await _run(dut, uvm_tests.SparseStreamTest)

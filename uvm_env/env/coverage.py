@@ -15,7 +15,6 @@ registers the register monitor saw read.
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 from pyuvm import ConfigDB, uvm_subscriber
@@ -34,7 +33,7 @@ class _RegReads(uvm_subscriber):
 
     def write(self, item: RegItem) -> None:
         if not item.write:
-            self.get_parent().last_read[item.addr] = item.value
+            self.get_parent().on_read(item.addr, item.value)
 
 
 class MatchCoverage(uvm_subscriber):
@@ -47,6 +46,7 @@ class MatchCoverage(uvm_subscriber):
         self.limit_max = 4096
         self.fc = FunctionalCoverage()
         self.last_read: dict[int, int] = {}
+        self.hw_variant = 0  # {Ecc, Tmr} of the build, set by the env
         self.reg_in = _RegReads("reg_in", self)
         self.reg_export = self.reg_in.analysis_export
         self.bins: dict[str, int] = dict.fromkeys(
@@ -122,24 +122,25 @@ class MatchCoverage(uvm_subscriber):
             limit_max=self.limit_max,
         )
 
+    def on_read(self, addr: int, value: int) -> None:
+        """Every read of a REQ-HARD-7 counter is a sample (a run that reads SCRUB_PASSES
+        before the first sweep and again after it covers both bins)."""
+        self.last_read[addr] = value
+        point = {ECC_CORRECTED: 0, TMR_MISMATCH: 1, SCRUB_PASSES: 2}.get(addr)
+        if point is not None:
+            values: list[int | None] = [None, None, None]
+            values[point] = value
+            self.fc.sample_hardened(self.hw_variant, *values)
+
     def report_phase(self) -> None:
         tp = self.transports
         if tp is not None:
             self.bins["eth_stall_cycles"] = int(getattr(tp.eth, "stall_cycles", 0))
             self.bins["kp_wait_cycles"] = int(getattr(tp.kp, "busy_cycles", 0))
             self.fc.sample_transport(self.bins["eth_stall_cycles"], self.bins["kp_wait_cycles"])
-        # HW_VARIANT is the build's {Ecc, Tmr} (REQ-REG-1): as read, else from the
-        # build parameters.  The counters are sampled only if a sequence read them
-        # (ReadStatusSeq reads 0x40..0x64 only, so on a hardened build they stay holes).
-        r = self.last_read
-        params = json.loads(os.environ.get("MATCH_DV_PARAMS", "{}") or "{}")
-        built = int(bool(params.get("Tmr", 0))) | int(bool(params.get("Ecc", 0))) << 1
-        self.fc.sample_hardened(
-            r.get(HW_VARIANT, built),
-            r.get(ECC_CORRECTED),
-            r.get(TMR_MISMATCH),
-            r.get(SCRUB_PASSES),
-        )
+        # HW_VARIANT is the build's {Ecc, Tmr} (REQ-REG-1): as read, else the build's.
+        # The counters were sampled at each read (on_read); nothing on the base build.
+        self.fc.sample_hardened(self.last_read.get(HW_VARIANT, self.hw_variant), None, None, None)
         db = export_run(self.fc)
         if db is not None:
             self.logger.info(f"functional coverage database: {db}")

@@ -40,6 +40,7 @@ class MatchEnv(uvm_env):
         self.coverage.core = self.predictor.core
         self.coverage.limit_max = self.predictor.limit_max
         self.status_sb.core = self.predictor.core
+        self.status_sb.hw_variant = self.coverage.hw_variant = self.predictor.hw_variant
         self.coverage.limit = self.predictor.core.cfg.feature_limit
         self.coverage.threshold = self.predictor.core.cfg.match_threshold
         self.coverage.transports = self.kp.driver.tp

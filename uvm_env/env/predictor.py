@@ -81,6 +81,8 @@ class MatchPredictor(uvm_subscriber):
         self.base = cfg
         self.wrong = _get(self, "fault", "") == "wrong_threshold"
         self.limit_max = int(_get(self, "limit_max", 4096))  # type: ignore[arg-type]
+        #: {Ecc, Tmr} of the build under test (REQ-HARD-7 HW_VARIANT).
+        self.hw_variant = int(_get(self, "hw_variant", 0))  # type: ignore[arg-type]
         self.core = MatchCore(self._model_cfg(cfg), feature_limit_max=self.limit_max)
         # The test's own programming is already in the model; counted again per write.
         self.core.counters["stat_cfg_clamped"] = 0
@@ -137,3 +139,15 @@ class MatchPredictor(uvm_subscriber):
             self.ap.write(EthFrameItem("expected", pkt, self.expected, fi, pi))
             self.expected += 1
         self.frames_ap.write(self.core.frames[-1])
+
+
+def held_register(addr: int, value: int, limit_max: int) -> int:
+    """REQ-REG-1: what a read of RW register ``addr`` returns after ``value`` was
+    written: the field bits of CTRL and the MAC_HI words, the other registers
+    saturated to their REQ-SYS-3 range (FEATURE_LIMIT to 1..LimitMax).  Computed by
+    the model's own saturation (MatchCore) on a configuration holding the value."""
+    base = PipelineConfig(width=160, height=128)
+    regs = dict(config_writes(base))
+    regs[addr] = value & 0xFFFFFFFF
+    held = MatchCore(config_from_registers(base, regs), limit_max).cfg
+    return dict(config_writes(held))[addr]

@@ -13,7 +13,14 @@ from siftqual.uvm_env.agents.items import EthFrameItem, RegItem
 from siftqual.uvm_env.model.match_core import MatchCore
 from siftqual.uvm_env.model.tx_fields import describe_byte
 
-from .sequences import COUNTER_ADDRS, ID_ADDR, ID_VALUE
+from .sequences import (
+    COUNTER_ADDRS,
+    HARDENED_ADDRS,
+    HW_VARIANT_ADDR,
+    ID_ADDR,
+    ID_VALUE,
+    SCRUB_PASSES_ADDR,
+)
 
 
 def _drain(fifo: uvm_tlm_analysis_fifo) -> list:
@@ -86,6 +93,8 @@ class StatusScoreboard(uvm_component):
         self.reg_fifo = uvm_tlm_analysis_fifo("reg_fifo", self)
         self.reg_export = self.reg_fifo.analysis_export
         self.core: MatchCore | None = None  # set by the env: the predictor's model
+        #: {Ecc, Tmr} of the build (REQ-HARD-7 HW_VARIANT), set by the env.
+        self.hw_variant = 0
 
     def check_phase(self) -> None:
         last: dict[int, int] = {}
@@ -106,8 +115,31 @@ class StatusScoreboard(uvm_component):
                     f"counter {name} (0x{addr:02x}): expected {self.core.counters[name]}, "
                     f"actual {last[addr]}"
                 )
+        errors += self._hardened(last)
         if errors:
             for msg in errors:
                 self.logger.error(msg)
             raise AssertionError("StatusScoreboard: " + "; ".join(errors))
         self.logger.info(f"StatusScoreboard: counters equal {self.core.counters}")
+
+    def _hardened(self, last: dict[int, int]) -> list[str]:
+        """REQ-REG-1, REQ-HARD-7: HW_VARIANT is the build's {Ecc, Tmr}; the ECC and TMR
+        counters equal the model's (0: the environment strikes no upsets); SCRUB_PASSES
+        is 0 without ECC (its count with ECC depends on idle cycles the model does not
+        time, so it is only sampled for coverage)."""
+        assert self.core is not None
+        errors = []
+        if HW_VARIANT_ADDR in last and last[HW_VARIANT_ADDR] != self.hw_variant:
+            errors.append(
+                f"HW_VARIANT (0x{HW_VARIANT_ADDR:02x}): expected {self.hw_variant}, "
+                f"actual {last[HW_VARIANT_ADDR]}"
+            )
+        for name, addr in HARDENED_ADDRS.items():
+            if addr in last and last[addr] != self.core.hardened[name]:
+                errors.append(
+                    f"{name} (0x{addr:02x}): expected {self.core.hardened[name]}, "
+                    f"actual {last[addr]}"
+                )
+        if not self.hw_variant & 2 and last.get(SCRUB_PASSES_ADDR, 0) != 0:
+            errors.append(f"SCRUB_PASSES: {last[SCRUB_PASSES_ADDR]} on a build without ECC")
+        return errors

@@ -15,6 +15,9 @@ from .stimulus import Frames
 COUNTER_ADDRS = dict(zip(CORE_COUNTERS, range(0x40, 0x68, 4), strict=True))
 ID_ADDR, STATUS_ADDR = 0x00, 0x68
 ID_VALUE = 0x53510001
+#: REQ-HARD-7 counters the model predicts (MatchCore.hardened names; 0 without upsets).
+HARDENED_ADDRS = {"ecc_corrected": 0x6C, "ecc_uncorrectable": 0x70, "tmr_mismatch": 0x74}
+SCRUB_PASSES_ADDR, HW_VARIANT_ADDR = 0x78, 0x7C
 
 
 class KpFramesSeq(uvm_sequence):
@@ -62,7 +65,33 @@ class RegReadSeq(uvm_sequence):
 
 
 class ReadStatusSeq(RegReadSeq):
-    """ID and every REQ-STAT-1 counter; the status scoreboard sees them via the monitor."""
+    """ID, every REQ-STAT-1 counter and the REQ-HARD-7 registers (they read 0 on the
+    base variant); the status scoreboard and the coverage see them via the monitor."""
 
     def __init__(self, name: str = "read_status") -> None:
-        super().__init__(name, [ID_ADDR, *COUNTER_ADDRS.values()])
+        super().__init__(
+            name,
+            [
+                ID_ADDR,
+                *COUNTER_ADDRS.values(),
+                *HARDENED_ADDRS.values(),
+                SCRUB_PASSES_ADDR,
+                HW_VARIANT_ADDR,
+            ],
+        )
+
+
+class RegWriteSeq(uvm_sequence):
+    """Raw register writes ``(addr, value)`` in order, RO and unmapped addresses too."""
+
+    def __init__(
+        self, name: str = "reg_write", writes: list[tuple[int, int]] | None = None
+    ) -> None:
+        super().__init__(name)
+        self.writes = list(writes or [])
+
+    async def body(self) -> None:
+        for addr, value in self.writes:
+            item = RegItem("reg_w", True, addr, value)
+            await self.start_item(item)
+            await self.finish_item(item)

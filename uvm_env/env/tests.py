@@ -18,7 +18,21 @@ from siftqual.uvm_env.agents.transport import Transports
 from siftqual.uvm_env.model.config import PipelineConfig
 
 from .env import MatchEnv
-from .sequences import ID_ADDR, STATUS_ADDR, KpFramesSeq, ReadStatusSeq, RegProgramSeq, RegReadSeq
+from .predictor import CONFIG_ADDRS, held_register
+from .sequences import (
+    COUNTER_ADDRS,
+    HARDENED_ADDRS,
+    HW_VARIANT_ADDR,
+    ID_ADDR,
+    ID_VALUE,
+    SCRUB_PASSES_ADDR,
+    STATUS_ADDR,
+    KpFramesSeq,
+    ReadStatusSeq,
+    RegProgramSeq,
+    RegReadSeq,
+    RegWriteSeq,
+)
 from .stimulus import (
     MALFORMED_ERRORS,
     SMALL,
@@ -64,6 +78,7 @@ class MatchBaseTest(uvm_test):
         db.set(None, "*", "limit_max", self.limit_max)
         db.set(None, "*", "stall_percent", self.stall)
         db.set(None, "*", "seed", self.seed)
+        db.set(None, "*", "hw_variant", int(ctx.get("hw_variant", 0)))
         for key in ("fault", "fault_frame", "coverage_json"):
             if ctx.get(key) is not None:
                 db.set(None, "*", key, ctx[key])
@@ -200,3 +215,153 @@ class RegisterChangeTest(MatchBaseTest):
         )
         await RegProgramSeq("inside", third).start(seqr=reg)
         await KpFramesSeq("d", [f4[5:], *frames[5:]]).start(seqr)
+
+
+def _addresses(byte: int) -> dict[str, object]:
+    """Every output address field filled with one byte pattern (REQ-TX-2..4)."""
+    word = int.from_bytes(bytes([byte]) * 2, "big")
+    return {
+        "tx_src_mac": bytes([byte]) * 6,
+        "tx_dst_mac": bytes([byte]) * 6,
+        "tx_src_ip": bytes([byte]) * 4,
+        "tx_dst_ip": bytes([byte]) * 4,
+        "tx_src_port": word,
+        "tx_dst_port": word,
+    }
+
+
+_ONES = 0xFFFFFFFF
+#: One configuration per frame of ConfigExtremesTest, applied at that frame's SOF
+#: (REQ-REG-2).  The first four are bit patterns (all zeros, all ones, 0x55.., 0xAA..)
+#: so that every configuration bit rises and falls through registers, filter, engine
+#: and transmitter; out-of-range values are written unclamped for the core to saturate
+#: (REQ-SYS-3).  With the rest, every match_threshold bin (0, below, at and above the
+#: reset value 14000, the largest 2^18-1) runs with the ratio test on and off, and
+#: feature_limit 1 / small / LimitMax and suppress_radius 0 / 3 / other / 15 all occur.
+EXTREMES: list[dict[str, object]] = [
+    dict(ratio_enable=False, match_threshold=0, feature_limit=0, suppress_radius=0,
+         ratio_q8=0, tx_max_payload=0, **_addresses(0x00)),
+    dict(ratio_enable=True, match_threshold=_ONES, feature_limit=_ONES, suppress_radius=_ONES,
+         ratio_q8=_ONES, tx_max_payload=_ONES, **_addresses(0xFF)),
+    dict(ratio_enable=False, match_threshold=0x15555, feature_limit=5, suppress_radius=5,
+         ratio_q8=0x55, tx_max_payload=0x555, **_addresses(0x55)),
+    dict(ratio_enable=True, match_threshold=0x2AAAA, feature_limit=0xAA, suppress_radius=10,
+         ratio_q8=0xAA, tx_max_payload=0x2AA, **_addresses(0xAA)),
+    dict(ratio_enable=True, match_threshold=0, feature_limit=1, suppress_radius=3),
+    dict(ratio_enable=False, match_threshold=6000, feature_limit=12, suppress_radius=1),
+    dict(ratio_enable=True, match_threshold=6000, feature_limit=12, suppress_radius=2),
+    dict(ratio_enable=True, match_threshold=14000, feature_limit=9, suppress_radius=15),
+    dict(ratio_enable=False, match_threshold=(1 << 18) - 1, feature_limit=9, suppress_radius=3),
+    dict(ratio_enable=False, match_threshold=14000, feature_limit=_ONES, suppress_radius=0),
+]  # fmt: skip
+
+
+class ConfigExtremesTest(MatchBaseTest):
+    """REQ-REG-1, REQ-REG-2, REQ-SYS-3, REQ-MATCH-2/3/6/7, REQ-TX-2..6: one frame per
+    configuration of :data:`EXTREMES` (bit patterns and range ends, written between
+    frames), each compared bit-exactly; every saturating write counts in CFG_CLAMPED."""
+
+    def config(self) -> PipelineConfig:
+        return SMALL.replace(**EXTREMES[0])
+
+    async def stream(self) -> None:
+        rng = np.random.default_rng(self.seed)
+        frames = random_frames(rng, [int(c) for c in rng.integers(6, 14, len(EXTREMES))])
+        for k, (frame, change) in enumerate(zip(frames, EXTREMES, strict=True)):
+            if k:
+                await RegProgramSeq(f"cfg{k}", SMALL.replace(**change)).start(self.env.reg.seqr)
+            await KpFramesSeq(f"frame{k}", [frame]).start(self.env.kp.seqr)
+
+
+#: Addresses REQ-REG-1 maps to nothing (between the blocks and past the end).
+UNMAPPED_ADDRS = (0x38, 0x3C, 0x80, 0xFC)
+#: Write patterns of RegisterReadbackTest: every bit written 0 and 1, both phases.
+READBACK_PATTERNS = (0x00000000, _ONES, 0x55555555, 0xAAAAAAAA, 0x00000001, 0x0001FFFF)
+
+
+class RegisterReadbackTest(MatchBaseTest):
+    """REQ-REG-1, REQ-HARD-7: each RW register written with every pattern of
+    :data:`READBACK_PATTERNS` reads back its field bits or its saturated value (the
+    model's saturation, :func:`held_register`); writes to the RO registers (ID,
+    counters, STATUS, the REQ-HARD-7 registers) change nothing; unmapped addresses read
+    0 whatever was written; the hardened registers are read right after reset and at
+    the end.  Then the test's registers are restored and one frame (the first after
+    reset: nothing to search, so the input never waits) is compared bit-exactly."""
+
+    def config(self) -> PipelineConfig:
+        return SMALL.replace(feature_limit=16, suppress_radius=3)
+
+    def check_phase(self) -> None:
+        assert not self.readback_errors, "; ".join(self.readback_errors[:8])
+
+    async def _read(self, addrs: list[int]) -> list[int]:
+        seq = RegReadSeq("rb", addrs)
+        await seq.start(self.env.reg.seqr)
+        return seq.values
+
+    async def stream(self) -> None:
+        self.readback_errors: list[str] = []
+        errors = self.readback_errors
+        hard = [*HARDENED_ADDRS.values(), SCRUB_PASSES_ADDR, HW_VARIANT_ADDR]
+        await self._read(hard)  # before the first scrub sweep: SCRUB_PASSES reads 0
+        reg = self.env.reg.seqr
+        for addr in CONFIG_ADDRS:
+            for v in READBACK_PATTERNS:
+                await RegWriteSeq("w", [(addr, v)]).start(reg)
+                (got,) = await self._read([addr])
+                want = held_register(addr, v, self.limit_max)
+                if got != want:
+                    errors.append(
+                        f"0x{addr:02x} after writing 0x{v:08x}: read 0x{got:08x}, "
+                        f"expected 0x{want:08x}"
+                    )
+        ro = [ID_ADDR, *COUNTER_ADDRS.values(), STATUS_ADDR, *hard]
+        before = await self._read(ro)
+        await RegWriteSeq("ro", [(a, _ONES) for a in ro]).start(reg)
+        after = await self._read(ro)
+        errors += [
+            f"RO register 0x{a:02x} changed by a write: 0x{b:08x} -> 0x{c:08x}"
+            for a, b, c in zip(ro, before, after, strict=True)
+            if c != b and a not in (SCRUB_PASSES_ADDR,)  # the scrubber runs meanwhile
+        ]
+        if before[0] != ID_VALUE:
+            errors.append(f"ID read 0x{before[0]:08x}")
+        for v in (_ONES, 0x5A5A5A5A):
+            await RegWriteSeq("unmapped", [(a, v) for a in UNMAPPED_ADDRS]).start(reg)
+            for a, got in zip(UNMAPPED_ADDRS, await self._read(list(UNMAPPED_ADDRS)), strict=True):
+                if got:
+                    errors.append(f"unmapped 0x{a:02x} read 0x{got:08x}")
+        await RegProgramSeq("restore", self.cfg).start(reg)
+        rng = np.random.default_rng(self.seed)
+        await KpFramesSeq("frame", random_frames(rng, [12])).start(self.env.kp.seqr)
+
+
+class SparseStreamTest(MatchBaseTest):
+    """REQ-SYS-2, REQ-KPS-1, REQ-TX-1: keypoints one every ``PACE`` cycles, the next
+    frame after the last one has been sent (at 1 pixel per clock a 2048x1088 frame
+    lasts 2.2 million cycles, so both are far denser than the detector's real output):
+    the core accepts every beat the cycle it is offered, so the input never waits
+    (busy cycles 0), and the output is bit-exact.  Signal transport only (it times
+    the input cycle by cycle)."""
+
+    #: Worst-case cycles per keypoint at LimitMax 64, P 1: a search of 64 slots, plus
+    #: the filter's and engine's pipeline, with margin.
+    PACE = 160
+
+    def config(self) -> PipelineConfig:
+        return SMALL.replace(feature_limit=40, suppress_radius=2, ratio_enable=True)
+
+    async def stream(self) -> None:
+        kp = self.tp.kp
+        if not hasattr(kp, "set_pace"):
+            raise AssertionError(f"SparseStreamTest needs the signal transport, not {self.tp.name}")
+        kp.set_pace(self.PACE)
+        rng = np.random.default_rng(self.seed)
+        for k, frame in enumerate(random_frames(rng, [30, 36, 41, 25])):
+            await KpFramesSeq(f"frame{k}", [frame]).start(self.env.kp.seqr)
+            await kp.drained()
+            await self.wait_idle()
+
+    def check_phase(self) -> None:
+        waited = int(self.tp.kp.busy_cycles)
+        assert waited == 0, f"the input waited {waited} cycles at one keypoint per {self.PACE}"

@@ -22,7 +22,11 @@ TESTS = [
     "BackpressureTest",
     "MalformedStreamTest",
     "RegisterChangeTest",
+    "ConfigExtremesTest",
+    "RegisterReadbackTest",
 ]
+#: Tests that time the input cycle by cycle: the signal transport only.
+SIGNAL_ONLY = ["SparseStreamTest"]
 #: SIFTQUAL_UVM_TRANSPORTS=signal skips the fast path (e.g. while it is being changed).
 TRANSPORTS = os.environ.get("SIFTQUAL_UVM_TRANSPORTS", "signal,fast").split(",")
 
@@ -33,13 +37,18 @@ def results(request: pytest.FixtureRequest) -> tuple[Result, Path, str]:
     transport = str(request.param)
     cov = build_dir_for(PARAMS) / f"coverage-{transport}-{{test}}.json"
     env = {"SIFTQUAL_UVM_COVERAGE": str(cov)}
-    return run(TESTS, PARAMS, seed=7, env=env, tag="env", transport=transport), cov, transport
+    tests = TESTS + (SIGNAL_ONLY if transport == "signal" else [])
+    return run(tests, PARAMS, seed=7, env=env, tag="env", transport=transport), cov, transport
 
 
-@pytest.mark.parametrize("test", TESTS)
+@pytest.mark.parametrize("test", TESTS + SIGNAL_ONLY)
 def test_pyuvm_test_passes(results: tuple[Result, Path, str], test: str) -> None:
-    res, _, _ = results
-    assert res.tests == len(TESTS), res.log[-3000:]
+    res, _, transport = results
+    if test in SIGNAL_ONLY and transport != "signal":
+        pytest.skip(f"{test} times the input cycle by cycle: signal transport only")
+    assert res.tests == len(TESTS) + (len(SIGNAL_ONLY) if transport == "signal" else 0), res.log[
+        -3000:
+    ]
     assert test not in res.failures, res.failures[test]
 
 
