@@ -25,9 +25,9 @@ import numpy as np
 from siftqual.cocotb_build import build_lock
 from siftqual.errors import SiftqualError
 from siftqual.fault_injection.sites import SiteTable
-from siftqual.harness import REG, STIMULUS_HEADER, rtl_sources
+from siftqual.harness import REG, STIMULUS_HEADER, rtl_sources, verilate
 from siftqual.paths import REPO_ROOT
-from siftqual.toolchain import verilator_env, verilator_executable, verilator_version
+from siftqual.toolchain import verilator_version
 
 HERE = Path(__file__).resolve().parent / "harness"
 HARNESS = HERE / "fi_tb.cpp"
@@ -114,43 +114,14 @@ def build_for(table: SiteTable, paths: set[str]) -> dict[str, Binary]:
 
 
 def _verilate(out: Path, table: SiteTable) -> None:
-    gparams = [f"-G{k}={v}" for k, v in table.parameters.items()]
-    cmd = [
-        str(verilator_executable()),
-        "--cc",
-        "--exe",
-        "--build",
-        "-O3",
-        "--assert",
-        "--x-assign",
-        "fast",
-        "--x-initial",
-        "fast",
-        "-Wno-fatal",
-        "--top-module",
-        "match_top",
-        *gparams,
-        "-Mdir",
-        str(out),
-        "-o",
+    verilate(
+        out,
         "fi_tb",
-        "-j",
-        str(os.cpu_count() or 2),
-        "-CFLAGS",
-        "-O2",
-        "-CFLAGS",
-        f"-I{STIMULUS_HEADER.parent}",
-        str(out / "sites.vlt"),
-        *map(str, rtl_sources()),
-        str(CHECKS),
-        str(HARNESS),
-    ]
-    r = subprocess.run(cmd, env=verilator_env(), capture_output=True, text=True, check=False)
-    if r.returncode != 0 or not (out / "fi_tb").is_file():
-        tail = (r.stderr or r.stdout).strip().splitlines()[-20:]
-        raise SiftqualError(
-            "Verilator build of the fault-injection harness failed:\n" + "\n".join(tail)
-        )
+        [out / "sites.vlt", *rtl_sources(), CHECKS, HARNESS],
+        parameters=table.parameters.items(),
+        flags=["--assert"],
+        what="the fault-injection harness",
+    )
 
 
 def _unreachable(exe: Path, sites_file: Path) -> frozenset[str]:

@@ -13,7 +13,7 @@ import hashlib
 import os
 import struct
 import subprocess
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -205,14 +205,39 @@ def build(limit_max: int = 4096, ways: int = 1, variant: str = "base") -> Path:
 def _verilate(
     out: Path, sources: list[Path], limit_max: int, ways: int, extra: dict[str, int] | None = None
 ) -> None:
-    exe = out / "Vmatch_top_tb"
     out.mkdir(parents=True, exist_ok=True)
-    cmd = [
+    verilate(
+        out,
+        "Vmatch_top_tb",
+        [*sources, HARNESS],
+        parameters=[("LimitMax", limit_max), ("P", ways), *(extra or {}).items()],
+        what="match_top",
+    )
+
+
+def verilator_command(
+    out: Path,
+    exe_name: str,
+    files: Iterable[Path],
+    parameters: Iterable[tuple[str, object]] = (),
+    flags: Sequence[str] = (),
+) -> list[str]:
+    """The Verilator command line of a C++ harness of ``match_top``.
+
+    One for both harnesses (this module's and fault_injection/simulator.py's),
+    so they are built with the same optimisation and X handling: ``flags``
+    (e.g. ``--assert``) go after ``-O3``, ``parameters`` become ``-G``
+    overrides in their order, ``files`` (control files, RTL, the harness
+    .cpp) come last, the executable is ``out / exe_name``, and the folder of
+    :data:`STIMULUS_HEADER` is on the C++ include path.
+    """
+    return [
         str(verilator_executable()),
         "--cc",
         "--exe",
         "--build",
         "-O3",
+        *flags,
         "--x-assign",
         "fast",
         "--x-initial",
@@ -220,26 +245,38 @@ def _verilate(
         "-Wno-fatal",
         "--top-module",
         "match_top",
-        f"-GLimitMax={limit_max}",
-        f"-GP={ways}",
-        *(f"-G{k}={v}" for k, v in (extra or {}).items()),
+        *(f"-G{k}={v}" for k, v in parameters),
         "-Mdir",
         str(out),
         "-o",
-        "Vmatch_top_tb",
+        exe_name,
         "-j",
         str(os.cpu_count() or 2),
         "-CFLAGS",
         "-O2",
         "-CFLAGS",
         f"-I{STIMULUS_HEADER.parent}",
-        *map(str, sources),
-        str(HARNESS),
+        *map(str, files),
     ]
+
+
+def verilate(
+    out: Path,
+    exe_name: str,
+    files: Iterable[Path],
+    parameters: Iterable[tuple[str, object]] = (),
+    flags: Sequence[str] = (),
+    what: str = "match_top",
+) -> None:
+    """Build :func:`verilator_command`'s harness; a failed build raises with its last lines.
+
+    ``what`` names the build in the message ("Verilator build of WHAT failed").
+    """
+    cmd = verilator_command(out, exe_name, files, parameters, flags)
     r = subprocess.run(cmd, env=verilator_env(), capture_output=True, text=True, check=False)
-    if r.returncode != 0 or not exe.is_file():
+    if r.returncode != 0 or not (out / exe_name).is_file():
         tail = (r.stderr or r.stdout).strip().splitlines()[-20:]
-        raise SiftqualError("Verilator build of match_top failed:\n" + "\n".join(tail))
+        raise SiftqualError(f"Verilator build of {what} failed:\n" + "\n".join(tail))
 
 
 def run(exe: Path, stim: Stimulus, work: Path, max_cycles: int = 4_000_000_000) -> HarnessResult:
