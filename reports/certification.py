@@ -30,6 +30,20 @@ from siftqual.reports import plots
 from siftqual.reports.collect import Inputs
 from siftqual.reports.document import Document, Figure, Para, Section, Table
 
+
+def _zero_claim_campaign(identity: dict[str, Any]) -> bool:
+    """A campaign the zero-claims apply to: hardened, single-bit upsets, only sites the
+    variant protects (REQ-HARD-1..6 promise nothing for a double-bit upset in one SECDED
+    word or for the unprotected datapath of REQ-HARD-2)."""
+    prot = set(identity.get("protections") or [])
+    return (
+        identity.get("variant") == "hardened"
+        and identity.get("model", "sbu") == "sbu"
+        and bool(prot)
+        and prot <= {"tmr", "ecc"}
+    )
+
+
 #: The zero-claims of the hardened variant: one-sided 95 % upper bounds below this.
 ZERO_CLAIM_LIMIT = 0.001
 ZERO_CLAIM_CLASSES = ("sdc", "detected_uncorrectable")
@@ -845,7 +859,7 @@ class Builder:
         )
         z = sec.sub("Zero-claims of the hardened variant")
         zrows = []
-        hardened = [c for c in cs if c["identity"]["variant"] == "hardened"]
+        hardened = [c for c in cs if _zero_claim_campaign(c["identity"])]
         for c in hardened:
             for k in ZERO_CLAIM_CLASSES:
                 zc = c.get("zero_claims", {}).get(k) or {"count": None, "one_sided_upper": 1.0}
@@ -880,13 +894,25 @@ class Builder:
                         }
                     )
         if not hardened:
-            self._zero_claims_missing("no hardened campaign")
-            z.add(Para(f"Zero-claims: {NOT_RUN} (no hardened campaign).", "notrun"))
+            self._zero_claims_missing(
+                "no hardened campaign of single-bit upsets in protected sites"
+            )
+            z.add(
+                Para(
+                    f"Zero-claims: {NOT_RUN} (no hardened campaign of single-bit upsets in "
+                    "protected sites).",
+                    "notrun",
+                )
+            )
         else:
             z.add(
                 Para(
                     "The hardened variant claims no silent data corruption and no "
-                    "uncorrectable error: each class's one-sided 95 % upper bound must be "
+                    "uncorrectable error for a single-bit upset in a site it protects (the "
+                    "hardened campaigns of the single-bit model restricted to TMR and ECC "
+                    "sites; a double-bit campaign's uncorrectable events are the SECDED "
+                    "detections it exists to show): each class's one-sided 95 % upper bound "
+                    "must be "
                     f"below {100 * ZERO_CLAIM_LIMIT:.1f} % (about 3,000 injections without "
                     "such an event are needed)."
                 ),

@@ -25,9 +25,28 @@ from siftqual.paths import REPO_ROOT
 #: builds and a few hundred injections fit the 20-minute budget.  `make bench`
 #: and the evidence in fault_injection/README.md use the full 2048x1088 shape.
 CAMPAIGN_SHAPE = ["--size", "512x384", "--feature-limit", "60", "--limit-max", "64"]
-#: Injections per variant: 3,000 clean hardened injections are what a one-sided
-#: 95 % upper bound below 0.1 % needs (REQ-FI-6, the hardened zero-claim).
-CAMPAIGN_N = {"base": 600, "hardened": 3000}
+#: The campaigns: (database name, variant, injections, extra options).  3,000 clean
+#: hardened injections are what a one-sided 95 % upper bound below 0.1 % needs
+#: (REQ-FI-6, the hardened zero-claim).  The base campaign samples sites by bit, so
+#: 97 % of it lands in the ring buffer; the control and configuration campaigns give
+#: those few flops a sample of their own (their crash, hang and latent outcomes), and
+#: the double-bit campaign shows the hardened RAMs flag what SECDED cannot correct.
+CAMPAIGNS: list[tuple[str, str, int, list[str]]] = [
+    ("base", "base", 600, []),
+    ("base-control", "base", 600, ["--sites", "control"]),
+    ("base-configuration", "base", 300, ["--sites", "configuration"]),
+    ("hardened", "hardened", 3000, ["--protection", "tmr", "ecc"]),
+    (
+        "hardened-mbu",
+        "hardened",
+        300,
+        ["--sites", "memory", "--protection", "ecc", "--model", "mbu", "--mbu-width", "2"],
+    ),
+]
+#: Variants the smoke regression runs whole, and those that run only the upset tests
+#: (the tmr-only and ecc-only builds: HW_VARIANT and each protection on its own).
+SMOKE_VARIANTS = ("base", "hardened")
+UPSET_VARIANTS = ("tmr", "ecc")
 
 
 def qualification_pytests() -> list[str]:
@@ -106,14 +125,16 @@ def run_all(out: Path, quick: bool = False) -> int:
     # After the campaigns: the fault-injection tests reuse their builds.
     pytests = qualification_pytests()
     func_runs = out / "coverage" / "functional-runs"
-    for variant in ("base", "hardened"):
+    for variant in (*SMOKE_VARIANTS, *UPSET_VARIANTS):
+        only = ["--test", "top_upsets"] if variant in UPSET_VARIANTS else []
         _run(
             steps,
-            f"smoke regression ({variant})",
+            f"smoke regression ({variant}{', upset tests' if only else ''})",
             _siftqual(
                 "regress",
                 "--profile",
                 "smoke",
+                *only,
                 "-j",
                 "2",
                 "--coverage",
@@ -127,22 +148,23 @@ def run_all(out: Path, quick: bool = False) -> int:
             env={"SIFTQUAL_COVERAGE_DIR": str(func_runs / variant)},
         )
     camp = out / "campaigns"
-    for variant, extra in (("base", []), ("hardened", ["--protection", "tmr", "ecc"])):
-        db = camp / f"{variant}.sqlite"
-        for p in camp.glob(f"{variant}.*"):
+    dbs: list[Path] = []
+    for name, variant, n, extra in CAMPAIGNS:
+        db = camp / f"{name}.sqlite"
+        for p in camp.glob(f"{name}.*"):
             p.unlink()
         _run(
             steps,
-            f"SEU campaign ({variant})",
+            f"SEU campaign ({name})",
             _siftqual(
                 "campaign",
                 "--variant",
                 variant,
                 *extra,
                 "--n",
-                str(CAMPAIGN_N[variant]),
+                str(n),
                 "--seed",
-                "1",
+                str(len(dbs) + 1),
                 *CAMPAIGN_SHAPE,
                 "--db",
                 str(db),
@@ -150,8 +172,9 @@ def run_all(out: Path, quick: bool = False) -> int:
                 "2",
                 "--quiet",
             ),
-            logs / f"campaign-{variant}.log",
+            logs / f"campaign-{name}.log",
         )
+        dbs.append(db)
     _run(
         steps,
         f"qualification tests ({len(pytests)} pytest tests of the testplan)",
@@ -176,13 +199,7 @@ def run_all(out: Path, quick: bool = False) -> int:
     _run(
         steps,
         "campaigns side by side",
-        _siftqual(
-            "campaign-report",
-            str(camp / "base.sqlite"),
-            str(camp / "hardened.sqlite"),
-            "-o",
-            str(camp),
-        ),
+        _siftqual("campaign-report", *map(str, dbs), "-o", str(camp)),
         logs / "campaign-report.log",
     )
     _run(
@@ -212,10 +229,7 @@ def run_all(out: Path, quick: bool = False) -> int:
             str(func_runs),
             "-o",
             str(cov),
-            "--campaign",
-            str(camp / "base.sqlite"),
-            "--campaign",
-            str(camp / "hardened.sqlite"),
+            *(a for db in dbs for a in ("--campaign", str(db))),
         ),
         logs / "coverage-merge.log",
     )
@@ -225,8 +239,7 @@ def run_all(out: Path, quick: bool = False) -> int:
         _siftqual(
             "coverage",
             "code",
-            str(out / "regress" / "base" / "coverage"),
-            str(out / "regress" / "hardened" / "coverage"),
+            *(str(out / "regress" / v / "coverage") for v in (*SMOKE_VARIANTS, *UPSET_VARIANTS)),
             "-o",
             str(cov / "code"),
         ),
@@ -241,8 +254,7 @@ def run_all(out: Path, quick: bool = False) -> int:
             "--testplan",
             str(REPO_ROOT / "coverage" / "testplan.yaml"),
             "--junit",
-            str(out / "regress" / "base" / "junit.xml"),
-            str(out / "regress" / "hardened" / "junit.xml"),
+            *(str(out / "regress" / v / "junit.xml") for v in (*SMOKE_VARIANTS, *UPSET_VARIANTS)),
             str(out / "pytest" / "junit.xml"),
             "--functional",
             str(cov / "functional.json"),

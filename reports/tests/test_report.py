@@ -52,7 +52,13 @@ def _campaign(variant: str, sdc: int, upper: float, n: int = 200) -> dict:
     return {
         "label": variant,
         "database": f"{variant}.sqlite",
-        "identity": {"variant": variant, "seed": 7, "model": "sbu", "workload": {}},
+        "identity": {
+            "variant": variant,
+            "seed": 7,
+            "model": "sbu",
+            "protections": ["ecc", "tmr"] if variant == "hardened" else [],
+            "workload": {},
+        },
         "injections_planned": n,
         "injections_done": n,
         "selected_bits": 1000,
@@ -374,6 +380,18 @@ def test_zero_claim_violation_fails_the_verdict(tmp_path, config):
     kinds = [n["what"] for n in s["nonconformances"] if n["kind"] == "zero-claim violated"]
     assert len(kinds) == 2  # SDC and detected_uncorrectable
     assert "violated" in (tmp_path / "r" / "report.html").read_text()
+
+
+def test_zero_claims_are_those_of_single_upsets_in_protected_sites() -> None:
+    """REQ-FI-6: a double-bit campaign or one over unprotected sites claims nothing."""
+    from reports.certification import _zero_claim_campaign
+
+    sbu = {"variant": "hardened", "model": "sbu", "protections": ["ecc", "tmr"]}
+    assert _zero_claim_campaign(sbu)
+    assert not _zero_claim_campaign({**sbu, "model": "mbu"})
+    assert not _zero_claim_campaign({**sbu, "protections": []})
+    assert not _zero_claim_campaign({**sbu, "protections": ["tmr", "none"]})
+    assert not _zero_claim_campaign({**sbu, "variant": "base"})
 
 
 def test_missing_input_is_not_run(tmp_path, config):

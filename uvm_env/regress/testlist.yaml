@@ -206,7 +206,9 @@ tests:
     test_dir: uvm_env/env
     toplevel: match_top
     sources: top
-    testcases: [SmokeRealImagesTest, CornerCasesTest, MalformedStreamTest, RegisterChangeTest]
+    testcases:
+      [SmokeRealImagesTest, CornerCasesTest, MalformedStreamTest, RegisterChangeTest,
+       ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest]
     params: [{LimitMax: 64, P: 1}]
     profiles: [smoke]
     timeout: 1200
@@ -218,7 +220,7 @@ tests:
     sources: top
     testcases:
       [SmokeRealImagesTest, RandomStreamTest, CornerCasesTest, BackpressureTest,
-       MalformedStreamTest]
+       MalformedStreamTest, ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest]
     params: [{LimitMax: 64, P: 1}, {LimitMax: 64, P: 4}]
     seeds: [1, 2, 3]
     profiles: [nightly]
