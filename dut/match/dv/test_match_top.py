@@ -24,6 +24,7 @@ from cocotb.utils import get_sim_time
 from skimage import data
 
 from siftqual import variants
+from siftqual.coverage.functional import FunctionalCoverage, export_run
 from siftqual.uvm_env.camera.mosaic import mosaic_rggb
 from siftqual.uvm_env.model import secded
 from siftqual.uvm_env.model.config import PipelineConfig
@@ -625,8 +626,42 @@ def _handle(dut: Any, path: str) -> Any:
     return h
 
 
+def _has(name: str) -> bool:
+    """Whether the build under test sets parameter ``name`` (Tmr, Ecc)."""
+    return bool(match_dv.params().get(name, 0))
+
+
+def _tmr_targets(ecc: bool) -> tuple[str, ...]:
+    """TMR_TARGETS the build has: the ECC RAMs' own registers only with Ecc."""
+    return tuple(t for t in TMR_TARGETS if ecc or ".g_ecc." not in t)
+
+
+async def sample_hardened(dut: Any) -> FunctionalCoverage:
+    """The functional covergroup ``hardened`` from the registers as read back.
+
+    Every register is read, whatever the variant: one the variant does not
+    have reads 0 (REQ-HARD-7).  The database goes to $SIFTQUAL_COVERAGE_DIR
+    when that is set.
+    """
+    variant = await reg_read(dut, REG["HW_VARIANT"])
+    hard = await match_dv.read_hardened(dut)
+    scrub = await reg_read(dut, REG["SCRUB_PASSES"])
+    fc = FunctionalCoverage()
+    fc.sample_hardened(variant, hard["ecc_corrected"], hard["tmr_mismatch"], scrub)
+    db = export_run(fc)
+    dut._log.info(
+        f"functional coverage hardened: HW_VARIANT {variant}, {hard}, scrub_passes {scrub}"
+        + (f" -> {db}" if db is not None else "")
+    )
+    return fc
+
+
 class Upsets:
-    """Strikes one TMR copy or one stored RAM bit every few cycles while enabled."""
+    """Strikes one TMR copy or one stored RAM bit every few cycles while enabled.
+
+    ``ram``: single bits of the ECC-protected bank and FIFO RAMs (needs Ecc);
+    ``tmr``: one copy of a TMR register (needs Tmr).
+    """
 
     def __init__(self, dut: Any, seed: int, ram: bool = True, tmr: bool = True) -> None:
         self.dut = dut
@@ -640,6 +675,7 @@ class Upsets:
         self.ways = p["P"]
         self.bank_depth = 2 * p["LimitMax"] // p["P"]
         self.fifo_depth = p["LimitMax"]
+        self.targets = _tmr_targets(bool(p.get("Ecc", 0)))
         cocotb.start_soon(self._loop())
 
     def _ram_strike(self) -> None:
@@ -658,7 +694,7 @@ class Upsets:
         self.ram_strikes += 1
 
     def _tmr_strike(self) -> None:
-        reg = _handle(self.dut, self.rng.choice(TMR_TARGETS)).g_tmr
+        reg = _handle(self.dut, self.rng.choice(self.targets)).g_tmr
         copy = getattr(reg, f"q{self.rng.randrange(3)}_q")
         v = int(copy.value)
         copy.value = v ^ (1 << self.rng.randrange(len(copy.value)))
@@ -683,14 +719,18 @@ async def upsets_repaired(dut) -> None:  # noqa: ANN001
     RAMs while real-image frames stream, the bytes and the status counters still equal
     the model; TMR_MISMATCH counts exactly one cycle per strike (the struck copy is
     repaired on the next clock), ECC_CORRECTED counts corrections, nothing is
-    uncorrectable, and after one scrub sweep no stored word holds an error."""
-    if not match_dv.hw_variant():
-        return
+    uncorrectable, and after one scrub sweep no stored word holds an error.
+
+    Each variant is struck where it is hardened: tmr the TMR copies only (ECC
+    counters stay 0), ecc the RAM bits only (TMR_MISMATCH stays 0), hardened both."""
+    tmr, ecc = _has("Tmr"), _has("Ecc")
+    if not (tmr or ecc):
+        pytest.skip("upsets_repaired needs a hardened build (Tmr or Ecc)")
     await match_dv.start(dut)
     mon = EthMonitor(dut, 11)
     cfg = SMALL.replace(suppress_radius=3, feature_limit=48)
     beats, _ = image_stream("astronaut", [(0, 0), (6, 4), (9, -3)], cfg)
-    up = Upsets(dut, 12)
+    up = Upsets(dut, 12, ram=ecc, tmr=tmr)
 
     async def arm() -> None:  # after run_case's reset and register writes
         for _ in range(60):
@@ -702,31 +742,38 @@ async def upsets_repaired(dut) -> None:  # noqa: ANN001
     up.on = False
     hard = await match_dv.read_hardened(dut)
     dut._log.info(f"{up.tmr_strikes} TMR strikes, {up.ram_strikes} RAM strikes: {hard}")
-    assert up.tmr_strikes > 20 and up.ram_strikes > 20
+    assert up.tmr_strikes > 20 if tmr else up.tmr_strikes == 0
+    assert up.ram_strikes > 20 if ecc else up.ram_strikes == 0
+    # Without Tmr the register reads 0 (no copies to disagree).
     assert hard["tmr_mismatch"] == up.tmr_strikes
     assert hard["ecc_uncorrectable"] == 0
     # A word is counted once when its write-back finds the port free, again when
     # it does not and the word is read again; never when overwritten unread.
-    assert hard["ecc_corrected"] > 0
+    # Without Ecc the register reads 0.
+    assert hard["ecc_corrected"] > 0 if ecc else hard["ecc_corrected"] == 0
     assert await reg_read(dut, REG["STATUS"]) & 0x8 == 0
     passes = await reg_read(dut, REG["SCRUB_PASSES"])
-    for _ in range(2 * 2 * 64 // 4 + 10):  # idle: a whole bank and FIFO sweep
+    for _ in range(2 * up.bank_depth + 10):  # idle: a whole bank and FIFO sweep
         await FallingEdge(dut.clk_i)
-    assert await reg_read(dut, REG["SCRUB_PASSES"]) >= passes + 1
-    for w in range(4):
-        mem = dut.g_way[w].u_ram.g_ecc.u_ram.mem
-        for a in range(2 * 64 // 4):
-            _, single, double = secded.decode_word(int(mem[a].value), 25)
-            assert not single and not double, f"way {w} word {a} still wrong"
+    if ecc:
+        assert await reg_read(dut, REG["SCRUB_PASSES"]) >= passes + 1
+        for w in range(up.ways):
+            mem = dut.g_way[w].u_ram.g_ecc.u_ram.mem
+            for a in range(up.bank_depth):
+                _, single, double = secded.decode_word(int(mem[a].value), 25)
+                assert not single and not double, f"way {w} word {a} still wrong"
+    else:  # no scrubber without Ecc
+        assert passes == 0 and await reg_read(dut, REG["SCRUB_PASSES"]) == 0
+    await sample_hardened(dut)
 
 
 @cocotb.test()
 async def uncorrectable_flagged(dut) -> None:  # noqa: ANN001
     """REQ-HARD-6: two upsets in one lane of a stored record are never passed silently:
     ECC_UNCORRECTABLE counts, STATUS bit 3 sets and stays set until reset, the word is not
-    written back; reset clears counter and flag."""
-    if not match_dv.hw_variant():
-        return
+    written back; reset clears counter and flag.  Needs Ecc: skipped on base and tmr."""
+    if not _has("Ecc"):
+        pytest.skip("uncorrectable_flagged needs ECC RAMs (Ecc = 1)")
     await match_dv.start(dut)
     await reset(dut)
     mem = dut.g_way[0].u_ram.g_ecc.u_ram.mem
@@ -742,6 +789,8 @@ async def uncorrectable_flagged(dut) -> None:  # noqa: ANN001
         await FallingEdge(dut.clk_i)
     assert await reg_read(dut, REG["ECC_UNCORRECTABLE"]) == n
     assert await reg_read(dut, REG["STATUS"]) & 0x8  # sticky
+    # Sampled here, at the end of the upset: after the reset below every counter is 0.
+    await sample_hardened(dut)
     await reset(dut)
     assert await reg_read(dut, REG["ECC_UNCORRECTABLE"]) == 0
     assert await reg_read(dut, REG["STATUS"]) == 0
