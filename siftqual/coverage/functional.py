@@ -350,11 +350,21 @@ def run_file_name(env: dict[str, str] | None = None) -> str:
 
 
 def export_run(cov: FunctionalCoverage, name: str | None = None) -> Path | None:
-    """Write the run's database into $SIFTQUAL_COVERAGE_DIR; None when it is not set."""
+    """Write the run's database into $SIFTQUAL_COVERAGE_DIR; None when it is not set.
+
+    Never overwrites: a second export of one process under the same name (the
+    testcases of one cocotb run share filter, parameters, seed and pid) gets
+    ``<name>.2.xml``, ``<name>.3.xml``, ...
+    """
     folder = os.environ.get(COVERAGE_DIR_ENV)
     if not folder:
         return None
-    return cov.export(Path(folder) / (name or run_file_name()))
+    path = Path(folder) / (name or run_file_name())
+    stem, n = path.name.removesuffix(".xml"), 2
+    while path.exists():
+        path = path.with_name(f"{stem}.{n}.xml")
+        n += 1
+    return cov.export(path)
 
 
 # ---- reading databases ------------------------------------------------------------------------
