@@ -89,7 +89,8 @@ def internals_vlt(toplevel: str, parameters: dict[str, int]) -> Path:
 
     Only the tests that inject upsets ask for it (``run(..., internals=True)``),
     on tops and parameter sets no other test builds, so every other build keeps
-    its optimisation (the build folder is per top and parameters).
+    its optimisation (the build folder is per top and parameters).  The
+    primitive tests (dut/prim/dv/prim_dv.py) use it for every build.
     """
     d = build_dir_for(toplevel, parameters)
     d.mkdir(parents=True, exist_ok=True)

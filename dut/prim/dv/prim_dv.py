@@ -2,23 +2,34 @@
 
 The primitives' internals (the three TMR copies, the RAM array under the
 ECC wrapper) are opened to VPI by an extra Verilator control file, so a
-test can strike a copy or a stored bit the way an upset would.
+test can strike a copy or a stored bit the way an upset would.  That control
+file and the lint check are dut/match/dv/match_dv.py's (imported by path, as
+the match tests do: the dv folders are not packages); the build parameters
+travel in this folder's own environment variable.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import sys
 from pathlib import Path
 
-from siftqual.cocotb_build import build_and_test, build_dir_for
-from siftqual.cocotb_build import lint as _lint
+from siftqual.cocotb_build import build_and_test
 
 DV = Path(__file__).resolve().parent
 PRIM_RTL = DV.parent / "rtl"
 REPO = DV.parents[2]
 MATCH_RTL = REPO / "dut" / "match" / "rtl"
 PARAMS_ENV = "PRIM_DV_PARAMS"
+
+MATCH_DV = REPO / "dut" / "match" / "dv"
+if str(MATCH_DV) not in sys.path:
+    sys.path.insert(0, str(MATCH_DV))
+from match_dv import internals_vlt, lint  # noqa: E402
+
+# re-exported for the primitive tests
+__all__ = ["internals_vlt", "lint", "params", "run", "sources"]
 
 
 def sources(*modules: str) -> list[Path]:
@@ -28,19 +39,6 @@ def sources(*modules: str) -> list[Path]:
         p = PRIM_RTL / f"{m}.sv"
         out.append(p if p.is_file() else MATCH_RTL / f"{m}.sv")
     return out
-
-
-def internals_vlt(toplevel: str, parameters: dict[str, int]) -> Path:
-    """A control file opening the TMR copies and the RAM array to VPI."""
-    d = build_dir_for(toplevel, parameters)
-    d.mkdir(parents=True, exist_ok=True)
-    text = "`verilator_config\n"
-    text += 'public_flat_rw -module "prim_tmr_reg" -var "q*_q"\n'
-    text += 'public_flat_rw -module "match_bank_ram" -var "mem"\n'
-    path = d / "internals.vlt"
-    if not path.exists() or path.read_text() != text:
-        path.write_text(text)
-    return path
 
 
 def run(toplevel: str, srcs: list[Path], test_module: str, parameters: dict[str, int]) -> None:
@@ -62,9 +60,3 @@ def run(toplevel: str, srcs: list[Path], test_module: str, parameters: dict[str,
 def params() -> dict[str, int]:
     """The build parameters, inside a cocotb test."""
     return json.loads(os.environ.get(PARAMS_ENV, "{}"))
-
-
-def lint(toplevel: str, srcs: list[Path], parameters: dict[str, int]) -> None:
-    """Verilator ``--lint-only -Wall``; fails on any message."""
-    messages = _lint(toplevel, srcs, parameters)
-    assert not messages, f"lint of {toplevel} {parameters}:\n{messages}"
