@@ -24,12 +24,15 @@ requirements:
   - synth:test_bank_ram_maps_to_ramb36
   - synth:test_bank_ram_maps_to_nx_ram_with_read_first_in_fabric
   - lint:dut/match/dv/test_match_top.py
+  - regress:uvm_smoke.SparseStreamTest
   also:
   - synth:test_core_synthesizes_and_every_cell_is_counted
 - id: REQ-SYS-3
   tests:
   - regress:uvm_smoke.RegisterChangeTest
   - regress:top_smoke.real_images
+  - regress:uvm_smoke.ConfigExtremesTest
+  - regress:uvm_smoke.RegisterReadbackTest
   also:
   - regress:regs.reset_values
   - regress:regs.saturation
@@ -42,6 +45,7 @@ requirements:
   - config.suppress_radius
   - config.ratio
   - code:match_regs
+  - config.threshold_x_ratio
 - id: REQ-RX-1
   tests:
   - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
@@ -321,6 +325,7 @@ requirements:
   tests:
   - regress:uvm_smoke.MalformedStreamTest
   - regress:kp_filter.malformed_streams
+  - regress:uvm_smoke.SparseStreamTest
   also:
   - regress:uvm.BackpressureTest
   - pytest:dut/match/dv/test_match_kp_filter.py::test_match_kp_filter
@@ -374,6 +379,7 @@ requirements:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:kp_filter.suppression_and_limit
   - regress:kp_filter.select_corners
+  - regress:uvm_smoke.KeypointFloodTest
   also:
   - regress:uvm.RandomStreamTest
   - pytest:dut/match/dv/test_match_kp_filter.py::test_match_kp_filter
@@ -438,6 +444,7 @@ requirements:
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:top_smoke.real_images
+  - regress:uvm_smoke.SparseStreamTest
   also:
   - regress:uvm.BackpressureTest
   - regress:top.real_images
@@ -450,6 +457,7 @@ requirements:
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:top_smoke.real_images
+  - regress:uvm_smoke.ConfigExtremesTest
   also:
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_eth_udp_tx_sim
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_lint
@@ -460,6 +468,7 @@ requirements:
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:top_smoke.real_images
+  - regress:uvm_smoke.ConfigExtremesTest
   also:
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_eth_udp_tx_sim
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_lint
@@ -470,6 +479,7 @@ requirements:
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:top_smoke.real_images
+  - regress:uvm_smoke.ConfigExtremesTest
   also:
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_eth_udp_tx_sim
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_lint
@@ -490,6 +500,7 @@ requirements:
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:top_smoke.real_images
+  - regress:uvm_smoke.ConfigExtremesTest
   also:
   - regress:uvm.RandomStreamTest
   - regress:top.real_images
@@ -510,6 +521,7 @@ requirements:
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:top_smoke.real_images
+  - regress:uvm_smoke.KeypointFloodTest
   also:
   - regress:top.real_images
   - regress:top_default.defaults_modest
@@ -529,6 +541,7 @@ requirements:
 - id: REQ-STAT-1
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
+  - regress:uvm_smoke.KeypointFloodTest
   also:
   - regress:regs.reset_values
   - regress:regs.saturation
@@ -539,6 +552,8 @@ requirements:
 - id: REQ-REG-1
   tests:
   - regress:uvm_smoke.RegisterChangeTest
+  - regress:uvm_smoke.ConfigExtremesTest
+  - regress:uvm_smoke.RegisterReadbackTest
   also:
   - regress:regs.reset_values
   - regress:regs.saturation
@@ -548,9 +563,13 @@ requirements:
   - config.match_threshold
   - config.feature_limit
   - code:match_regs
+  - config.suppress_radius
+  - config.ratio
+  - config.threshold_x_ratio
 - id: REQ-REG-2
   tests:
   - regress:uvm_smoke.RegisterChangeTest
+  - regress:uvm_smoke.ConfigExtremesTest
   also:
   - regress:regs.sampling
   - pytest:dut/match/dv/test_match_regs.py::test_match_regs
@@ -641,6 +660,7 @@ requirements:
   tests:
   - regress:top_smoke.real_images
   - pytest:fault_injection/tests/test_known_outcomes.py::test_hardened_variant_detects
+  - regress:uvm_smoke.RegisterReadbackTest
   also:
   - pytest:dut/match/dv/test_match_regs.py::test_lint
   - pytest:dut/match/dv/test_match_top.py::test_match_top

@@ -89,3 +89,9 @@ async def RegisterReadbackTest(dut: Any) -> None:  # noqa: N802
 async def SparseStreamTest(dut: Any) -> None:  # noqa: N802
     """See :class:`tests.SparseStreamTest`."""
     await _run(dut, uvm_tests.SparseStreamTest)
+
+
+@cocotb.test()
+async def KeypointFloodTest(dut: Any) -> None:  # noqa: N802
+    """See :class:`tests.KeypointFloodTest`."""
+    await _run(dut, uvm_tests.KeypointFloodTest)

@@ -252,8 +252,13 @@ EXTREMES: list[dict[str, object]] = [
     dict(ratio_enable=True, match_threshold=6000, feature_limit=12, suppress_radius=2),
     dict(ratio_enable=True, match_threshold=14000, feature_limit=9, suppress_radius=15),
     dict(ratio_enable=False, match_threshold=(1 << 18) - 1, feature_limit=9, suppress_radius=3),
-    dict(ratio_enable=False, match_threshold=14000, feature_limit=_ONES, suppress_radius=0),
+    dict(ratio_enable=False, match_threshold=14000, feature_limit=_ONES, suppress_radius=0,
+         tx_max_payload=241),
 ]  # fmt: skip
+#: Keypoints per frame of ConfigExtremesTest: frame 4 is empty, so frame 5 searches an
+#: empty bank (prev_valid set, prev_count 0); the last frame has more matches than one
+#: packet of tx_max_payload 241 holds.
+EXTREMES_COUNTS = [9, 12, 8, 13, 0, 11, 10, 12, 9, 30]
 
 
 class ConfigExtremesTest(MatchBaseTest):
@@ -266,7 +271,7 @@ class ConfigExtremesTest(MatchBaseTest):
 
     async def stream(self) -> None:
         rng = np.random.default_rng(self.seed)
-        frames = random_frames(rng, [int(c) for c in rng.integers(6, 14, len(EXTREMES))])
+        frames = random_frames(rng, EXTREMES_COUNTS)
         for k, (frame, change) in enumerate(zip(frames, EXTREMES, strict=True)):
             if k:
                 await RegProgramSeq(f"cfg{k}", SMALL.replace(**change)).start(self.env.reg.seqr)
@@ -365,3 +370,18 @@ class SparseStreamTest(MatchBaseTest):
     def check_phase(self) -> None:
         waited = int(self.tp.kp.busy_cycles)
         assert waited == 0, f"the input waited {waited} cycles at one keypoint per {self.PACE}"
+
+
+class KeypointFloodTest(MatchBaseTest):
+    """REQ-TX-8, REQ-MATCH-3, REQ-STAT-1: a frame of :attr:`FLOOD` keypoints, more than a
+    u16 FRAME_END field holds: its kp_in and kp_over_limit saturate at 65,535 while the
+    KP_IN and KP_OVER_LIMIT registers count every keypoint; the next frame searches the
+    few stored.  Bit-exact against the model."""
+
+    FLOOD = 65_541
+
+    def config(self) -> PipelineConfig:
+        return SMALL.replace(feature_limit=8, suppress_radius=1)
+
+    def frames(self, rng: np.random.Generator) -> Frames:
+        return random_frames(rng, [self.FLOOD, 9])

@@ -208,7 +208,7 @@ tests:
     sources: top
     testcases:
       [SmokeRealImagesTest, CornerCasesTest, MalformedStreamTest, RegisterChangeTest,
-       ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest]
+       ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest, KeypointFloodTest]
     params: [{LimitMax: 64, P: 1}]
     profiles: [smoke]
     timeout: 1200
@@ -220,7 +220,8 @@ tests:
     sources: top
     testcases:
       [SmokeRealImagesTest, RandomStreamTest, CornerCasesTest, BackpressureTest,
-       MalformedStreamTest, ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest]
+       MalformedStreamTest, ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest,
+       KeypointFloodTest]
     params: [{LimitMax: 64, P: 1}, {LimitMax: 64, P: 4}]
     seeds: [1, 2, 3]
     profiles: [nightly]

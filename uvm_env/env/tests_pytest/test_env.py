@@ -24,6 +24,7 @@ TESTS = [
     "RegisterChangeTest",
     "ConfigExtremesTest",
     "RegisterReadbackTest",
+    "KeypointFloodTest",
 ]
 #: Tests that time the input cycle by cycle: the signal transport only.
 SIGNAL_ONLY = ["SparseStreamTest"]
