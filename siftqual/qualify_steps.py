@@ -126,7 +126,9 @@ def run_all(out: Path, quick: bool = False) -> int:
     pytests = qualification_pytests()
     func_runs = out / "coverage" / "functional-runs"
     for variant in (*SMOKE_VARIANTS, *UPSET_VARIANTS):
-        only = ["--test", "top_upsets"] if variant in UPSET_VARIANTS else []
+        only = []
+        if variant in UPSET_VARIANTS:  # entries not on the variant are not scheduled
+            only = ["--test", "top_upsets", "--test", "top_uncorrectable"]
         _run(
             steps,
             f"smoke regression ({variant}{', upset tests' if only else ''})",

@@ -61,7 +61,12 @@ def configure(p: argparse.ArgumentParser) -> None:
         help="parallel local jobs (default: the number of cores)",
     )
     p.add_argument("--dask", metavar="ADDRESS", help="run on a dask.distributed scheduler")
-    p.add_argument("--test", metavar="NAME", help="only this testlist entry (any profile)")
+    p.add_argument(
+        "--test",
+        metavar="NAME",
+        action="append",
+        help="only this testlist entry (any profile); repeat for several",
+    )
     p.add_argument("--testcase", metavar="NAME", help="only this cocotb testcase")
     p.add_argument("--seed", type=_seed, help="only this seed")
     p.add_argument("--params", type=_params, metavar="K=V,...", help="only this parameter set")
@@ -107,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
             seeds=args.seeds,
             jobs=args.jobs,
             dask=args.dask,
-            test=args.test,
+            test=tuple(args.test) if args.test else None,
             testcase=args.testcase,
             seed=args.seed,
             params=args.params,

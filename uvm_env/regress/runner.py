@@ -84,7 +84,7 @@ class Options:
     seeds: int | None = None
     jobs: int = field(default_factory=lambda: os.cpu_count() or 1)
     dask: str | None = None
-    test: str | None = None
+    test: str | tuple[str, ...] | None = None  #: one entry name, or several
     testcase: str | None = None
     seed: int | None = None
     params: dict[str, int] | None = None
@@ -99,10 +99,14 @@ class Options:
 def _chosen(entries: list[Entry], opt: Options) -> list[Entry]:
     """The entries ``opt`` selects (profile or ``--test``, ``--testcase``), on any variant."""
     if opt.test is not None:
-        chosen = [e for e in entries if e.name == opt.test]
-        if not chosen:
-            known = ", ".join(e.name for e in entries)
-            raise SiftqualError(f"--test {opt.test}: no such testlist entry (known: {known})")
+        names = test_names(opt)
+        known = {e.name for e in entries}
+        for n in names:
+            if n not in known:
+                raise SiftqualError(
+                    f"--test {n}: no such testlist entry (known: {', '.join(sorted(known))})"
+                )
+        chosen = [e for e in entries if e.name in names]
     else:
         chosen = [e for e in entries if opt.profile in e.profiles]
     if opt.testcase is not None:
@@ -110,6 +114,18 @@ def _chosen(entries: list[Entry], opt: Options) -> list[Entry]:
         if not chosen:
             raise SiftqualError(f"--testcase {opt.testcase}: not in the selected entries")
     return chosen
+
+
+def test_names(opt: Options) -> tuple[str, ...]:
+    """The ``--test`` entry names (none: the profile chooses)."""
+    if opt.test is None:
+        return ()
+    return (opt.test,) if isinstance(opt.test, str) else tuple(opt.test)
+
+
+def _selection(opt: Options) -> str:
+    """What was run, for titles and the JUnit suite: the entries, else the profile."""
+    return "+".join(test_names(opt)) or opt.profile
 
 
 def runs_on(entry: Entry, variant: str) -> bool:
@@ -395,7 +411,7 @@ def run(entries: list[Entry], opt: Options) -> tuple[int, list[Result], Path]:
     out = opt.out
     if out is None:
         stamp = datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
-        name = opt.test if opt.test else opt.profile
+        name = _selection(opt)
         out = BUILD_ROOT / f"{name}-{stamp}"
     out = out.resolve()
     (out / "logs").mkdir(parents=True, exist_ok=True)
@@ -422,7 +438,7 @@ def _run(
     client: Any,
 ) -> tuple[int, list[Result], Path]:
     t_start = time.monotonic()
-    title = f"regress {opt.test or opt.profile}"
+    title = f"regress {_selection(opt)}"
     results: list[Result] = []
     # Entries for other variants: one line each, no job, no result row.
     unscheduled = not_scheduled(entries, opt)
@@ -505,13 +521,13 @@ def _run(
             r.reproduce = reproduce_command(by_id[r.id], opt)
 
     results.sort(key=lambda r: r.id)
-    _junit(results, out / "junit.xml", opt.test or opt.profile)
+    _junit(results, out / "junit.xml", _selection(opt))
     counts = {
         s: sum(r.status == s for r in results) for s in ("pass", "skip", "fail", "error", "timeout")
     }
     summary = {
         "profile": opt.profile,
-        "test": opt.test,
+        "test": "+".join(test_names(opt)) or None,
         "rtl_root": str(opt.rtl_root.resolve()),
         "executor": f"dask {opt.dask}" if opt.dask else f"local -j {opt.jobs}",
         "duration_s": round(time.monotonic() - t_start, 2),

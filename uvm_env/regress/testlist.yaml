@@ -117,16 +117,27 @@ tests:
     timeout: 600
 
   # Upsets struck into the TMR copies and RAM bits (REQ-HARD-1..8): needs the
-  # internals build and a hardened variant (uncorrectable_flagged skips itself
-  # without Ecc).
+  # internals build and a hardened variant.
   - name: top_upsets
     module: test_match_top
     toplevel: match_top
     sources: top
-    testcases: [upsets_repaired, uncorrectable_flagged]
+    testcases: [upsets_repaired]
     params: [{LimitMax: 64, P: 4}]
     internals: true
     variants: [tmr, ecc, hardened]
+    profiles: [smoke, nightly]
+    timeout: 900
+
+  # Two upsets in one SECDED lane: only where there are ECC RAMs (shares the build).
+  - name: top_uncorrectable
+    module: test_match_top
+    toplevel: match_top
+    sources: top
+    testcases: [uncorrectable_flagged]
+    params: [{LimitMax: 64, P: 4}]
+    internals: true
+    variants: [ecc, hardened]
     profiles: [smoke, nightly]
     timeout: 900
 

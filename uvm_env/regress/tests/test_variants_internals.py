@@ -74,11 +74,16 @@ def test_bad_values_in_defaults_are_errors_too(tmp_path: Path) -> None:
 def test_top_upsets_entry() -> None:
     e = _upsets()
     assert e.internals and e.variants == ("tmr", "ecc", "hardened")
-    assert e.testcases == ("upsets_repaired", "uncorrectable_flagged")
+    assert e.testcases == ("upsets_repaired",)
     assert e.params == ({"LimitMax": 64, "P": 4},)
     assert set(e.profiles) == {"smoke", "nightly"} and e.timeout == 900 and e.error is None
-    names = [x.name for x in testlist.load()]
+    entries = testlist.load()
+    names = [x.name for x in entries]
     assert names.index("top_upsets") == names.index("top_smoke") + 1
+    # Two upsets in one SECDED lane need ECC RAMs: not scheduled on tmr at all.
+    unc = next(x for x in entries if x.name == "top_uncorrectable")
+    assert unc.testcases == ("uncorrectable_flagged",) and unc.variants == ("ecc", "hardened")
+    assert unc.internals and unc.params == e.params
 
 
 @pytest.mark.parametrize(
@@ -93,22 +98,26 @@ def test_scheduled_on_its_variants_with_their_parameters(variant: str, shape: di
     entries = testlist.load()
     opt = runner.Options(profile="smoke", variant=variant)
     sel, broken = runner.select(entries, opt)
-    assert not broken and runner.not_scheduled(entries, opt) == []
-    up = [j for j in sel if j.entry.name == "top_upsets"]
-    assert sorted(j.testcase for j in up) == ["uncorrectable_flagged", "upsets_repaired"]
+    assert not broken
+    up = [j for j in sel if j.entry.name in ("top_upsets", "top_uncorrectable")]
+    want = ["upsets_repaired"] + (["uncorrectable_flagged"] if shape["Ecc"] else [])
+    assert sorted(j.testcase for j in up) == sorted(want)
     assert all(j.params == {"LimitMax": 64, "P": 4, **shape} for j in up)
+    left_out = [e.name for e in runner.not_scheduled(entries, opt)]
+    assert left_out == ([] if shape["Ecc"] else ["top_uncorrectable"])
 
 
 def test_not_scheduled_on_base() -> None:
     entries = testlist.load()
+    upsets = ["top_upsets", "top_uncorrectable"]
     for opt in (
         runner.Options(profile="smoke"),
         runner.Options(profile="nightly"),
-        runner.Options(test="top_upsets"),
+        runner.Options(test=("top_upsets", "top_uncorrectable")),
     ):
         sel, broken = runner.select(entries, opt)
-        assert not [j for j in sel if j.entry.name == "top_upsets"] and not broken
-        assert [e.name for e in runner.not_scheduled(entries, opt)] == ["top_upsets"]
+        assert not [j for j in sel if j.entry.name in upsets] and not broken
+        assert [e.name for e in runner.not_scheduled(entries, opt)] == upsets
     # The other smoke entries are untouched by the new one.
     base, _ = runner.select(entries, runner.Options(profile="smoke"))
     assert {j.entry.name for j in base} == {"kp_filter", "engine", "top_smoke", "uvm_smoke"}
@@ -207,3 +216,14 @@ def test_run_on_base_says_not_scheduled_once(
         {"test": "top_upsets", "variants": ["tmr", "ecc", "hardened"]}
     ]
     assert JUnitXml.fromfile(str(out / "junit.xml")).tests == 0
+
+
+def test_several_test_entries_and_an_unknown_one() -> None:
+    """--test repeated selects each entry named; a name not in the testlist is an error."""
+    entries = testlist.load()
+    opt = runner.Options(test=("top_upsets", "top_uncorrectable"), variant="ecc")
+    sel, _ = runner.select(entries, opt)
+    assert {j.entry.name for j in sel} == {"top_upsets", "top_uncorrectable"}
+    assert runner._selection(opt) == "top_upsets+top_uncorrectable"
+    with pytest.raises(SiftqualError, match="--test nope: no such testlist entry"):
+        runner.select(entries, runner.Options(test=("top_upsets", "nope")))
