@@ -608,6 +608,7 @@ requirements:
   - pytest:dut/prim/dv/test_prim_tmr_reg.py::test_prim_tmr_reg
   - regress:top_smoke.real_images
   - pytest:fault_injection/tests/test_known_outcomes.py::test_hardened_variant_detects
+  - regress:top_upsets.upsets_repaired
   also:
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_eth_udp_tx_sim
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_lint
@@ -616,6 +617,7 @@ requirements:
   - pytest:dut/match/dv/test_match_l1_dist.py::test_lint
   coverpoints:
   - code:prim_tmr_reg
+  - code:match_top_cover
 - id: REQ-HARD-2
   tests:
   - pytest:fault_injection/tests/test_sites.py::test_hardened_sites
@@ -628,6 +630,7 @@ requirements:
   - pytest:dut/match/dv/test_match_ecc_ram.py::test_lint
   - pytest:dut/prim/dv/test_prim_secded.py::test_prim_secded
   - pytest:dut/prim/dv/test_prim_secded.py::test_lint
+  - regress:top_upsets.upsets_repaired
   also:
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   coverpoints:
@@ -636,31 +639,39 @@ requirements:
   tests:
   - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - pytest:fault_injection/tests/test_known_outcomes.py::test_hardened_variant_detects
+  - regress:top_upsets.upsets_repaired
   also:
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   - pytest:fault_injection/tests/test_campaign.py::test_side_by_side_report
   coverpoints:
   - code:match_ecc_ram
+  - code:match_top_cover
 - id: REQ-HARD-5
   tests:
   - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
+  - regress:top_upsets.upsets_repaired
   also:
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   coverpoints:
   - code:match_ecc_ram
+  - code:match_top_cover
 - id: REQ-HARD-6
   tests:
   - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - pytest:fault_injection/tests/test_known_outcomes.py::test_hardened_variant_detects
+  - regress:top_uncorrectable.uncorrectable_flagged
   also:
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   coverpoints:
   - code:match_ecc_ram
+  - code:match_top_cover
 - id: REQ-HARD-7
   tests:
   - regress:top_smoke.real_images
   - pytest:fault_injection/tests/test_known_outcomes.py::test_hardened_variant_detects
   - regress:uvm_smoke.RegisterReadbackTest
+  - regress:top_upsets.upsets_repaired
+  - regress:top_uncorrectable.uncorrectable_flagged
   also:
   - pytest:dut/match/dv/test_match_regs.py::test_lint
   - pytest:dut/match/dv/test_match_top.py::test_match_top
@@ -672,6 +683,7 @@ requirements:
   tests:
   - regress:top_smoke.real_images
   - regress:top_smoke.stream_timing
+  - regress:top_upsets.upsets_repaired
   also:
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_eth_udp_tx_sim
   - pytest:dut/match/dv/test_match_fifo.py::test_match_fifo

@@ -10,6 +10,7 @@ from __future__ import annotations
 import copy
 import functools
 import json
+import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -369,6 +370,9 @@ def test_every_testplan_reference_exists(tmp_path: Path) -> None:
     testlist = yaml.safe_load((root / "uvm_env/regress/testlist.yaml").read_text())
     cases = {(t["name"], c) for t in testlist["tests"] for c in t["testcases"]}
     rtl = {p.stem for p in (root / "dut").rglob("*.sv")}
+    # The SVA cover modules bound into the design (their points are `user` coverage).
+    for sva in (root / "coverage" / "sva").glob("*.sv"):
+        rtl |= set(re.findall(r"^module\s+(\w+)", sva.read_text(), re.M))
     bins = {
         f"{g['name']}.{b['name']}"
         for g in fc.read_xml(fc.empty_db(tmp_path / "empty.xml"))
