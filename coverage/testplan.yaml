@@ -355,6 +355,7 @@ requirements:
 - id: REQ-MATCH-1
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
+  - regress:uvm_smoke.FifoFullTest
   also:
   - regress:uvm.RandomStreamTest
   - regress:bank_ram.random_traffic
@@ -434,6 +435,7 @@ requirements:
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:top_smoke.real_images
+  - regress:uvm_smoke.FifoFullTest
   also:
   - regress:uvm.RandomStreamTest
   - regress:fifo.random_push_pop
@@ -491,6 +493,7 @@ requirements:
   - regress:uvm_smoke.CornerCasesTest
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:top_smoke.real_images
+  - regress:uvm_smoke.FifoFullTest
   also:
   - regress:top.real_images
   - regress:top_default.defaults_modest

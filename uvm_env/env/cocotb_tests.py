@@ -95,3 +95,9 @@ async def SparseStreamTest(dut: Any) -> None:  # noqa: N802
 async def KeypointFloodTest(dut: Any) -> None:  # noqa: N802
     """See :class:`tests.KeypointFloodTest`."""
     await _run(dut, uvm_tests.KeypointFloodTest)
+
+
+@cocotb.test()
+async def FifoFullTest(dut: Any) -> None:  # noqa: N802
+    """See :class:`tests.FifoFullTest`."""
+    await _run(dut, uvm_tests.FifoFullTest)

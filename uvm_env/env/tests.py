@@ -16,6 +16,7 @@ from pyuvm import ConfigDB, uvm_test
 
 from siftqual.uvm_env.agents.transport import Transports
 from siftqual.uvm_env.model.config import PipelineConfig
+from siftqual.uvm_env.model.constants import DESC_LEN
 
 from .env import MatchEnv
 from .predictor import CONFIG_ADDRS, held_register
@@ -38,9 +39,11 @@ from .stimulus import (
     SMALL,
     Frames,
     corner_frames,
+    frame_beats,
     malformed_frames,
     random_frames,
     real_image_frames,
+    records,
 )
 
 #: Filled by the cocotb entry point: transports, seed, stall, limit_max, fault,
@@ -278,8 +281,9 @@ class ConfigExtremesTest(MatchBaseTest):
             await KpFramesSeq(f"frame{k}", [frame]).start(self.env.kp.seqr)
 
 
-#: Addresses REQ-REG-1 maps to nothing (between the blocks and past the end).
-UNMAPPED_ADDRS = (0x38, 0x3C, 0x80, 0xFC)
+#: Addresses REQ-REG-1 maps to nothing: between the blocks, past the end, and
+#: addresses that are not a multiple of 4 (they must not alias a register).
+UNMAPPED_ADDRS = (0x38, 0x3C, 0x80, 0xFC, 0x01, 0x06, 0x43, 0x6B)
 #: Write patterns of RegisterReadbackTest: every bit written 0 and 1, both phases.
 READBACK_PATTERNS = (0x00000000, _ONES, 0x55555555, 0xAAAAAAAA, 0x00000001, 0x0001FFFF)
 
@@ -385,3 +389,22 @@ class KeypointFloodTest(MatchBaseTest):
 
     def frames(self, rng: np.random.Generator) -> Frames:
         return random_frames(rng, [self.FLOOD, 9])
+
+
+class FifoFullTest(MatchBaseTest):
+    """REQ-MATCH-1, REQ-MATCH-8, REQ-TX-5: a frame whose every keypoint matches, as many
+    as the build stores (LimitMax), after a frame of the same descriptors: the match
+    FIFO holds a whole frame's matches until the frame closes, so it fills to its depth
+    exactly, and every match still leaves bit-exact."""
+
+    def config(self) -> PipelineConfig:
+        return SMALL.replace(
+            feature_limit=self.limit_max, suppress_radius=0, match_threshold=(1 << 18) - 1
+        )
+
+    def frames(self, rng: np.random.Generator) -> Frames:
+        n = self.limit_max
+        desc = rng.integers(0, 256, (n, DESC_LEN))
+        x, y = rng.integers(0, 2000, n), rng.integers(0, 2000, n)
+        a, b = records(desc, x, y, rng), records(desc[::-1], x, y, rng)
+        return [frame_beats(a, 1, 2), frame_beats(b, 2, 3), frame_beats(a[: n // 2], 3, 4)]

@@ -219,7 +219,8 @@ tests:
     sources: top
     testcases:
       [SmokeRealImagesTest, CornerCasesTest, MalformedStreamTest, RegisterChangeTest,
-       ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest, KeypointFloodTest]
+       ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest, KeypointFloodTest,
+       FifoFullTest]
     params: [{LimitMax: 64, P: 1}]
     profiles: [smoke]
     timeout: 1200
@@ -232,7 +233,7 @@ tests:
     testcases:
       [SmokeRealImagesTest, RandomStreamTest, CornerCasesTest, BackpressureTest,
        MalformedStreamTest, ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest,
-       KeypointFloodTest]
+       KeypointFloodTest, FifoFullTest]
     params: [{LimitMax: 64, P: 1}, {LimitMax: 64, P: 4}]
     seeds: [1, 2, 3]
     profiles: [nightly]

@@ -25,6 +25,7 @@ TESTS = [
     "ConfigExtremesTest",
     "RegisterReadbackTest",
     "KeypointFloodTest",
+    "FifoFullTest",
 ]
 #: Tests that time the input cycle by cycle: the signal transport only.
 SIGNAL_ONLY = ["SparseStreamTest"]
