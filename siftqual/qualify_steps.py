@@ -30,7 +30,8 @@ CAMPAIGN_SHAPE = ["--size", "512x384", "--feature-limit", "60", "--limit-max", "
 #: (REQ-FI-6, the hardened zero-claim).  The base campaign samples sites by bit, so
 #: 97 % of it lands in the ring buffer; the control and configuration campaigns give
 #: those few flops a sample of their own (their crash, hang and latent outcomes), and
-#: the double-bit campaign shows the hardened RAMs flag what SECDED cannot correct.
+#: the double-bit campaign shows the hardened RAMs (ring buffer and match FIFO) flag
+#: what SECDED cannot correct.
 CAMPAIGNS: list[tuple[str, str, int, list[str]]] = [
     ("base", "base", 600, []),
     ("base-control", "base", 600, ["--sites", "control"]),
@@ -40,7 +41,10 @@ CAMPAIGNS: list[tuple[str, str, int, list[str]]] = [
         "hardened-mbu",
         "hardened",
         300,
-        ["--sites", "memory", "--protection", "ecc", "--model", "mbu", "--mbu-width", "2"],
+        [
+            *("--sites", "memory", "descriptor", "--protection", "ecc"),
+            *("--model", "mbu", "--mbu-width", "2"),
+        ],
     ),
 ]
 #: Variants the smoke regression runs whole, and those that run only the upset tests
