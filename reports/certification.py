@@ -439,7 +439,8 @@ class Builder:
             )
         for r in inp.regressions:
             self._have(f"regress/{r.variant}")
-            s = sec.sub(f"Variant {r.variant}")
+            known = r.variant in ("base", "tmr", "ecc", "hardened")
+            s = sec.sub(f"Variant {r.variant}" if known else f"Regression {r.variant}")
             summ = r.summary or {}
             counts = dict(summ.get("counts") or {})
             if not counts and r.junit:

@@ -51,6 +51,12 @@ CAMPAIGNS: list[tuple[str, str, int, list[str]]] = [
 #: (the tmr-only and ecc-only builds: HW_VARIANT and each protection on its own).
 SMOKE_VARIANTS = ("base", "hardened")
 UPSET_VARIANTS = ("tmr", "ecc")
+#: Block-level testlist entries (nightly profile, one seed) run for their code
+#: coverage: they drive each block's inputs beyond what match_top's streams reach
+#: (32-bit counter carries and saturation, the adder tree's widest sums, a full FIFO,
+#: eth_udp_tx's length-mismatch and padding paths).  The blocks' RTL is the same in
+#: every variant but for its TMR copies, so they run on the base build.
+BLOCK_ENTRIES = ("regs", "tx", "eth_udp_tx", "l1_dist", "fifo", "bank_ram", "engine_all")
 
 
 def qualification_pytests() -> list[str]:
@@ -153,6 +159,24 @@ def run_all(out: Path, quick: bool = False) -> int:
             logs / f"regress-{variant}.log",
             env={"SIFTQUAL_COVERAGE_DIR": str(func_runs / variant)},
         )
+    _run(
+        steps,
+        "block regression (base)",
+        _siftqual(
+            "regress",
+            *(a for e in BLOCK_ENTRIES for a in ("--test", e)),
+            "--seeds",
+            "1",
+            "-j",
+            "2",
+            "--coverage",
+            "--no-rerun",
+            "--out",
+            str(out / "regress" / "blocks"),
+        ),
+        logs / "regress-blocks.log",
+    )
+    regress_dirs = [out / "regress" / v for v in (*SMOKE_VARIANTS, *UPSET_VARIANTS, "blocks")]
     camp = out / "campaigns"
     dbs: list[Path] = []
     for name, variant, n, extra in CAMPAIGNS:
@@ -245,7 +269,7 @@ def run_all(out: Path, quick: bool = False) -> int:
         _siftqual(
             "coverage",
             "code",
-            *(str(out / "regress" / v / "coverage") for v in (*SMOKE_VARIANTS, *UPSET_VARIANTS)),
+            *(str(d / "coverage") for d in regress_dirs),
             "-o",
             str(cov / "code"),
         ),
@@ -260,7 +284,7 @@ def run_all(out: Path, quick: bool = False) -> int:
             "--testplan",
             str(REPO_ROOT / "coverage" / "testplan.yaml"),
             "--junit",
-            *(str(out / "regress" / v / "junit.xml") for v in (*SMOKE_VARIANTS, *UPSET_VARIANTS)),
+            *(str(d / "junit.xml") for d in regress_dirs),
             str(out / "pytest" / "junit.xml"),
             "--functional",
             str(cov / "functional.json"),

@@ -54,6 +54,7 @@ sources:
     - match/rtl/match_engine.sv
   kp_filter: [match/rtl/match_pkg.sv, prim/rtl/prim_tmr_reg.sv, match/rtl/match_kp_filter.sv]
   regs: [match/rtl/match_pkg.sv, prim/rtl/prim_tmr_reg.sv, match/rtl/match_regs.sv]
+  eth: [prim/rtl/prim_tmr_reg.sv, eth/rtl/eth_udp_tx.sv]
   tx:
     - match/rtl/match_pkg.sv
     - prim/rtl/prim_tmr_reg.sv
@@ -181,6 +182,14 @@ tests:
     testcases:
       [empty_frame, packet_boundaries, payload_and_addresses, backpressure, full_rate,
        reset_mid_packet]
+    seeds: [1, 2]
+
+  - name: eth_udp_tx
+    module: test_eth_udp_tx
+    test_dir: dut/eth/dv
+    toplevel: eth_udp_tx
+    sources: eth
+    testcases: [frames_full_rate, frames_random_stalls, payload_tlast_mismatch, reset_mid_frame]
     seeds: [1, 2]
 
   - name: top
