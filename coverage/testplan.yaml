@@ -33,9 +33,9 @@ requirements:
   - regress:top_smoke.real_images
   - regress:uvm_smoke.ConfigExtremesTest
   - regress:uvm_smoke.RegisterReadbackTest
-  also:
   - regress:regs.reset_values
   - regress:regs.saturation
+  also:
   - pytest:dut/match/dv/test_match_regs.py::test_match_regs
   - regress:top.registers_at_sof
   - regress:top_default.defaults_modest
@@ -311,8 +311,8 @@ requirements:
   - pytest:siftqual/tests/test_cli.py::test_keypoint_lines_are_consistent
   - pytest:uvm_env/model/tests/test_pipeline.py::test_records_decode_to_detections
   - pytest:uvm_env/model/tests/test_record.py::test_sizes
-  also:
   - regress:bank_ram.random_traffic
+  also:
   - pytest:dut/match/dv/test_match_bank_ram.py::test_match_bank_ram
 - id: REQ-REC-2
   tests:
@@ -345,9 +345,10 @@ requirements:
 - id: REQ-KPS-3
   tests:
   - regress:kp_filter.reset_mid_frame
+  - regress:engine_all.empty_bank_and_reset
+  - regress:eth_udp_tx.reset_mid_frame
   also:
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_eth_udp_tx_sim
-  - regress:engine_all.empty_bank_and_reset
   - pytest:dut/match/dv/test_match_kp_filter.py::test_match_kp_filter
   - pytest:dut/match/dv/test_match_kp_filter.py::test_lint
   coverpoints:
@@ -356,9 +357,9 @@ requirements:
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:uvm_smoke.FifoFullTest
+  - regress:bank_ram.random_traffic
   also:
   - regress:uvm.RandomStreamTest
-  - regress:bank_ram.random_traffic
   - pytest:dut/match/dv/test_match_bank_ram.py::test_match_bank_ram
   - pytest:dut/match/dv/test_match_bank_ram.py::test_lint
   coverpoints:
@@ -390,9 +391,9 @@ requirements:
 - id: REQ-MATCH-4
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
+  - regress:engine_all.random_banks
   also:
   - regress:uvm.RandomStreamTest
-  - regress:engine_all.random_banks
   - pytest:dut/match/dv/test_match_engine.py::test_match_engine
   - pytest:dut/match/dv/test_match_engine.py::test_lint
   coverpoints:
@@ -401,10 +402,10 @@ requirements:
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:engine.ties
-  also:
-  - regress:uvm.RandomStreamTest
   - regress:engine_all.random_banks
   - regress:engine_all.ties
+  also:
+  - regress:uvm.RandomStreamTest
   coverpoints:
   - ties.d2
   - code:match_engine
@@ -412,10 +413,10 @@ requirements:
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:engine.threshold_and_ratio_corners
-  also:
-  - regress:uvm.RandomStreamTest
   - regress:engine_all.random_banks
   - regress:engine_all.threshold_and_ratio_corners
+  also:
+  - regress:uvm.RandomStreamTest
   coverpoints:
   - threshold.d1
   - code:match_engine
@@ -423,10 +424,10 @@ requirements:
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:engine.threshold_and_ratio_corners
-  also:
-  - regress:uvm.RandomStreamTest
   - regress:engine_all.random_banks
   - regress:engine_all.threshold_and_ratio_corners
+  also:
+  - regress:uvm.RandomStreamTest
   coverpoints:
   - config.ratio
   - config.threshold_x_ratio
@@ -436,9 +437,9 @@ requirements:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:top_smoke.real_images
   - regress:uvm_smoke.FifoFullTest
+  - regress:fifo.random_push_pop
   also:
   - regress:uvm.RandomStreamTest
-  - regress:fifo.random_push_pop
   - pytest:dut/match/dv/test_match_fifo.py::test_match_fifo
   coverpoints:
   - code:match_fifo
@@ -460,6 +461,8 @@ requirements:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:top_smoke.real_images
   - regress:uvm_smoke.ConfigExtremesTest
+  - regress:eth_udp_tx.frames_full_rate
+  - regress:eth_udp_tx.frames_random_stalls
   also:
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_eth_udp_tx_sim
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_lint
@@ -471,6 +474,8 @@ requirements:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:top_smoke.real_images
   - regress:uvm_smoke.ConfigExtremesTest
+  - regress:eth_udp_tx.frames_full_rate
+  - regress:eth_udp_tx.frames_random_stalls
   also:
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_eth_udp_tx_sim
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_lint
@@ -482,6 +487,8 @@ requirements:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:top_smoke.real_images
   - regress:uvm_smoke.ConfigExtremesTest
+  - regress:eth_udp_tx.frames_full_rate
+  - regress:eth_udp_tx.frames_random_stalls
   also:
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_eth_udp_tx_sim
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_lint
@@ -535,20 +542,22 @@ requirements:
   tests:
   - regress:uvm_smoke.CornerCasesTest
   - regress:uvm_smoke.SmokeRealImagesTest
-  also:
-  - pytest:dut/eth/dv/test_eth_udp_tx.py::test_eth_udp_tx_sim
   - regress:fifo.random_push_pop
   - regress:fifo.fall_through_latency
+  - regress:eth_udp_tx.frames_random_stalls
+  - regress:eth_udp_tx.payload_tlast_mismatch
+  also:
+  - pytest:dut/eth/dv/test_eth_udp_tx.py::test_eth_udp_tx_sim
   coverpoints:
   - code:eth_udp_tx
 - id: REQ-STAT-1
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:uvm_smoke.KeypointFloodTest
-  also:
   - regress:regs.reset_values
   - regress:regs.saturation
   - regress:regs.counters
+  also:
   - pytest:dut/match/dv/test_match_regs.py::test_match_regs
   coverpoints:
   - code:match_regs
@@ -557,10 +566,10 @@ requirements:
   - regress:uvm_smoke.RegisterChangeTest
   - regress:uvm_smoke.ConfigExtremesTest
   - regress:uvm_smoke.RegisterReadbackTest
-  also:
   - regress:regs.reset_values
   - regress:regs.saturation
   - regress:regs.counters
+  also:
   - pytest:dut/match/dv/test_match_regs.py::test_match_regs
   coverpoints:
   - config.match_threshold
@@ -573,8 +582,8 @@ requirements:
   tests:
   - regress:uvm_smoke.RegisterChangeTest
   - regress:uvm_smoke.ConfigExtremesTest
-  also:
   - regress:regs.sampling
+  also:
   - pytest:dut/match/dv/test_match_regs.py::test_match_regs
   - regress:top.registers_at_sof
   - pytest:dut/match/dv/test_match_top.py::test_match_top
