@@ -643,6 +643,7 @@ requirements:
   - pytest:dut/prim/dv/test_prim_secded.py::test_prim_secded
   - pytest:dut/prim/dv/test_prim_secded.py::test_lint
   - regress:top_upsets.upsets_repaired
+  - regress:ecc_ram.fault_free
   also:
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   coverpoints:
@@ -652,6 +653,7 @@ requirements:
   - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - pytest:fault_injection/tests/test_known_outcomes.py::test_hardened_variant_detects
   - regress:top_upsets.upsets_repaired
+  - regress:ecc_ram.single_error_corrected_and_written_back
   also:
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   - pytest:fault_injection/tests/test_campaign.py::test_side_by_side_report
@@ -662,6 +664,7 @@ requirements:
   tests:
   - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - regress:top_upsets.upsets_repaired
+  - regress:ecc_ram.scrubber_repairs_idle_words
   also:
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   coverpoints:
@@ -672,6 +675,7 @@ requirements:
   - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - pytest:fault_injection/tests/test_known_outcomes.py::test_hardened_variant_detects
   - regress:top_uncorrectable.uncorrectable_flagged
+  - regress:ecc_ram.double_error_flagged_never_written_back
   also:
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   coverpoints:

@@ -56,7 +56,16 @@ UPSET_VARIANTS = ("tmr", "ecc")
 #: (32-bit counter carries and saturation, the adder tree's widest sums, a full FIFO,
 #: eth_udp_tx's length-mismatch and padding paths).  The blocks' RTL is the same in
 #: every variant but for its TMR copies, so they run on the base build.
-BLOCK_ENTRIES = ("regs", "tx", "eth_udp_tx", "l1_dist", "fifo", "bank_ram", "engine_all")
+BLOCK_ENTRIES = (
+    "regs",
+    "tx",
+    "eth_udp_tx",
+    "l1_dist",
+    "fifo",
+    "bank_ram",
+    "ecc_ram",
+    "engine_all",
+)
 
 
 def qualification_pytests() -> list[str]:

@@ -55,6 +55,14 @@ sources:
   kp_filter: [match/rtl/match_pkg.sv, prim/rtl/prim_tmr_reg.sv, match/rtl/match_kp_filter.sv]
   regs: [match/rtl/match_pkg.sv, prim/rtl/prim_tmr_reg.sv, match/rtl/match_regs.sv]
   eth: [prim/rtl/prim_tmr_reg.sv, eth/rtl/eth_udp_tx.sv]
+  ecc_ram:
+    - prim/rtl/prim_secded_pkg.sv
+    - match/rtl/match_pkg.sv
+    - prim/rtl/prim_tmr_reg.sv
+    - prim/rtl/prim_secded_enc.sv
+    - prim/rtl/prim_secded_dec.sv
+    - match/rtl/match_bank_ram.sv
+    - match/rtl/match_ecc_ram.sv
   tx:
     - match/rtl/match_pkg.sv
     - prim/rtl/prim_tmr_reg.sv
@@ -182,6 +190,21 @@ tests:
     testcases:
       [empty_frame, packet_boundaries, payload_and_addresses, backpressure, full_rate,
        reset_mid_packet]
+    seeds: [1, 2]
+
+  - name: ecc_ram
+    module: test_match_ecc_ram
+    toplevel: match_ecc_ram
+    sources: ecc_ram
+    testcases:
+      [fault_free, single_error_corrected_and_written_back, scrubber_repairs_idle_words,
+       double_error_flagged_never_written_back]
+    # The match FIFO's shape (two (72,64) lanes, output hold, TMR) and a bank's (25
+    # (80,72) lanes); the tests strike the RAM array, so the build opens it to VPI.
+    params:
+      - {Width: 128, Depth: 8, Ecc: 1, Tmr: 1, LaneK: 64, LaneR: 8, Hold: 1}
+      - {Width: 1800, Depth: 16, Ecc: 1, Tmr: 0, LaneK: 72, LaneR: 8, Hold: 0}
+    internals: true
     seeds: [1, 2]
 
   - name: eth_udp_tx
