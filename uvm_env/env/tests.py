@@ -16,7 +16,7 @@ from pyuvm import ConfigDB, uvm_test
 
 from siftqual.uvm_env.agents.transport import Transports
 from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.constants import DESC_LEN
+from siftqual.uvm_env.model.constants import DESC_BITS, DESC_LEN
 
 from .env import MatchEnv
 from .predictor import CONFIG_ADDRS, held_register
@@ -42,6 +42,7 @@ from .stimulus import (
     frame_beats,
     malformed_frames,
     random_frames,
+    random_records,
     real_image_frames,
     records,
 )
@@ -258,10 +259,32 @@ EXTREMES: list[dict[str, object]] = [
     dict(ratio_enable=False, match_threshold=14000, feature_limit=_ONES, suppress_radius=0,
          tx_max_payload=241),
 ]  # fmt: skip
-#: Keypoints per frame of ConfigExtremesTest: frame 4 is empty, so frame 5 searches an
+#: Keypoints per frame of ConfigExtremesTest (frames 0 and 1 get one more, see
+#: extreme_frames): frame 4 is empty, so frame 5 searches an
 #: empty bank (prev_valid set, prev_count 0); the last frame has more matches than one
 #: packet of tx_max_payload 241 holds.
 EXTREMES_COUNTS = [9, 12, 8, 13, 0, 11, 10, 12, 9, 30]
+
+
+#: SOF fields (frame_count, block_id, flags) of ConfigExtremesTest's frames: the same
+#: bit patterns as the registers, so every SOF field bit rises and falls too (REQ-KPS-1).
+_SOF_PATTERNS = (0x0000, 0xFFFF, 0x5555, 0xAAAA)
+
+
+def extreme_frames(rng: np.random.Generator) -> Frames:
+    """ConfigExtremesTest's stream: random related frames of EXTREMES_COUNTS keypoints,
+    the first led by a keypoint whose descriptor is all zeros and the second by one of
+    all 8191s (the largest L1 distance, 136 x 8191 = 1,113,976: the top bit of the
+    21-bit distance, REQ-MATCH-4), with SOF fields of the patterns above."""
+    recs = random_records(rng, EXTREMES_COUNTS)
+    for k, v in ((0, 0), (1, (1 << DESC_BITS) - 1)):
+        lead = records(np.full((1, DESC_LEN), v), np.array([5]), np.array([7]), rng)
+        recs[k] = np.concatenate([lead, recs[k]])
+    out = []
+    for k, r in enumerate(recs):
+        pat = _SOF_PATTERNS[k % len(_SOF_PATTERNS)]
+        out.append(frame_beats(r, pat ^ k, pat, pat))
+    return out
 
 
 class ConfigExtremesTest(MatchBaseTest):
@@ -274,7 +297,7 @@ class ConfigExtremesTest(MatchBaseTest):
 
     async def stream(self) -> None:
         rng = np.random.default_rng(self.seed)
-        frames = random_frames(rng, EXTREMES_COUNTS)
+        frames = extreme_frames(rng)
         for k, (frame, change) in enumerate(zip(frames, EXTREMES, strict=True)):
             if k:
                 await RegProgramSeq(f"cfg{k}", SMALL.replace(**change)).start(self.env.reg.seqr)
