@@ -19,6 +19,7 @@ import cocotb
 import cv2
 import numpy as np
 import pytest
+from cocotb.handle import HierarchyArrayObject, HierarchyObject
 from cocotb.triggers import FallingEdge, Timer
 from cocotb.utils import get_sim_time
 from skimage import data
@@ -578,62 +579,38 @@ async def defaults_modest(dut) -> None:  # noqa: ANN001
 
 # ---- hardened variant: upsets ----------------------------------------------------
 
-#: TMR registers struck by upsets_repaired: FSMs, counters, pointers, config,
-#: valid bits, the suppression history, in every module.
-TMR_TARGETS = (
-    "u_filter.u_state_reg",
-    "u_filter.u_stored_reg",
-    "u_filter.u_kp_in_reg",
-    "u_filter.u_hist_x_reg",
-    "u_filter.u_hist_v_reg",
-    "u_filter.u_cur_bank_reg",
-    "u_filter.u_prev_count_reg",
-    "u_engine.u_state_reg",
-    "u_engine.u_row_reg",
-    "u_engine.u_best_reg",
-    "u_engine.u_res_data_reg",
-    "u_engine.g_way[1].u_l1.u_valid_reg",
-    "u_engine.g_way[2].u_l1.u_side_reg",
-    "u_fifo.u_wr_ptr_reg",
-    "u_fifo.u_ram_cnt_reg",
-    "u_fifo.u_out_valid_reg",
-    "u_fifo.u_ram.g_ecc.u_scrub_addr_reg",
-    "u_regs.u_live_reg",
-    "u_regs.u_cfg_reg",
-    "u_regs.u_kp_stored_reg",
-    "u_regs.u_tx_bytes_reg",
-    "u_tx.u_state_reg",
-    "u_tx.u_pay_idx_reg",
-    "u_tx.u_front_cnt_reg",
-    "u_tx.u_seq_reg",
-    "u_tx.u_eth_udp_tx.u_cnt_reg",
-    "u_tx.u_eth_udp_tx.u_state_reg",
-    "u_tx.u_eth_udp_tx.u_out_data_reg",
-    "u_tx_state_reg",
-    "u_rec_valid_reg",
-    "g_way[3].u_ram.g_ecc.u_rd_addr_reg",
-)
+#: Fewer prim_tmr_reg instances with Tmr = 1 than this means the hierarchy walk is
+#: broken (the P 4 build has well over a hundred).
+MIN_TMR_REGS = 50
 
 
-def _handle(dut: Any, path: str) -> Any:
-    h = dut
-    for part in path.split("."):
-        if "[" in part:
-            name, idx = part[:-1].split("[")
-            h = getattr(h, name)[int(idx)]
-        else:
-            h = getattr(h, part)
-    return h
+def tmr_registers(dut: Any) -> list[tuple[str, Any]]:
+    """Every prim_tmr_reg instance built with Tmr = 1, as (path below the top, g_tmr).
+
+    Walks the hierarchy through cocotb handles: modules, generate blocks and
+    generate arrays are descended into; a scope named ``g_tmr`` that holds
+    ``q0_q`` is a register's triplicated copies.  Sorted by path, so a seeded
+    choice among them does not depend on the simulator's iteration order.
+    """
+    scopes = (HierarchyObject, HierarchyArrayObject)
+    top = dut._path + "."
+    found: list[tuple[str, Any]] = []
+    stack: list[Any] = [dut]
+    while stack:
+        for child in stack.pop():
+            if not isinstance(child, scopes):
+                continue
+            if child._name == "g_tmr" and child._get("q0_q") is not None:
+                path = child._path.removeprefix(top).removesuffix(".g_tmr")
+                found.append((path, child))
+            else:
+                stack.append(child)
+    return sorted(found, key=lambda t: t[0])
 
 
 def _has(name: str) -> bool:
     """Whether the build under test sets parameter ``name`` (Tmr, Ecc)."""
     return bool(match_dv.params().get(name, 0))
-
-
-def _tmr_targets(ecc: bool) -> tuple[str, ...]:
-    """TMR_TARGETS the build has: the ECC RAMs' own registers only with Ecc."""
-    return tuple(t for t in TMR_TARGETS if ecc or ".g_ecc." not in t)
 
 
 async def sample_hardened(dut: Any) -> FunctionalCoverage:
@@ -660,8 +637,16 @@ class Upsets:
     """Strikes one TMR copy or one stored RAM bit every few cycles while enabled.
 
     ``ram``: single bits of the ECC-protected bank and FIFO RAMs (needs Ecc);
-    ``tmr``: one copy of a TMR register (needs Tmr).
+    ``tmr``: one bit of one copy of a prim_tmr_reg instance, chosen uniformly among
+    every instance of the design (needs Tmr; found once, by tmr_registers).
+
+    One strike per falling edge at most, GAP cycles apart: the struck copy is
+    outvoted at once and reloaded at the next rising edge, so each strike makes
+    exactly one cycle of TMR mismatch (TMR_MISMATCH == tmr_strikes).
     """
+
+    #: Cycles between two strikes: randrange(*GAP).
+    GAP = (20, 60)
 
     def __init__(self, dut: Any, seed: int, ram: bool = True, tmr: bool = True) -> None:
         self.dut = dut
@@ -671,11 +656,24 @@ class Upsets:
         self.tmr_strikes = 0
         self.ram_strikes = 0
         self.hit: set[tuple[str, int]] = set()  #: RAM words struck (one bit each)
+        self.struck: set[str] = set()  #: TMR registers struck (paths)
         p = match_dv.params()
         self.ways = p["P"]
         self.bank_depth = 2 * p["LimitMax"] // p["P"]
         self.fifo_depth = p["LimitMax"]
-        self.targets = _tmr_targets(bool(p.get("Ecc", 0)))
+        self.registers = tmr_registers(dut) if tmr else []
+        if tmr:
+            n = len(self.registers)
+            assert n >= MIN_TMR_REGS, f"only {n} TMR registers found: hierarchy walk broken?"
+            scopes = ["u_filter.", "u_engine.", "u_fifo.", "u_regs.", "u_tx.", "u_tx.u_eth_udp_tx."]
+            scopes += [f"u_engine.g_way[{w}].u_l1." for w in range(self.ways)]
+            if ram:  # the ECC RAMs' own registers exist only with Ecc
+                scopes += [f"g_way[{w}].u_ram.g_ecc." for w in range(self.ways)]
+                scopes += ["u_fifo.u_ram.g_ecc."]
+            for sc in scopes:
+                assert any(r.startswith(sc) for r, _ in self.registers), f"no TMR register in {sc}"
+            assert any("." not in r for r, _ in self.registers), "no TMR register in match_top"
+            dut._log.info(f"{n} TMR registers: {', '.join(r for r, _ in self.registers)}")
         cocotb.start_soon(self._loop())
 
     def _ram_strike(self) -> None:
@@ -683,9 +681,10 @@ class Upsets:
         if rng.random() < 0.7:
             w = rng.randrange(self.ways)
             key, mem, n = f"way{w}", dut.g_way[w].u_ram.g_ecc.u_ram.mem, self.bank_depth
-            bits = 25 * 80
+            bits = secded.BANK_LANES * sum(secded.BANK_LANE)
         else:
-            key, mem, n, bits = "fifo", dut.u_fifo.u_ram.g_ecc.u_ram.mem, self.fifo_depth, 2 * 72
+            key, mem, n = "fifo", dut.u_fifo.u_ram.g_ecc.u_ram.mem, self.fifo_depth
+            bits = secded.FIFO_LANES * sum(secded.FIFO_LANE)
         a = rng.randrange(n)
         if (key, a) in self.hit:  # one upset per word: a second could make it uncorrectable
             return
@@ -694,15 +693,16 @@ class Upsets:
         self.ram_strikes += 1
 
     def _tmr_strike(self) -> None:
-        reg = _handle(self.dut, self.rng.choice(self.targets)).g_tmr
+        path, reg = self.rng.choice(self.registers)
         copy = getattr(reg, f"q{self.rng.randrange(3)}_q")
         v = int(copy.value)
         copy.value = v ^ (1 << self.rng.randrange(len(copy.value)))
         self.tmr_strikes += 1
+        self.struck.add(path)
 
     async def _loop(self) -> None:
         while True:
-            for _ in range(self.rng.randrange(20, 60)):
+            for _ in range(self.rng.randrange(*self.GAP)):
                 await FallingEdge(self.dut.clk_i)
             if not self.on:
                 continue
@@ -715,7 +715,8 @@ class Upsets:
 @cocotb.test()
 async def upsets_repaired(dut) -> None:  # noqa: ANN001
     """REQ-HARD-1, REQ-HARD-3..5, REQ-HARD-7, REQ-HARD-8: with single upsets struck every
-    20..60 cycles into TMR copies of every module and single bits of the bank and FIFO
+    20..60 cycles into TMR copies of the design's TMR registers (all of them found by a
+    hierarchy walk; at least 80 % struck, checked) and single bits of the bank and FIFO
     RAMs while real-image frames stream, the bytes and the status counters still equal
     the model; TMR_MISMATCH counts exactly one cycle per strike (the struck copy is
     repaired on the next clock), ECC_CORRECTED counts corrections, nothing is
@@ -742,6 +743,13 @@ async def upsets_repaired(dut) -> None:  # noqa: ANN001
     up.on = False
     hard = await match_dv.read_hardened(dut)
     dut._log.info(f"{up.tmr_strikes} TMR strikes, {up.ram_strikes} RAM strikes: {hard}")
+    if tmr:
+        missed = sorted({r for r, _ in up.registers} - up.struck)
+        dut._log.info(
+            f"{len(up.struck)} of {len(up.registers)} TMR registers struck; never: {missed}"
+        )
+        # Most of them: a rate or run length change that leaves many unstruck fails here.
+        assert len(up.struck) >= 0.8 * len(up.registers), (len(up.struck), len(up.registers))
     assert up.tmr_strikes > 20 if tmr else up.tmr_strikes == 0
     assert up.ram_strikes > 20 if ecc else up.ram_strikes == 0
     # Without Tmr the register reads 0 (no copies to disagree).
@@ -767,28 +775,101 @@ async def upsets_repaired(dut) -> None:  # noqa: ANN001
     await sample_hardened(dut)
 
 
+@dataclass(frozen=True)
+class EccRam:
+    """One ECC RAM of the build: its physical array and codeword geometry."""
+
+    name: str
+    mem: Any
+    depth: int
+    lanes: int
+    lane: tuple[int, int]  #: (K, R) of one SECDED lane
+
+    @staticmethod
+    def all(dut: Any) -> list[EccRam]:
+        """Every bank way RAM, then the match FIFO RAM."""
+        p = match_dv.params()
+        bank = [
+            EccRam(
+                f"way {w}",
+                dut.g_way[w].u_ram.g_ecc.u_ram.mem,
+                2 * p["LimitMax"] // p["P"],
+                secded.BANK_LANES,
+                secded.BANK_LANE,
+            )
+            for w in range(p["P"])
+        ]
+        fifo = EccRam(
+            "fifo",
+            dut.u_fifo.u_ram.g_ecc.u_ram.mem,
+            p["LimitMax"],
+            secded.FIFO_LANES,
+            secded.FIFO_LANE,
+        )
+        return [*bank, fifo]
+
+    def double(self, addr: int, rng: random.Random) -> None:
+        """Flips two bits of one lane of word ``addr``: uncorrectable."""
+        n = sum(self.lane)
+        lane = rng.randrange(self.lanes)
+        b0, b1 = rng.sample(range(n), 2)
+        word = int(self.mem[addr].value)
+        self.mem[addr].value = word ^ (1 << (lane * n + b0)) ^ (1 << (lane * n + b1))
+
+    def uncorrectable(self, addr: int) -> bool:
+        return secded.decode_word(int(self.mem[addr].value), self.lanes, *self.lane)[2]
+
+
 @cocotb.test()
 async def uncorrectable_flagged(dut) -> None:  # noqa: ANN001
-    """REQ-HARD-6: two upsets in one lane of a stored record are never passed silently:
-    ECC_UNCORRECTABLE counts, STATUS bit 3 sets and stays set until reset, the word is not
-    written back; reset clears counter and flag.  Needs Ecc: skipped on base and tmr."""
+    """REQ-HARD-6: two upsets in one lane of a stored word are never passed silently, in
+    every bank way RAM and in the match FIFO RAM: ECC_UNCORRECTABLE counts, STATUS bit 3
+    sets and stays set until reset, the word is not written back; reset clears counter
+    and flag.  The idle scrubber finds the words (it reads every address of every RAM
+    once per Depth idle cycles).  First one RAM at a time (each counts on its own), then
+    words of several RAMs at once (the ways scrub in lockstep: several flags in one
+    cycle, all counted).  Needs Ecc: skipped on base and tmr."""
     if not _has("Ecc"):
         pytest.skip("uncorrectable_flagged needs ECC RAMs (Ecc = 1)")
     await match_dv.start(dut)
     await reset(dut)
-    mem = dut.g_way[0].u_ram.g_ecc.u_ram.mem
-    mem[5].value = int(mem[5].value) ^ 0b11  # two bits of lane 0
-    for _ in range(3 * 2 * 64 // 4):  # the scrubber passes it a few times
-        await FallingEdge(dut.clk_i)
-    assert secded.decode_word(int(mem[5].value), 25)[2]  # still bad: not written back
-    mem[5].value = 0  # rewrite a good word (what the next frame's store would do)
-    n = await reg_read(dut, REG["ECC_UNCORRECTABLE"])
-    assert n >= 2, n
-    assert await reg_read(dut, REG["STATUS"]) & 0x8
+    rng = random.Random(13)
+    rams = EccRam.all(dut)
+    assert await reg_read(dut, REG["STATUS"]) & 0x8 == 0
+
+    async def flagged(struck: list[tuple[EccRam, int]], base: int) -> int:
+        """Waits two scrub sweeps of the deepest RAM struck; checks and repairs the words."""
+        for _ in range(2 * max(r.depth for r, _ in struck) + 10):
+            await FallingEdge(dut.clk_i)
+        for ram, addr in struck:  # still bad: not written back
+            assert ram.uncorrectable(addr), f"{ram.name} word {addr} written back"
+            ram.mem[addr].value = 0  # a good word (what the next frame's store would do)
+        for _ in range(4):  # the last flags of the bad words reach the counter
+            await FallingEdge(dut.clk_i)
+        n = await reg_read(dut, REG["ECC_UNCORRECTABLE"])
+        # Each word is scrubbed at least twice, each time counted.
+        assert n - base >= 2 * len(struck), (n, base, [(r.name, a) for r, a in struck])
+        assert await reg_read(dut, REG["STATUS"]) & 0x8
+        return n
+
+    n = 0
+    for ram in rams:  # one at a time
+        addr = rng.randrange(ram.depth)
+        ram.double(addr, rng)
+        n = await flagged([(ram, addr)], n)
+        dut._log.info(f"{ram.name} word {addr}: ECC_UNCORRECTABLE {n}")
+    # All the ways at one address (P flags in one cycle), two ways at another, the FIFO.
+    a, b = rng.sample(range(min(r.depth for r in rams)), 2)
+    struck = [(r, a) for r in rams] + [(r, b) for r in rams[: min(2, len(rams) - 1)]]
+    for ram, addr in struck:
+        ram.double(addr, rng)
+    n = await flagged(struck, n)
+    dut._log.info(f"{len(struck)} words at once: ECC_UNCORRECTABLE {n}")
     for _ in range(80):
         await FallingEdge(dut.clk_i)
     assert await reg_read(dut, REG["ECC_UNCORRECTABLE"]) == n
     assert await reg_read(dut, REG["STATUS"]) & 0x8  # sticky
+    assert await reg_read(dut, REG["ECC_CORRECTED"]) == 0  # a double is no correction
     # Sampled here, at the end of the upset: after the reset below every counter is 0.
     await sample_hardened(dut)
     await reset(dut)
