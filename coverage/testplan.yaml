@@ -342,6 +342,7 @@ requirements:
   - regress:top.malformed
   coverpoints:
   - code:match_kp_filter
+  - code:match_kp_filter_cover
 - id: REQ-KPS-3
   tests:
   - regress:kp_filter.reset_mid_frame
@@ -365,6 +366,7 @@ requirements:
   coverpoints:
   - banks.write
   - code:match_bank_ram
+  - code:match_kp_filter_cover
 - id: REQ-MATCH-2
   tests:
   - regress:uvm_smoke.CornerCasesTest
@@ -376,6 +378,7 @@ requirements:
   coverpoints:
   - suppression.frame
   - code:match_kp_filter
+  - code:match_kp_filter_cover
 - id: REQ-MATCH-3
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
@@ -388,6 +391,7 @@ requirements:
   coverpoints:
   - features.count
   - code:match_kp_filter
+  - code:match_kp_filter_cover
 - id: REQ-MATCH-4
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
@@ -409,6 +413,7 @@ requirements:
   coverpoints:
   - ties.d2
   - code:match_engine
+  - code:match_engine_cover
 - id: REQ-MATCH-6
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
@@ -420,6 +425,7 @@ requirements:
   coverpoints:
   - threshold.d1
   - code:match_engine
+  - code:match_engine_cover
 - id: REQ-MATCH-7
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
@@ -550,6 +556,7 @@ requirements:
   - pytest:dut/eth/dv/test_eth_udp_tx.py::test_eth_udp_tx_sim
   coverpoints:
   - code:eth_udp_tx
+  - code:match_tx_cover
 - id: REQ-STAT-1
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest
@@ -648,6 +655,8 @@ requirements:
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   coverpoints:
   - code:match_ecc_ram
+  - code:prim_secded_enc
+  - code:prim_secded_dec
 - id: REQ-HARD-4
   tests:
   - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
@@ -660,6 +669,7 @@ requirements:
   coverpoints:
   - code:match_ecc_ram
   - code:match_top_cover
+  - code:prim_secded_dec
 - id: REQ-HARD-5
   tests:
   - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram

@@ -1,18 +1,402 @@
 # Waivers of coverage holes (siftqual coverage closure --waivers coverage/waivers.yaml).
 #
-# Each waiver accepts holes whose name matches `what` (an fnmatch pattern over
-# the hole names of closure.json: a test ID such as "regress:top.long_run", a
-# functional bin "group.coverpoint.label", or a code hole
-# "code:<module>:<type>:<file>:<line>"), optionally only for one `requirement`.
-# A waiver without `rationale` or `approved_by` (a role, not a person) is
-# rejected by the check.  A waiver that matches no hole is reported as a note.
+# Each waiver accepts the holes whose names match `what` (an fnmatch pattern, or a
+# list of them sharing one rationale) over the hole names of closure.json: a test ID
+# such as "regress:top.long_run", a functional bin "group.coverpoint.label", or a code
+# hole "code:<module>:<type>:<file>:<line>:<what>" (file relative to the repository;
+# <what> is a line or branch point's kind, a cover's name, or a toggled signal with
+# all its bits).  `requirement` limits a waiver to one requirement.  A waiver without
+# `rationale` or `approved_by` (a role, not a person) is rejected by the check, and a
+# waiver that matches no hole is listed as unused: delete it.
 #
-#   - what: "campaign.class_x_outcome.*/crash"
-#     requirement: REQ-FI-4
-#     rationale: >-
-#       why the hole cannot or need not be closed, with the evidence
-#     approved_by: verification lead
-#
-# Holes are closed by running more (the nightly profile, the hardened variant,
-# campaigns) before they are waived; none is waived yet.
-waivers: []
+# How these were written: every hole left after make qualify's runs (smoke on base
+# and hardened, the upset tests on tmr and ecc, the block-level regression, five
+# campaigns) was read against the RTL, one signal at a time.  A hole that a test could
+# reach got a test (ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest,
+# KeypointFloodTest, FifoFullTest, the upset and block entries); what is left is one
+# of the reasons below.  Line and branch holes are named by line, so an edit of the
+# RTL that moves them reopens them for review.  Toggle holes are named by module and
+# signal (any line): each rationale names the bits it covers, and a hole whose bits
+# differ from the rationale's is a reason to reopen it.
+waivers:
+  # ---- line and branch holes ---------------------------------------------------------
+  - what:
+      - "code:match_kp_filter:line:dut/match/rtl/match_kp_filter.sv:225:case"
+      - "code:match_engine:line:dut/match/rtl/match_engine.sv:258:case"
+      - "code:match_tx:line:dut/match/rtl/match_tx.sv:267:case"
+      - "code:eth_udp_tx:line:dut/eth/rtl/eth_udp_tx.sv:187:case"
+      - "code:match_top:line:dut/match/rtl/match_top.sv:335:case"
+    rationale: >-
+      The `default` arm of a `unique case` over an FSM state register.  Every state
+      transition produces a named state, so only an upset can reach the arm (it
+      returns the FSM to idle).  In the SEU campaigns an illegal encoding stops the run
+      as a crash (fault_injection/harness/fi_checks.sv), and make qualify's
+      control-class campaign records such crashes (campaign.class_x_outcome.control/crash).
+    approved_by: verification lead
+  - what:
+      - "code:match_l1_dist:line:dut/match/rtl/match_l1_dist.sv:40:block"
+      - "code:match_l1_dist:line:dut/match/rtl/match_l1_dist.sv:44:block"
+      - "code:match_l1_dist:line:dut/match/rtl/match_l1_dist.sv:46:block"
+      - "code:match_l1_dist:branch:dut/match/rtl/match_l1_dist.sv:47:if"
+      - "code:match_l1_dist:branch:dut/match/rtl/match_l1_dist.sv:47:else"
+    rationale: >-
+      The bodies of the constant functions is_reg() and latency(), which size the
+      adder tree's pipeline (localparam Latency).  They are evaluated at elaboration;
+      Verilator instruments their lines, but nothing calls them at run time.
+    approved_by: verification lead
+  - what:
+      - "code:match_kp_filter:branch:dut/match/rtl/match_kp_filter.sv:136:cond_then"
+    rationale: >-
+      sat_inc() at 2^32 - 1: a frame of 4.3e9 keypoints (34 s of stream at 125 MHz,
+      hours of simulation).  Frames within REQ-SYS-1 sizes hold far fewer.  The same
+      saturating increment in match_regs is checked at 2^32 - 1 by regs.counters,
+      which make qualify runs.
+    approved_by: verification lead
+  - what:
+      - "code:match_tx:branch:dut/match/rtl/match_tx.sv:260:else"
+    rationale: >-
+      StDesc waiting for eth_udp_tx: match_tx enters StDesc two cycles after the last
+      payload byte of the previous packet was accepted.  By then eth_udp_tx is back in
+      StIdle, where s_hdr_ready_o is high, because a match_tx packet never needs
+      padding (its UDP payload is at least 32 bytes, the 16-byte header plus one
+      16-byte record or FRAME_END).  The wait is there for an eth_udp_tx that is slower
+      than this one.
+    approved_by: verification lead
+
+  # ---- toggle: fields wider than any value they can hold (structural) ----------------
+  - what:
+      - "code:match_engine:toggle:*:res_data_o.x"
+      - "code:match_engine:toggle:*:res_data_o.y"
+      - "code:match_engine:toggle:*:res_data_o.prev_x"
+      - "code:match_engine:toggle:*:res_data_o.prev_y"
+      - "code:match_engine:toggle:*:res_data_d.x"
+      - "code:match_engine:toggle:*:res_data_d.y"
+      - "code:match_engine:toggle:*:res_data_d.prev_x"
+      - "code:match_engine:toggle:*:res_data_d.prev_y"
+      - "code:match_top:toggle:*:res_data.x"
+      - "code:match_top:toggle:*:res_data.y"
+      - "code:match_top:toggle:*:res_data.prev_x"
+      - "code:match_top:toggle:*:res_data.prev_y"
+      - "code:match_top:toggle:*:m_data.x"
+      - "code:match_top:toggle:*:m_data.y"
+      - "code:match_top:toggle:*:m_data.prev_x"
+      - "code:match_top:toggle:*:m_data.prev_y"
+      - "code:match_engine:toggle:*:res_data_o.distance"
+      - "code:match_engine:toggle:*:res_data_d.distance"
+    rationale: >-
+      Bits 15:11 of the u16 coordinate fields and bits 31:21 of the u32 distance field
+      of a match record (REQ-TX-7) are zero extension.  A coordinate has 11 bits
+      (REQ-REC-1), and the engine's distance has DistW = 21 bits
+      (136 x 8191 = 1,113,976 < 2^21).
+    approved_by: verification lead
+  - what:
+      - "code:match_top:toggle:*:res_data.distance"
+      - "code:match_top:toggle:*:m_data.distance"
+      - "code:match_top:toggle:*:unused_d1"
+    rationale: >-
+      Bits 31:21 are zero extension (see the engine's distance).  Bits 20:16 are a
+      match's distance of 65,536 and more.  A match needs a distance at or below
+      match_threshold, whose 18 bits (REQ-SYS-3) allow up to 262,143.  The streams give
+      such distances only to keypoints that do not match (ConfigExtremesTest's
+      all-8191 descriptor toggles the l1_dist and engine bits).  unused_d1 is the lint
+      sink of the same d1 bits.
+    approved_by: verification lead
+  - what:
+      - "code:match_engine:toggle:*:res_data_o.slot"
+      - "code:match_engine:toggle:*:res_data_o.prev_slot"
+      - "code:match_engine:toggle:*:res_data_d.slot"
+      - "code:match_engine:toggle:*:res_data_d.prev_slot"
+      - "code:match_top:toggle:*:res_data.slot"
+      - "code:match_top:toggle:*:res_data.prev_slot"
+      - "code:match_top:toggle:*:m_data.slot"
+      - "code:match_top:toggle:*:m_data.prev_slot"
+      - "code:match_tx:toggle:*:rec_slot_o"
+      - "code:match_tx:toggle:*:rd_slot_q"
+      - "code:match_tx:toggle:*:rd_slot_d"
+      - "code:match_tx:toggle:*:first_q"
+      - "code:match_tx:toggle:*:first_d"
+      - "code:match_tx:toggle:*:plan_first"
+      - "code:match_tx:toggle:*:kp_next"
+      - "code:match_tx:toggle:*:m_left"
+      - "code:match_tx:toggle:*:m_next"
+      - "code:match_tx:toggle:*:n_rec_q"
+      - "code:match_tx:toggle:*:n_rec_d"
+      - "code:match_tx:toggle:*:n_match_q"
+      - "code:match_tx:toggle:*:n_match_d"
+      - "code:match_top:toggle:*:fend.kp_stored"
+      - "code:match_top:toggle:*:fend.n_matches"
+      - "code:match_top:toggle:*:fend.prev_stored"
+      - "code:match_tx:toggle:*:fend_q.kp_stored"
+      - "code:match_tx:toggle:*:fend_q.n_matches"
+      - "code:match_tx:toggle:*:fend_q.prev_stored"
+      - "code:match_tx:toggle:*:fend_d.kp_stored"
+      - "code:match_tx:toggle:*:fend_d.n_matches"
+      - "code:match_tx:toggle:*:fend_d.prev_stored"
+      - "code:match_kp_filter:toggle:*:cfg_i.feature_limit"
+      - "code:match_regs:toggle:*:cfg_o.feature_limit"
+      - "code:match_regs:toggle:*:cfg_d.feature_limit"
+      - "code:match_regs:toggle:*:live_d.feature_limit"
+      - "code:match_regs:toggle:*:live_q.feature_limit"
+      - "code:match_regs:toggle:*:w_limit"
+      - "code:match_top:toggle:*:cfg.feature_limit"
+    rationale: >-
+      Slot numbers, record and match counts, and feature_limit are bounded by the
+      build's LimitMax, which is 64 in every simulation build of the qualification
+      (FEATURE_LIMIT saturates to LimitMax, REQ-REG-1).  Their bits above 6 (above 7
+      for the 2 x LimitMax packet indices) are therefore 0.  The slot and count fields
+      are sized for LimitMax 4096 (CntW = 13, u16 on the wire).  Those bits toggle in
+      the LimitMax 4096 build: top_default.defaults_modest in the nightly profile, and
+      test_match_top[default] in make test.
+    approved_by: verification lead
+  - what:
+      - "code:eth_udp_tx:toggle:*:s_udp_payload_len_i"
+      - "code:eth_udp_tx:toggle:*:pay_len_q"
+      - "code:eth_udp_tx:toggle:*:pay_len_d"
+      - "code:eth_udp_tx:toggle:*:cnt_q"
+      - "code:eth_udp_tx:toggle:*:cnt_d"
+      - "code:eth_udp_tx:toggle:*:frame_last_q"
+      - "code:eth_udp_tx:toggle:*:frame_last_d"
+      - "code:eth_udp_tx:toggle:*:frame_last_in"
+      - "code:eth_udp_tx:toggle:*:pay_last_q"
+      - "code:eth_udp_tx:toggle:*:pay_last_d"
+      - "code:eth_udp_tx:toggle:*:pay_last_in"
+      - "code:eth_udp_tx:toggle:*:ip_total_len"
+      - "code:eth_udp_tx:toggle:*:udp_len"
+      - "code:match_tx:toggle:*:kp_per"
+    rationale: >-
+      Lengths bounded by tx_max_payload, whose 11 bits (REQ-SYS-3) cap a UDP payload
+      at 2047 bytes and an Ethernet frame at 2089 bytes.  The upper bits of the 16-bit
+      length ports and counters (payload length 15:11, byte counters 16:12, IP and UDP
+      lengths 15:12) are therefore 0 in the core.  eth_udp_tx's block tests use
+      lengths of the same range.  kp_per = (tx_max_payload - 16) / 225 <= 8 leaves its
+      bits 6:4 at 0.
+    approved_by: verification lead
+  - what:
+      - "code:eth_udp_tx:toggle:*:ip_sum"
+      - "code:eth_udp_tx:toggle:*:ip_sum_f1"
+    rationale: >-
+      Carry headroom of the IPv4 header checksum.  ip_sum is 20 bits, for any ten
+      16-bit words.  Three of the header's words are fixed: 0x4500, the DF flag
+      0x4000, and TTL/protocol 0x4011.  With every other word at 0xFFFF and a total
+      length of at most 2075, the sum is at most 0x5CD27 < 2^19, so bit 19 is 0.
+      ip_sum_f1 bit 16 is the carry out of the first fold.  It needs the low half of
+      the sum within 5 of 0xFFFF, and no header of the runs fell in that window.  The
+      second fold that adds the carry back (ip_sum_f2) is covered.
+    approved_by: verification lead
+  - what:
+      - "code:match_tx:toggle:*:fend_bytes"
+      - "code:match_tx:toggle:*:sq_hdr"
+    rationale: >-
+      fend_bytes 31:0 is the FRAME_END payload's reserved u32, which is 0 by REQ-TX-8.
+      Its other hole bits are the u16 count fields bounded as above: counts up to
+      LimitMax, and suppressed or over-limit counts below 2^k for the streams run.
+      sq_hdr 31:23 is bits 15:7 of the header's `first` field, which is at most
+      2 x LimitMax.  sq_hdr 63:55 is bits 15:7 of the packet sequence number, which
+      are counter headroom: fewer than 128 packets a run.
+    approved_by: verification lead
+  - what:
+      - "code:match_engine:toggle:*:d1_x256"
+    rationale: >-
+      d1 x 256 for the ratio test (REQ-MATCH-7) is a left shift by 8, so its bits 7:0
+      are constant 0.
+    approved_by: verification lead
+  - what:
+      - "code:match_kp_filter:toggle:*:g_supp"
+      - "code:match_kp_filter:toggle:*:r2"
+    rationale: >-
+      Bit 1 of a square: n^2 mod 4 is 0 or 1 for every integer n, so bit 1 of dx^2,
+      dy^2 and radius^2 (the suppression distance test, REQ-MATCH-2) is always 0.
+    approved_by: verification lead
+  - what:
+      - "code:prim_secded_enc:toggle:*:g_chk"
+      - "code:prim_secded_dec:toggle:*:g_syn"
+    rationale: >-
+      `mask` of each check or syndrome bit is a row of the Hsiao parity-check matrix,
+      a constant set by elaboration (REQ-HARD-3).  Its bits never change.
+    approved_by: verification lead
+  - what:
+      - "code:match_l1_dist:toggle:*:g_lvl"
+    rationale: >-
+      The adder tree pads the 136 descriptor differences to 256 leaves.  Nodes 5 to 7
+      of level 5 and node 3 of level 6 sum padding zeros only, so all their bits are
+      constant.  Level-5 node 4, level-6 node 2 and level-7 node 1 sum 8 real leaves
+      (indices 128 to 135), at most 8 x 8191 = 65,528 < 2^16, so their bits from 16
+      up are 0.  A level's width (13 + level) is sized for a node of all real leaves.
+    approved_by: verification lead
+  - what:
+      - "code:match_engine:toggle:*:l1_dist"
+    rationale: >-
+      Bit 20 of the distance of ways 1 to 3, which exist only in the P = 4 builds
+      (top_smoke, top_upsets).  It needs a descriptor pair more than 2^20 apart, and
+      only ConfigExtremesTest's all-zeros/all-8191 pair is; that test runs on the
+      P = 1 build, where way 0's bit 20 toggles.  The four ways are instances of the
+      same match_l1_dist, and its own top bit toggles in that test and in
+      regress:l1_dist.distances.
+    approved_by: verification lead
+  - what:
+      - "code:match_engine:toggle:*:g_tree"
+      - "code:match_engine:toggle:*:row_best_q.j1"
+    rationale: >-
+      The engine's way-reduction tree (P = 1 and P = 4 builds).  A leaf is one way's
+      candidate of the row: its d2 is the constant DistInf, and its j1 is the
+      constant way number k.  A merged node's j1 is one of the ways below it, so it is
+      below P.  row_best_q.j1 is a way number (0 to P - 1) held in a slot-wide field,
+      so with P <= 4 its bits from 2 up are 0.
+    approved_by: verification lead
+  - what:
+      - "code:match_fifo:toggle:*:ram_cnt_q"
+      - "code:match_fifo:toggle:*:ram_cnt_d"
+    rationale: >-
+      Words in the FIFO's RAM, not counting the output register: when the FIFO is full
+      (FifoFullTest, count_o = 64) one word sits in the output register, so the RAM
+      holds at most Depth - 1 = 63 and bit 6 stays 0.
+    approved_by: verification lead
+  - what:
+      - "code:match_ecc_ram:toggle:*:g_ecc.held_single"
+      - "code:match_ecc_ram:toggle:*:g_ecc.held_double"
+      - "code:match_ecc_ram:toggle:*:g_ecc.held_bad_q"
+      - "code:match_ecc_ram:toggle:*:g_ecc.held_corr"
+      - "code:match_ecc_ram:toggle:*:g_ecc.g_out_direct.unused_held"
+    rationale: >-
+      The output-hold path of match_ecc_ram exists only with Hold = 1 (the match FIFO,
+      2 lanes).  In the bank RAMs (Hold = 0, 25 lanes, generate branch g_out_direct)
+      these nets are tied off and unused, so they are constant there.  In the FIFO
+      shape, ecc_ram's tests toggle them (regress:ecc_ram, FIFO parameter set).
+    approved_by: verification lead
+
+  - what:
+      - "code:match_tx:toggle:*:unused_eth_err"
+    rationale: >-
+      eth_udp_tx's err_payload_o (a payload longer or shorter than its header said),
+      taken into a lint sink by match_tx.  match_tx always sends exactly the length it
+      declares, so the error never rises in the core.  eth_udp_tx's block test
+      payload_tlast_mismatch raises it (regress:eth_udp_tx, make qualify).
+    approved_by: verification lead
+
+  # ---- toggle: counter headroom -------------------------------------------------------
+  - what:
+      - "code:match_regs:toggle:*:frames_q"
+      - "code:match_regs:toggle:*:frames_d"
+      - "code:match_regs:toggle:*:kp_over_q"
+      - "code:match_regs:toggle:*:kp_over_d"
+      - "code:match_regs:toggle:*:kp_stored_q"
+      - "code:match_regs:toggle:*:kp_stored_d"
+      - "code:match_regs:toggle:*:matches_q"
+      - "code:match_regs:toggle:*:matches_d"
+      - "code:match_regs:toggle:*:clamped_q"
+      - "code:match_regs:toggle:*:clamped_d"
+      - "code:match_regs:toggle:*:stream_err_q"
+      - "code:match_regs:toggle:*:stream_err_d"
+      - "code:match_regs:toggle:*:tx_bytes_q"
+      - "code:match_regs:toggle:*:tx_bytes_d"
+      - "code:match_regs:toggle:*:tx_packets_q"
+      - "code:match_regs:toggle:*:tx_packets_d"
+      - "code:match_regs:toggle:*:ecc_corr_q"
+      - "code:match_regs:toggle:*:ecc_corr_d"
+      - "code:match_regs:toggle:*:ecc_uncorr_q"
+      - "code:match_regs:toggle:*:ecc_uncorr_d"
+      - "code:match_regs:toggle:*:scrub_q"
+      - "code:match_regs:toggle:*:scrub_d"
+      - "code:match_regs:toggle:*:tmr_mism_q"
+      - "code:match_regs:toggle:*:tmr_mism_d"
+      - "code:match_regs:toggle:*:f_kp_over_limit_i"
+      - "code:match_kp_filter:toggle:*:kp_in_o"
+      - "code:match_kp_filter:toggle:*:kp_in_q"
+      - "code:match_kp_filter:toggle:*:kp_in_d"
+      - "code:match_kp_filter:toggle:*:kp_suppressed_o"
+      - "code:match_kp_filter:toggle:*:kp_sup_q"
+      - "code:match_kp_filter:toggle:*:kp_sup_d"
+      - "code:match_kp_filter:toggle:*:kp_over_limit_o"
+      - "code:match_kp_filter:toggle:*:kp_over_q"
+      - "code:match_kp_filter:toggle:*:kp_over_d"
+      - "code:match_top:toggle:*:f_kp_in"
+      - "code:match_top:toggle:*:f_kp_sup"
+      - "code:match_top:toggle:*:f_kp_over"
+      - "code:match_top:toggle:*:fend.kp_suppressed"
+      - "code:match_tx:toggle:*:fend_q.kp_suppressed"
+      - "code:match_tx:toggle:*:fend_d.kp_suppressed"
+      - "code:match_tx:toggle:*:ident_q"
+      - "code:match_tx:toggle:*:ident_d"
+      - "code:match_tx:toggle:*:seq_q"
+      - "code:match_tx:toggle:*:seq_d"
+    rationale: >-
+      Upper bits of event counters: the 32-bit status counters (REQ-STAT-1,
+      REQ-HARD-7), the 32-bit per-frame keypoint counts, and the 16-bit IP
+      identification and packet sequence numbers (REQ-TX-3, REQ-TX-5).  A count
+      reaches bit k only after 2^k events, and the qualification streams have at most
+      65,550 keypoints, about 40 frames and a few hundred packets a run.  Each counter
+      is one saturating adder whose low bits toggle.  The adders' carries into the top
+      bits and their saturation at 2^32 - 1 are driven directly by regs.counters (30
+      frames of random counts up to 2^20, then two frames of 2^32 - 1 keypoints),
+      which make qualify runs.  KeypointFloodTest carries the per-frame keypoint
+      counts past 2^16.
+    approved_by: verification lead
+
+  # ---- toggle: upset-only error nets --------------------------------------------------
+  - what:
+      - "code:match_ecc_ram:toggle:*:g_ecc.fix_double"
+      - "code:match_regs:toggle:*:ecc_corr_i"
+      - "code:match_regs:toggle:*:ecc_uncorr_i"
+      - "code:match_top:toggle:*:ecc_corr_n"
+      - "code:match_top:toggle:*:ecc_uncorr_n"
+    rationale: >-
+      The per-lane double-error flags of lanes 1 to 24 of the bank SECDED words, and
+      the upper bits of the per-cycle event counts (two or more corrections, or
+      uncorrectable words, in one cycle).  The upset tests strike one upset at a time
+      into random words, and their double errors go into lane 0.  The 25 lanes are 25
+      instances of one prim_secded_dec.  Its double-error output is checked for both
+      lane codes by test_prim_secded (a sample of double-bit errors against the
+      exhaustively checked model; make qualify runs it) and in lane 0 of the core.  The
+      count adders are 8 bits wide for up to P + 1 = 5 simultaneous events (bits 7:3
+      are 0 for any input).
+    approved_by: verification lead
+
+  # ---- campaign cross: class x outcome combinations the design cannot produce ---------
+  - what:
+      - "campaign.class_x_outcome.memory/crash"
+      - "campaign.class_x_outcome.descriptor/crash"
+      - "campaign.class_x_outcome.configuration/crash"
+    requirement: REQ-FI-4
+    rationale: >-
+      A crash is an illegal FSM encoding stopped by fi_checks.sv, or a simulator
+      abort.  Only control-class sites hold FSM state.  A memory, descriptor or
+      configuration upset changes data that the next-state functions only compare, and
+      those functions produce named states only.  The control-class campaign of make
+      qualify shows the crash outcome exists (control/crash covered), and
+      test_known_outcomes::test_base_variant_classes predicts one.
+    approved_by: verification lead
+  - what:
+      - "campaign.class_x_outcome.memory/hang"
+      - "campaign.class_x_outcome.descriptor/hang"
+    requirement: REQ-FI-4
+    rationale: >-
+      No loop bound depends on stored data.  A search reads prev_count rows (held in a
+      control-class register), whatever the ring buffer's words say.  match_tx sends
+      the counts of its control registers, whatever the FIFO records, tx buffers or
+      distance pipeline hold.  The descriptor pipeline's valid and side flags were
+      struck directly at five cycles each (70 directed upsets of the l1 valid, side and
+      result-index registers, all masked, latent or SDC).  Hangs come from control
+      state (control/hang covered).
+    approved_by: verification lead
+  - what:
+      - "campaign.class_x_outcome.configuration/detected_uncorrectable"
+    requirement: REQ-FI-4
+    rationale: >-
+      Detection outcomes come from the ECC and TMR status counters.  On the base
+      variant, a configuration upset cannot raise them (they are control-class
+      registers, and nothing feeds them).  On the hardened variant every configuration
+      register is TMR (REQ-HARD-1), so a single upset is always outvoted and counted as
+      corrected.
+    approved_by: verification lead
+  - what:
+      - "campaign.class_x_outcome.configuration/hang"
+    requirement: REQ-FI-4
+    rationale: >-
+      No configuration value can stop the core: every configuration register feeds
+      comparisons (threshold, ratio, radius, feature_limit), header bytes (addresses
+      and ports), or the packet plan.  The plan gives at least one keypoint and one
+      match per packet for any tx_max_payload, even one below 241 that only an upset
+      can produce (match_tx.sv, kp_per and match_per, REQ-TX-6).  The configuration
+      campaign of make qualify (300 upsets) and the base campaign found SDC, latent and
+      masked outcomes only.
+    approved_by: verification lead

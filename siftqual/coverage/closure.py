@@ -197,6 +197,16 @@ def closure(
         if e.id not in reqs:
             problems.append(f"the testplan names {e.id}, which dut/SPEC.md does not define")
 
+    if cdoc is not None:
+        # Every module the code coverage measured answers to some requirement: a
+        # module no coverpoint names would have holes that nobody reviews.
+        mapped = {c[5:] for e in entries for c in e.coverpoints if c.startswith("code:")}
+        for m in cdoc.get("modules", []):
+            if m.get("module") not in mapped:
+                problems.append(
+                    f"code coverage module {m.get('module')} is not a coverpoint of any "
+                    "requirement in the testplan"
+                )
     holes: dict[tuple[str, str], dict[str, Any]] = {}
     used: set[int] = set()
     out_reqs = []

@@ -258,6 +258,19 @@ def test_code_holes_are_named_by_module_file_line_and_what(consistent: dict[str,
     assert all(h["waived"] for h in doc["holes"])
 
 
+def test_module_no_requirement_maps_fails(consistent: dict[str, Path]) -> None:
+    """REQ-SYS-1: a module in the code summary that no coverpoint names is a problem."""
+    modules = {
+        c[5:] for e in load_testplan(TESTPLAN) for c in e.coverpoints if c.startswith("code:")
+    }
+    code_doc = _code(consistent["dir"] / "s3.json", modules | {"stray_block"})
+    rc, doc = _run(consistent, code=code_doc)
+    assert rc == 1
+    assert doc["problems"] == [
+        "code coverage module stray_block is not a coverpoint of any requirement in the testplan"
+    ]
+
+
 def test_waiver_without_rationale_is_rejected(consistent: dict[str, Path]) -> None:
     """REQ-MATCH-3: a waiver with no rationale does not apply, and the check says so."""
     func = _functional(consistent["dir"] / "f2.json", ("features.count.zero",))
