@@ -21,6 +21,7 @@ item (a requirement not covered, a hole without waiver, an input not run).
 from __future__ import annotations
 
 import datetime as _dt
+import fnmatch
 import re
 from pathlib import Path
 from typing import Any
@@ -1211,25 +1212,14 @@ class Builder:
         )
 
     def _waivers(self, sec: Section) -> None:
+        """9.1 the waiver register (one row per waivers.yaml entry, the holes it
+        accepts counted), 9.2 each waived requirement with its waivers, 9.3 each waived
+        hole with its waiver: the rationale is written once, in the register."""
         inp = self.inp
         w = sec.sub("Waivers")
-        wrows = []
-        for r in self.requirements:
-            if r["status"] == "waived" or r.get("waiver"):
-                wrows.append(["requirement", r["id"], r["id"], str(r.get("waiver") or "-"), "-"])
         holes = (inp.closure or {}).get("holes") or []
         for h in holes:
-            if h.get("waived"):
-                wrows.append(
-                    [
-                        f"{h.get('kind')} hole",
-                        str(h.get("what")),
-                        str(h.get("requirement") or "-"),
-                        str(h.get("rationale") or "-"),
-                        "-",
-                    ]
-                )
-            else:
+            if not h.get("waived"):
                 self.open.append(
                     {
                         "kind": f"{h.get('kind')} hole without waiver",
@@ -1237,23 +1227,46 @@ class Builder:
                         "detail": "",
                     }
                 )
-        for x in inp.waivers or []:
+        register = []  # (id, patterns, waiver)
+        for k, x in enumerate(inp.waivers or []):
             what = x.get("what") or x.get("id") or x.get("name") or str(x)
-            wrows.append(
-                [
-                    "waivers.yaml",
-                    str(what),
-                    str(x.get("requirement") or "-"),
-                    str(x.get("rationale") or "-"),
-                    str(x.get("approved_by") or NOT_RECORDED),
-                ]
-            )
+            pats = [str(p) for p in what] if isinstance(what, list) else [str(what)]
+            register.append((f"W-{k + 1:02d}", pats, x))
+
+        def waiver_of(hole: str) -> str:
+            for wid, pats, _ in register:
+                if any(fnmatch.fnmatchcase(hole, p) for p in pats):
+                    return wid
+            return "-"
+
+        waived = [h for h in holes if h.get("waived")]
+        by_hole = {str(h.get("what")): waiver_of(str(h.get("what"))) for h in waived}
+        wrows = [
+            [
+                wid,
+                " ".join(pats),
+                str(sum(1 for v in by_hole.values() if v == wid)),
+                str(x.get("requirement") or "any"),
+                str(x.get("rationale") or "-"),
+                str(x.get("approved_by") or NOT_RECORDED),
+            ]
+            for wid, pats, x in register
+        ]
         if wrows:
             w.add(
                 Table(
-                    ["source", "what", "requirement", "rationale", "approved by"],
+                    [
+                        "waiver",
+                        "holes named (patterns)",
+                        "holes",
+                        "requirement",
+                        "rationale",
+                        "approved by",
+                    ],
                     wrows,
-                    widths=[1.3, 2.5, 1.3, 4, 1.3],
+                    caption="Waiver register (coverage/waivers.yaml): each waiver once, "
+                    "with the number of holes of this run it accepts.",
+                    widths=[0.8, 3.2, 0.6, 1.1, 4.6, 1.1],
                 )
             )
         else:
@@ -1263,6 +1276,37 @@ class Builder:
         unused = (inp.closure or {}).get("unused_waivers") or []
         if unused:
             w.add(Para("Waivers that match no hole: " + ", ".join(map(str, unused)) + ".", "note"))
+        ids_by_rationale = {str(x.get("rationale") or "").strip(): wid for wid, _, x in register}
+        rrows = []
+        for r in self.requirements:
+            if r["status"] == "waived" or r.get("waiver"):
+                text = str(r.get("waiver") or "")
+                ids = [wid for rat, wid in ids_by_rationale.items() if rat and rat in text]
+                rrows.append([r["id"], ", ".join(sorted(ids)) or text or "-"])
+        if rrows:
+            sec.sub("Waived requirements").add(
+                Table(
+                    ["requirement", "waivers applied"],
+                    rrows,
+                    caption="Requirements whose every hole is covered by a waiver (status "
+                    "waived in the traceability matrix).",
+                    widths=[2, 8],
+                )
+            )
+        if waived:
+            hrows = [
+                [str(h.get("kind")), str(h.get("what")), by_hole[str(h.get("what"))]]
+                for h in waived[:MAX_ROWS]
+            ]
+            sec.sub("Waived holes").add(
+                Table(
+                    ["kind", "hole", "waiver"],
+                    hrows,
+                    caption=f"{len(waived)} waived holes, {len(hrows)} listed (all in "
+                    "coverage/closure.json); a toggle hole is one signal, every bit.",
+                    widths=[1.2, 7.6, 1.2],
+                )
+            )
         n = sec.sub("Non-conformances")
         if self.ncr:
             n.add(
