@@ -645,13 +645,13 @@ requirements:
   - pytest:siftqual/tests/test_synth.py::test_tmr_core_keeps_three_flops_per_voted_bit_on_xc7
 - id: REQ-HARD-3
   tests:
-  - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - pytest:dut/match/dv/test_match_ecc_ram.py::test_lint
   - pytest:dut/prim/dv/test_prim_secded.py::test_prim_secded
   - pytest:dut/prim/dv/test_prim_secded.py::test_lint
   - regress:top_upsets.upsets_repaired
   - regress:ecc_ram.fault_free
   also:
+  - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   coverpoints:
   - code:match_ecc_ram
@@ -659,11 +659,11 @@ requirements:
   - code:prim_secded_dec
 - id: REQ-HARD-4
   tests:
-  - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - pytest:fault_injection/tests/test_known_outcomes.py::test_hardened_variant_detects
   - regress:top_upsets.upsets_repaired
   - regress:ecc_ram.single_error_corrected_and_written_back
   also:
+  - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   - pytest:fault_injection/tests/test_campaign.py::test_side_by_side_report
   coverpoints:
@@ -672,21 +672,21 @@ requirements:
   - code:prim_secded_dec
 - id: REQ-HARD-5
   tests:
-  - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - regress:top_upsets.upsets_repaired
   - regress:ecc_ram.scrubber_repairs_idle_words
   also:
+  - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   coverpoints:
   - code:match_ecc_ram
   - code:match_top_cover
 - id: REQ-HARD-6
   tests:
-  - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - pytest:fault_injection/tests/test_known_outcomes.py::test_hardened_variant_detects
   - regress:top_uncorrectable.uncorrectable_flagged
   - regress:ecc_ram.double_error_flagged_never_written_back
   also:
+  - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   coverpoints:
   - code:match_ecc_ram

@@ -351,6 +351,22 @@ waivers:
       are 0 for any input).
     approved_by: verification lead
 
+  # ---- functional: outside the qualification's scope ---------------------------------
+  - what:
+      - "hardened.variant.tmr"
+      - "hardened.variant.ecc"
+    requirement: REQ-HARD-7
+    rationale: >-
+      make qualify regresses the two flight candidates, base and hardened (TMR and
+      ECC together, HW_VARIANT 3).  The tmr-only and ecc-only builds are design-space
+      points for the synthesis trade-off.  They run in make test: test_match_top_harness
+      checks each variant's bytes, counters and cycle stamps against the model and the
+      base variant, and its HW_VARIANT.  Their upset tests are in the nightly profile
+      (siftqual regress --profile nightly --variant tmr|ecc: top_upsets and
+      top_uncorrectable).  Running them in make qualify as well would take it past its
+      20 minutes on two cores.
+    approved_by: verification lead
+
   # ---- campaign cross: class x outcome combinations the design cannot produce ---------
   - what:
       - "campaign.class_x_outcome.memory/crash"

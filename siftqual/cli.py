@@ -193,9 +193,24 @@ def cmd_synth(args: argparse.Namespace) -> int:
     check_shape(args.limit_max, args.ways)
     if args.jobs is not None and args.jobs < 1:
         raise SiftqualError(f"--jobs {args.jobs}: at least 1")
-    targets = _all_or(args.target or ["xc7k410t"], TARGETS)
-    variants = _all_or(args.variant or ["base"], tuple(VARIANTS))
-    runs = [(t, v) for t in targets for v in variants]
+    if args.run:
+        if args.target or args.variant:
+            raise SiftqualError("--run names target and variant: not with --target/--variant")
+        runs = []
+        for pair in args.run:
+            t, _, v = pair.partition(":")
+            if t not in TARGETS or v not in VARIANTS:
+                raise SiftqualError(
+                    f"--run {pair}: expected TARGET:VARIANT, a target of "
+                    f"{', '.join(TARGETS)} and a variant of {', '.join(VARIANTS)}"
+                )
+            if (t, v) not in runs:
+                runs.append((t, v))
+        variants = [v for _, v in runs]
+    else:
+        targets = _all_or(args.target or ["xc7k410t"], TARGETS)
+        variants = _all_or(args.variant or ["base"], tuple(VARIANTS))
+        runs = [(t, v) for t in targets for v in variants]
     shape = {"LimitMax": args.limit_max, "P": args.ways}
     print(
         f"siftqual synth: {len(runs)} run(s), LimitMax={args.limit_max} P={args.ways}",
@@ -299,6 +314,12 @@ def build_parser() -> argparse.ArgumentParser:
         action="append",
         choices=[*VARIANTS, "all"],
         help="base (default), tmr, ecc, hardened; repeatable, or 'all'",
+    )
+    y.add_argument(
+        "--run",
+        action="append",
+        metavar="TARGET:VARIANT",
+        help="one run (e.g. ng-ultra:hardened), repeatable, instead of every --target x --variant",
     )
     y.add_argument("--limit-max", type=int, help="slots per bank (512: the paper's 490 features)")
     y.add_argument("-P", "--ways", type=int, default=1, help="descriptors compared per clock (1)")

@@ -47,10 +47,17 @@ CAMPAIGNS: list[tuple[str, str, int, list[str]]] = [
         ],
     ),
 ]
-#: Variants the smoke regression runs whole, and those that run only the upset tests
-#: (the tmr-only and ecc-only builds: HW_VARIANT and each protection on its own).
+#: Variants the smoke regression runs.  They are the two flight candidates; the
+#: tmr-only and ecc-only builds are design-space points whose equivalence and upset
+#: tests run in make test (test_match_top_harness) and the nightly profile
+#: (`siftqual regress --profile nightly --variant tmr|ecc`): leaving them out keeps
+#: the job within its 20 minutes on two cores.
 SMOKE_VARIANTS = ("base", "hardened")
-UPSET_VARIANTS = ("tmr", "ecc")
+#: The synthesis runs (quick, LimitMax 64): the Kintex-7 base build against the
+#: paper's Table 3, and the NG-Ultra flight target with its hardening overhead.  The
+#: longest run first, so two Yosys processes finish together.  The XC7 hardened run
+#: (abc9 alone takes about 4 minutes on it) is in the README's full table.
+SYNTH_RUNS = ("ng-ultra:hardened", "xc7k410t:base", "ng-ultra:base")
 #: Block-level testlist entries (nightly profile, one seed) run for their code
 #: coverage: they drive each block's inputs beyond what match_top's streams reach
 #: (32-bit counter carries and saturation, the adder tree's widest sums, a full FIFO,
@@ -144,18 +151,14 @@ def run_all(out: Path, quick: bool = False) -> int:
     # After the campaigns: the fault-injection tests reuse their builds.
     pytests = qualification_pytests()
     func_runs = out / "coverage" / "functional-runs"
-    for variant in (*SMOKE_VARIANTS, *UPSET_VARIANTS):
-        only = []
-        if variant in UPSET_VARIANTS:  # entries not on the variant are not scheduled
-            only = ["--test", "top_upsets", "--test", "top_uncorrectable"]
+    for variant in SMOKE_VARIANTS:
         _run(
             steps,
-            f"smoke regression ({variant}{', upset tests' if only else ''})",
+            f"smoke regression ({variant})",
             _siftqual(
                 "regress",
                 "--profile",
                 "smoke",
-                *only,
                 "-j",
                 "2",
                 "--coverage",
@@ -185,7 +188,7 @@ def run_all(out: Path, quick: bool = False) -> int:
         ),
         logs / "regress-blocks.log",
     )
-    regress_dirs = [out / "regress" / v for v in (*SMOKE_VARIANTS, *UPSET_VARIANTS, "blocks")]
+    regress_dirs = [out / "regress" / v for v in (*SMOKE_VARIANTS, "blocks")]
     camp = out / "campaigns"
     dbs: list[Path] = []
     for name, variant, n, extra in CAMPAIGNS:
@@ -247,12 +250,7 @@ def run_all(out: Path, quick: bool = False) -> int:
         _siftqual(
             "synth",
             "--quick",
-            "--target",
-            "all",
-            "--variant",
-            "base",
-            "--variant",
-            "hardened",
+            *(a for r in SYNTH_RUNS for a in ("--run", r)),
             "--json",
             str(out / "synth" / "synth.json"),
         ),

@@ -165,6 +165,9 @@ def _cli(*args: str) -> subprocess.CompletedProcess:
         (["--limit-max", "many"], "invalid int value"),
         (["-P", "3"], "-P 3: a power of two dividing"),
         (["-j", "0"], "--jobs 0"),
+        (["--run", "xc7k410t"], "--run xc7k410t: expected TARGET:VARIANT"),
+        (["--run", "virtex:base"], "--run virtex:base: expected TARGET:VARIANT"),
+        (["--run", "ng-ultra:base", "--target", "all"], "not with --target/--variant"),
     ],
 )
 def test_cli_mistakes_are_one_line_exit_2(args: list[str], needle: str) -> None:

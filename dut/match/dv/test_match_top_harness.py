@@ -28,7 +28,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import match_dv
 
 LIMIT_MAX = 64
-VARIANTS = ("base", "hardened")
+#: Every build variant (siftqual/variants.py): the flight candidates base and hardened,
+#: and the tmr-only and ecc-only design-space points.
+VARIANTS = ("base", "tmr", "ecc", "hardened")
 CFG = PipelineConfig(width=320, height=240).replace(
     feature_limit=40, suppress_radius=2, ratio_enable=True
 )
@@ -62,7 +64,7 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, harness.HarnessR
 
 def test_variants_equal_model_and_base(runs: dict[str, harness.HarnessResult]) -> None:
     """REQ-HARD-8, REQ-MATCH-1..8, REQ-TX-1..9, REQ-STAT-1: bytes and counters equal the
-    model for base and hardened; the hardened build's cycle stamps equal the base's."""
+    model for every variant; each variant's cycle stamps equal the base's."""
     core = MatchCore(CFG, feature_limit_max=LIMIT_MAX)
     expected = core.feed_all(_beats())
     base = runs["base"]
@@ -79,7 +81,7 @@ def test_variants_equal_model_and_base(runs: dict[str, harness.HarnessResult]) -
 
 def test_variant_registers(runs: dict[str, harness.HarnessResult]) -> None:
     """REQ-HARD-7, REQ-REG-1: HW_VARIANT per build, STATUS bit 3 clear, SCRUB_PASSES 0 in
-    the base build and counting in the hardened one (timing-dependent: only > 0)."""
+    a build without ECC and counting in one with it (timing-dependent: only > 0)."""
     reg = harness.REG
     for name, r in runs.items():
         assert set(r.registers) >= set(reg.values()), f"{name}: register dump incomplete"
