@@ -645,12 +645,14 @@ requirements:
   - pytest:siftqual/tests/test_synth.py::test_tmr_core_keeps_three_flops_per_voted_bit_on_xc7
 - id: REQ-HARD-3
   tests:
+  - regress:secded_enc.matches_model
+  - regress:secded_dec.matches_model
   - pytest:dut/match/dv/test_match_ecc_ram.py::test_lint
-  - pytest:dut/prim/dv/test_prim_secded.py::test_prim_secded
   - pytest:dut/prim/dv/test_prim_secded.py::test_lint
   - regress:top_upsets.upsets_repaired
   - regress:ecc_ram.fault_free
   also:
+  - pytest:dut/prim/dv/test_prim_secded.py::test_prim_secded
   - pytest:dut/match/dv/test_match_ecc_ram.py::test_match_ecc_ram
   - pytest:dut/match/dv/test_match_top.py::test_match_top
   coverpoints:

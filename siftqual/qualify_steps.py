@@ -71,6 +71,8 @@ BLOCK_ENTRIES = (
     "fifo",
     "bank_ram",
     "ecc_ram",
+    "secded_enc",
+    "secded_dec",
     "engine_all",
 )
 

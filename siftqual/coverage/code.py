@@ -25,6 +25,7 @@ the instance hierarchy, ``S`` the line span of a block.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import re
@@ -212,16 +213,21 @@ def write_lcov(points: dict[Point, int], path: Path) -> None:
 
 def _is_plumbing(p: Point) -> bool:
     """A non-cover point of the SVA bind file (the checkers' own flops and wires)."""
-    return p.get("t") != "user" and Path(p.get("f")).parent == BIND_DIR
+    return p.get("t") != "user" and (REPO_ROOT / _rel(p.get("f"))).parent == BIND_DIR
 
 
+@functools.cache
 def _rel(path: str) -> str:
-    """``path`` relative to the repository when it lies inside it (waivers name holes
-    by that path, so they hold in any clone), else as recorded."""
-    try:
-        return str(Path(path).resolve().relative_to(REPO_ROOT))
-    except (ValueError, OSError):
-        return path
+    """``path`` relative to the repository (waivers name holes by that path, so they
+    hold in any clone).  A file recorded in another clone (coverage data built
+    elsewhere) is found by its longest tail that exists in this one; a file of no
+    checkout is kept as recorded."""
+    parts = Path(path).parts
+    for i in range(len(parts)):
+        tail = Path(*parts[i:])
+        if not tail.is_absolute() and (REPO_ROOT / tail).is_file():
+            return str(tail)
+    return path
 
 
 def toggle_signal(comment: str) -> str:
@@ -277,7 +283,8 @@ def summarize(
     for p, c in points.items():
         if p.get("t") not in TYPES or _is_plumbing(p):
             continue
-        key = tuple(kv for kv in p.fields if kv[0] not in ("h", "page"))
+        # Folded by the repository-relative file: data from two clones adds up.
+        key = tuple((k, _rel(v) if k == "f" else v) for k, v in p.fields if k not in ("h", "page"))
         folded[(p.module, key)] += c
     mods: dict[str, dict[str, Any]] = {}
     for (mod, key), c in folded.items():

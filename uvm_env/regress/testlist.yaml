@@ -55,6 +55,8 @@ sources:
   kp_filter: [match/rtl/match_pkg.sv, prim/rtl/prim_tmr_reg.sv, match/rtl/match_kp_filter.sv]
   regs: [match/rtl/match_pkg.sv, prim/rtl/prim_tmr_reg.sv, match/rtl/match_regs.sv]
   eth: [prim/rtl/prim_tmr_reg.sv, eth/rtl/eth_udp_tx.sv]
+  secded_enc: [prim/rtl/prim_secded_pkg.sv, prim/rtl/prim_secded_enc.sv]
+  secded_dec: [prim/rtl/prim_secded_pkg.sv, prim/rtl/prim_secded_dec.sv]
   ecc_ram:
     - prim/rtl/prim_secded_pkg.sv
     - match/rtl/match_pkg.sv
@@ -206,6 +208,24 @@ tests:
       - {Width: 1800, Depth: 16, Ecc: 1, Tmr: 0, LaneK: 72, LaneR: 8, Hold: 0}
     internals: true
     seeds: [1, 2]
+
+  # The SECDED encoder and decoder of both lane codes (bank (80,72), FIFO (72,64)):
+  # every single-bit error of sampled codewords, and double errors.
+  - name: secded_enc
+    module: test_prim_secded
+    test_dir: dut/prim/dv
+    toplevel: prim_secded_enc
+    sources: secded_enc
+    testcases: [matches_model]
+    params: [{K: 72, R: 8}, {K: 64, R: 8}]
+
+  - name: secded_dec
+    module: test_prim_secded
+    test_dir: dut/prim/dv
+    toplevel: prim_secded_dec
+    sources: secded_dec
+    testcases: [matches_model]
+    params: [{K: 72, R: 8}, {K: 64, R: 8}]
 
   - name: eth_udp_tx
     module: test_eth_udp_tx

@@ -58,5 +58,7 @@ def run(toplevel: str, srcs: list[Path], test_module: str, parameters: dict[str,
 
 
 def params() -> dict[str, int]:
-    """The build parameters, inside a cocotb test."""
-    return json.loads(os.environ.get(PARAMS_ENV, "{}"))
+    """The build parameters, inside a cocotb test: run()'s, or the regression runner's
+    (``siftqual regress`` hands every job its parameters in MATCH_DV_PARAMS)."""
+    text = os.environ.get(PARAMS_ENV) or os.environ.get("MATCH_DV_PARAMS") or "{}"
+    return json.loads(text)

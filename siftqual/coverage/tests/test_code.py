@@ -190,3 +190,11 @@ def test_mistakes_are_one_line(
     assert code.main([str(d), "-o", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     assert err.startswith("siftqual: error: ") and message in err and err.count("\n") == 1
+
+
+def test_file_of_another_clone_is_named_relative_to_this_one() -> None:
+    """REQ-TX-1: coverage built in another checkout names the same holes (its files are
+    found by their tail); a file of no checkout keeps its recorded path."""
+    other = "/somewhere/else/siftqual/dut/match/rtl/match_tx.sv"
+    assert code._rel(other) == "dut/match/rtl/match_tx.sv"
+    assert code._rel("/nowhere/at/all.sv") == "/nowhere/at/all.sv"
