@@ -345,8 +345,9 @@ waivers:
       uncorrectable words, in one cycle).  The upset tests strike one upset at a time
       into random words, and their double errors go into lane 0.  The 25 lanes are 25
       instances of one prim_secded_dec.  Its double-error output is checked for both
-      lane codes by test_prim_secded (a sample of double-bit errors against the
-      exhaustively checked model; make qualify runs it) and in lane 0 of the core.  The
+      lane codes by regress:secded_dec.matches_model (a sample of double-bit errors
+      against the exhaustively checked model; make qualify runs it) and in lane 0 of
+      the core.  The
       count adders are 8 bits wide for up to P + 1 = 5 simultaneous events (bits 7:3
       are 0 for any input).
     approved_by: verification lead
