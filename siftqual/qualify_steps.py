@@ -5,9 +5,7 @@ its output under one folder, its command, duration and exit status recorded
 in ``commands.json`` (the report's configuration identification lists
 them).  A failing step does not stop the job: the report shows what failed.
 The exit status is 0 only when every step succeeded and the report's verdict
-is a pass.  The quick synthesis starts first and runs in the background at
-the lowest priority (its seconds are its wall time, overlapping the others);
-every other step runs alone.
+is a pass.
 """
 
 from __future__ import annotations
@@ -130,35 +128,6 @@ def _run(
     return r.returncode
 
 
-class _Background:
-    """A step started now at the lowest CPU priority and collected later: it runs on
-    the cycles the foreground steps leave idle (their builds and single-threaded
-    phases), so it adds little to the job's wall time."""
-
-    def __init__(self, name: str, argv: list[str], log: Path) -> None:
-        log.parent.mkdir(parents=True, exist_ok=True)
-        self.name, self.log = name, log
-        self.shown = shlex.join(["siftqual", *argv[3:]] if argv[:3] == _siftqual() else argv)
-        print(f"qualify: {name} (in the background): {self.shown}", flush=True)
-        self.t0 = time.perf_counter()
-        self._f = open(log, "w")  # noqa: SIM115 (closed in wait())
-        self.proc = subprocess.Popen(
-            argv,
-            stdout=self._f,
-            stderr=subprocess.STDOUT,
-            cwd=REPO_ROOT,
-            preexec_fn=lambda: os.nice(19),
-        )
-
-    def wait(self, steps: list[Step]) -> int:
-        rc = self.proc.wait()
-        self._f.close()
-        dt = time.perf_counter() - self.t0
-        steps.append(Step(self.name, self.shown, round(dt, 1), rc))
-        print(f"qualify: {self.name}: exit {rc} after {dt:.0f} s (log {self.log})", flush=True)
-        return rc
-
-
 def run_all(out: Path, quick: bool = False) -> int:
     """Run every step into ``out``; print the report's path."""
     from siftqual.qualify import model_path
@@ -181,17 +150,6 @@ def run_all(out: Path, quick: bool = False) -> int:
         )
     )
 
-    synth = _Background(
-        "synthesis (quick, background)",
-        _siftqual(
-            "synth",
-            "--quick",
-            *(a for r in SYNTH_RUNS for a in ("--run", r)),
-            "--json",
-            str(out / "synth" / "synth.json"),
-        ),
-        logs / "synth.log",
-    )
     # After the campaigns: the fault-injection tests reuse their builds.
     pytests = qualification_pytests()
     func_runs = out / "coverage" / "functional-runs"
@@ -288,7 +246,18 @@ def run_all(out: Path, quick: bool = False) -> int:
         _siftqual("campaign-report", *map(str, dbs), "-o", str(camp)),
         logs / "campaign-report.log",
     )
-    synth.wait(steps)
+    _run(
+        steps,
+        "synthesis (quick)",
+        _siftqual(
+            "synth",
+            "--quick",
+            *(a for r in SYNTH_RUNS for a in ("--run", r)),
+            "--json",
+            str(out / "synth" / "synth.json"),
+        ),
+        logs / "synth.log",
+    )
     cov = out / "coverage"
     _run(
         steps,
