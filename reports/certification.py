@@ -31,6 +31,10 @@ from siftqual.reports import plots
 from siftqual.reports.collect import Inputs
 from siftqual.reports.document import Document, Figure, Para, Section, Table
 
+#: The build variants (siftqual/variants.py); a regression folder of another name
+#: (regress/blocks) is block-level evidence, not a variant.
+_VARIANTS = ("base", "tmr", "ecc", "hardened")
+
 
 def _zero_claim_campaign(identity: dict[str, Any]) -> bool:
     """A campaign the zero-claims apply to: hardened, single-bit upsets, only sites the
@@ -172,10 +176,24 @@ class Builder:
         ]
         return doc
 
+    def _hole_waived(self, name: str) -> bool:
+        """Whether the closure accepted hole ``name`` under a waiver."""
+        holes = (self.inp.closure or {}).get("holes") or []
+        return any(h.get("what") == name and h.get("waived") for h in holes)
+
+    def _module_waived(self, module: str) -> bool:
+        """Whether the closure names holes of ``module`` and accepted every one."""
+        holes = [
+            h
+            for h in (self.inp.closure or {}).get("holes") or []
+            if str(h.get("what", "")).startswith(f"code:{module}:")
+        ]
+        return bool(holes) and all(h.get("waived") for h in holes)
+
     def _scope(self, sec: Section, verdict: str) -> None:
         inp = self.inp
         variants = sorted(
-            {r.variant for r in inp.regressions}
+            {r.variant for r in inp.regressions if r.variant in _VARIANTS}
             | {c["identity"]["variant"] for c in (inp.campaigns or {}).get("campaigns", [])}
             | {r["variant"] for r in (inp.synth or {}).get("results", [])}
         )
@@ -210,7 +228,13 @@ class Builder:
             n = {
                 st: sum(1 for c in cases if c["status"] == st) for st in ("pass", "fail", "skipped")
             }
-            word = "fail" if n["fail"] else ("open" if n["skipped"] else "pass")
+            waived = sum(1 for c in cases if c["status"] == "skipped" and c.get("waived"))
+            if n["fail"]:
+                word = "fail"
+            elif n["skipped"] > waived:
+                word = "open"
+            else:
+                word = "waived" if waived else "pass"
             rows.append(
                 [suite, str(len(cases)), str(n["pass"]), str(n["fail"]), str(n["skipped"]), word]
             )
@@ -219,7 +243,8 @@ class Builder:
                 ["evidence (junit.xml suite)", "checks", "pass", "fail", "skipped", "status"],
                 rows,
                 caption="Verification summary: skipped are requirements not covered or waived, "
-                "holes, and inputs not run; section 9 lists each.",
+                "holes, and inputs not run; a suite whose every skipped check is waived is "
+                "'waived'; section 9 lists each.",
                 status=5,
                 widths=[3, 1, 1, 1, 1, 1],
             )
@@ -390,6 +415,7 @@ class Builder:
                     "name": r["id"],
                     "status": {"pass": "pass", "fail": "fail"}.get(status, "skipped"),
                     "message": f"{word}: {msg}" if msg else word,
+                    "waived": status == "waived",
                 }
             )
             if status == "fail":
@@ -440,7 +466,7 @@ class Builder:
             )
         for r in inp.regressions:
             self._have(f"regress/{r.variant}")
-            known = r.variant in ("base", "tmr", "ecc", "hardened")
+            known = r.variant in _VARIANTS
             s = sec.sub(f"Variant {r.variant}" if known else f"Regression {r.variant}")
             summ = r.summary or {}
             counts = dict(summ.get("counts") or {})
@@ -629,6 +655,8 @@ class Builder:
                         "name": cg,
                         "status": "pass" if not holes else "skipped",
                         "message": ("holes: " + ", ".join(holes)) if holes else "",
+                        "waived": bool(holes)
+                        and all(self._hole_waived(f"{cg}.{b}") for b in holes),
                     }
                 )
             f.add(
@@ -720,11 +748,13 @@ class Builder:
                 )
             for m in cj.get("modules") or []:
                 n = n_holes(m)
+                mod = str(m.get("module"))
                 self.junit.setdefault("code-coverage", []).append(
                     {
-                        "name": str(m.get("module")),
+                        "name": mod,
                         "status": "pass" if not n else "skipped",
                         "message": f"{n} holes" if n else "",
+                        "waived": bool(n) and self._module_waived(mod),
                     }
                 )
             csum = {"total": tot, "modules": len(cj.get("modules") or []), "holes": total_holes}
