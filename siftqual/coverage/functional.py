@@ -42,6 +42,7 @@ import cocotb_coverage
 from cocotb_coverage import coverage as cc
 
 from siftqual.errors import SiftqualError
+from siftqual.fault_injection.outcomes import Outcome
 
 #: Root of every siftqual coverage item in cocotb-coverage's coverage_db.
 ROOT = "siftqual"
@@ -49,17 +50,10 @@ ROOT = "siftqual"
 COVERAGE_DIR_ENV = "SIFTQUAL_COVERAGE_DIR"
 TOOL = f"cocotb-coverage {cocotb_coverage.__version__}"
 
-#: Site classes of fault_injection/sites.py CLASSES and outcomes of fault_injection/outcomes.py.
+#: Site classes of fault_injection/sites.py CLASSES (kept here because sites.py pulls in
+#: the Yosys front end; a test checks the two agree) and the outcomes of outcomes.py.
 SITE_CLASSES = ("memory", "descriptor", "configuration", "control")
-OUTCOMES = (
-    "masked",
-    "latent",
-    "sdc",
-    "detected_corrected",
-    "detected_uncorrectable",
-    "hang",
-    "crash",
-)
+OUTCOMES = tuple(o.value for o in Outcome)
 
 #: Group -> (requirements, {coverpoint: bin labels}); crosses are listed in CROSSES.
 GROUPS: dict[str, tuple[tuple[str, ...], dict[str, tuple[str, ...]]]] = {

@@ -237,3 +237,11 @@ def test_a_real_pyuvm_run_writes_its_database(tmp_path: Path) -> None:
     assert sum(groups["transport"].values()) == 2  # sampled once per run, two coverpoints
     assert sum(groups["hardened"].values()) == 0  # the base build
     assert (REPO_ROOT / "coverage" / "__init__.py").exists() is False
+
+
+def test_campaign_site_classes_are_the_fault_injection_classes() -> None:
+    """REQ-FI-4: the campaign covergroup's site-class bins are exactly the classes the
+    fault-injection code gives its sites (the outcomes come from Outcome itself)."""
+    from siftqual.fault_injection.sites import CLASSES
+
+    assert fc.SITE_CLASSES == CLASSES
