@@ -29,7 +29,6 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from siftqual.errors import SiftqualError
 from siftqual.fault_injection import faults as faultlib
 from siftqual.fault_injection import simulator, stats
 from siftqual.fault_injection.classify import HANG_FACTOR, classify, hang_bound
@@ -38,6 +37,7 @@ from siftqual.fault_injection.orbits import orbit
 from siftqual.fault_injection.sites import SiteTable, design_hash, enumerate_sites
 from siftqual.fault_injection.store import ResultRow, Store
 from siftqual.fault_injection.workload import WorkloadSpec, stimulus_file
+from siftqual.ground.errors import SiftqualError
 
 
 @dataclass

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 from siftqual.fault_injection.outcomes import Outcome
 from siftqual.fault_injection.simulator import RawResult
-from siftqual.harness import REG
+from siftqual.ground.regmap import REG
 
 #: Slack over the golden run's cycles before a run counts as hung.
 HANG_SLACK = 10_000

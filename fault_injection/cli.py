@@ -8,7 +8,7 @@ import sys
 import time
 from pathlib import Path
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 
 
 def _positive(text: str) -> int:
@@ -37,7 +37,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     from siftqual.fault_injection.orbits import ORBITS
     from siftqual.fault_injection.sites import CLASSES, PROTECTIONS
     from siftqual.fault_injection.workload import PHOTOS
-    from siftqual.variants import VARIANTS
+    from siftqual.ground.variants import VARIANTS
 
     c = sub.add_parser("campaign", help="SEU fault-injection campaign on the matching core")
     c.add_argument("--variant", choices=list(VARIANTS), default="base", help="build variant")

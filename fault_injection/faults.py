@@ -31,8 +31,8 @@ from pathlib import Path
 
 import numpy as np
 
-from siftqual.errors import SiftqualError
 from siftqual.fault_injection.sites import Site
+from siftqual.ground.errors import SiftqualError
 
 MODELS = ("sbu", "mbu")
 

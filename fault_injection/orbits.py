@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from enum import StrEnum
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 
 
 class Outcome(StrEnum):

@@ -15,12 +15,12 @@ import json
 from pathlib import Path
 from typing import Any
 
-from siftqual.errors import SiftqualError
 from siftqual.fault_injection import stats
 from siftqual.fault_injection.orbits import ORBITS
 from siftqual.fault_injection.outcomes import FAILURES, Outcome
 from siftqual.fault_injection.sites import design_hash, enumerate_sites
 from siftqual.fault_injection.store import Store
+from siftqual.ground.errors import SiftqualError
 
 
 def summarise_db(db: Path, confidence: float = 0.95) -> dict[str, Any]:

@@ -22,16 +22,19 @@ from pathlib import Path
 
 import numpy as np
 
-from siftqual.cocotb_build import build_lock
-from siftqual.errors import SiftqualError
+from siftqual.dut.match.dv.match_harness import verilate
 from siftqual.fault_injection.sites import SiteTable
-from siftqual.harness import REG, STIMULUS_HEADER, rtl_sources, verilate
-from siftqual.paths import REPO_ROOT
-from siftqual.toolchain import verilator_version
+from siftqual.ground import sources as manifest
+from siftqual.ground.cocotb_build import build_lock
+from siftqual.ground.errors import SiftqualError
+from siftqual.ground.paths import REPO_ROOT
+from siftqual.ground.regmap import REG
+from siftqual.ground.toolchain import verilator_version
 
-HERE = Path(__file__).resolve().parent / "harness"
-HARNESS = HERE / "fi_tb.cpp"
-CHECKS = HERE / "fi_checks.sv"
+#: The harness's core file (fault_injection/harness/fi.core): match_top, the
+#: checks beside it, fi_tb.cpp and the stimulus replay it includes.
+CORE = "siftqual:fi:harness"
+(HARNESS,) = manifest.cpp_sources(CORE)
 BUILD_ROOT = REPO_ROOT / "build" / "fault_injection" / "sim"
 #: Registers that count corrections (dut/SPEC.md REQ-REG-1); their flops are
 #: the sites marked ``correction_counter``.
@@ -65,8 +68,7 @@ def build(table: SiteTable, writable: frozenset[str] = frozenset()) -> Binary:
     and costs about three times the simulation speed.
     """
     h = hashlib.sha256()
-    for p in [*rtl_sources(), HARNESS, STIMULUS_HEADER, CHECKS]:
-        h.update(p.name.encode() + p.read_bytes())
+    h.update(manifest.digest(CORE).encode())
     h.update(table.to_json().encode() + repr(verilator_version()).encode())
     h.update(repr(sorted(writable)).encode())
     out = BUILD_ROOT / f"{table.variant}-{h.hexdigest()[:16]}"
@@ -117,7 +119,7 @@ def _verilate(out: Path, table: SiteTable) -> None:
     verilate(
         out,
         "fi_tb",
-        [out / "sites.vlt", *rtl_sources(), CHECKS, HARNESS],
+        [out / "sites.vlt", *manifest.sources(CORE), HARNESS],
         parameters=table.parameters.items(),
         flags=["--assert"],
         what="the fault-injection harness",
@@ -126,7 +128,7 @@ def _verilate(out: Path, table: SiteTable) -> None:
 
 def _unreachable(exe: Path, sites_file: Path) -> frozenset[str]:
     """Sites whose flip the model loses (their storage is a hidden temporary)."""
-    from siftqual.harness import Stimulus
+    from siftqual.dut.match.dv.match_harness import Stimulus
 
     stim = sites_file.parent / "check-stimulus.bin"
     Stimulus().write(stim)

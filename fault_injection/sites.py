@@ -29,10 +29,11 @@ from collections.abc import Iterable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from siftqual.errors import SiftqualError
-from siftqual.harness import rtl_sources
-from siftqual.paths import REPO_ROOT
-from siftqual.variants import parameters as variant_parameters
+from siftqual.ground import sources as manifest
+from siftqual.ground.errors import SiftqualError
+from siftqual.ground.paths import REPO_ROOT
+from siftqual.ground.toolchain import run_yosys
+from siftqual.ground.variants import parameters as variant_parameters
 
 #: Site classes of issue 5 (dut/SPEC.md REQ-FI-1).
 CLASSES = ("memory", "descriptor", "configuration", "control")
@@ -343,7 +344,7 @@ def parse_rtlil(text: str) -> list[Site]:
 def design_hash(params: dict[str, int]) -> str:
     """Hash of the RTL sources and parameters (cache key of the site table)."""
     h = hashlib.sha256()
-    for p in rtl_sources():
+    for p in manifest.sources(manifest.MATCH_TOP):
         h.update(p.name.encode() + p.read_bytes())
     h.update(json.dumps(params, sort_keys=True).encode())
     return h.hexdigest()[:16]
@@ -351,8 +352,6 @@ def design_hash(params: dict[str, int]) -> str:
 
 def enumerate_sites(variant: str = "base", limit_max: int = 512, ways: int = 1) -> SiteTable:
     """The site table of match_top for a variant, cached under build/fault_injection/."""
-    from siftqual.synth import run_yosys
-
     params = {"LimitMax": limit_max, "P": ways, **variant_parameters(variant)}
     work = REPO_ROOT / "build" / "fault_injection" / "sites" / design_hash(params)
     cached = work / "sites.json"
@@ -363,6 +362,7 @@ def enumerate_sites(variant: str = "base", limit_max: int = 512, ways: int = 1) 
         f"read_slang --threads 1 {gparams} --top match_top {{sources}}\n"
         "hierarchy -top match_top\nproc\nmemory_collect\nwrite_rtlil sites.il\n",
         work,
+        manifest.sources(manifest.MATCH_TOP),
     )
     table = SiteTable(variant, params, parse_rtlil((work / "sites.il").read_text()))
     cached.write_text(table.to_json())

@@ -42,8 +42,8 @@ import numpy as np
 import numpy.typing as npt
 from scipy import stats as sps
 
-from siftqual.errors import SiftqualError
 from siftqual.fault_injection.outcomes import FAILURES, Outcome, parse_outcome
+from siftqual.ground.errors import SiftqualError
 
 FIT_HOURS = 1e9
 """Device-hours per FIT unit: 1 FIT is one failure in 1e9 device-hours."""

@@ -22,8 +22,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from siftqual.errors import SiftqualError
 from siftqual.fault_injection.faults import Fault
+from siftqual.ground.errors import SiftqualError
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);

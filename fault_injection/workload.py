@@ -18,9 +18,9 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from siftqual import harness
-from siftqual.errors import SiftqualError
-from siftqual.paths import REPO_ROOT
+from siftqual.dut.match.dv import match_harness as harness
+from siftqual.ground.errors import SiftqualError
+from siftqual.ground.paths import REPO_ROOT
 from siftqual.uvm_env.camera.mosaic import mosaic_rggb
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import Beat

@@ -26,7 +26,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from siftqual.paths import REPO_ROOT
+from siftqual.ground.paths import REPO_ROOT
 from siftqual.reports import plots
 from siftqual.reports.collect import Inputs
 from siftqual.reports.document import Document, Figure, Para, Section, Table
@@ -281,7 +281,7 @@ class Builder:
             )
         )
         sec.sub("RTL files (SHA-256)").add(
-            Para(f"{len(cfg['rtl'])} files of siftqual.harness.rtl_sources(); id {cfg['rtl_id']}."),
+            Para(f"{len(cfg['rtl'])} files of the matching core (match.core); id {cfg['rtl_id']}."),
             Table(
                 ["file", "SHA-256"], [[r["file"], r["sha256"]] for r in cfg["rtl"]], widths=[2, 4]
             ),

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 
 #: Input name -> path inside QUALIFY_DIR (regressions are found per variant).
 FILES = {
@@ -154,7 +154,7 @@ def _waivers(root: Path) -> tuple[list[dict[str, Any]] | None, Path | None]:
     """coverage/waivers.yaml of the qualify folder, else the repository's."""
     import yaml
 
-    from siftqual.paths import REPO_ROOT
+    from siftqual.ground.paths import REPO_ROOT
 
     for path in (root / "coverage" / "waivers.yaml", REPO_ROOT / "coverage" / "waivers.yaml"):
         if not path.is_file():

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 
 
 class _Parser(argparse.ArgumentParser):
@@ -178,6 +178,7 @@ def cmd_synth(args: argparse.Namespace) -> int:
     """Synthesis resources of the matching core with Yosys, per target and variant."""
     import json
 
+    from siftqual.ground.variants import VARIANTS
     from siftqual.synth import (
         QUICK_LIMIT_MAX,
         TARGETS,
@@ -186,7 +187,6 @@ def cmd_synth(args: argparse.Namespace) -> int:
         report,
         synthesize_many,
     )
-    from siftqual.variants import VARIANTS
 
     if args.limit_max is None:
         args.limit_max = QUICK_LIMIT_MAX if args.quick else 512
@@ -299,7 +299,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_registers(s)
     s.set_defaults(func=cmd_sim)
 
-    from siftqual.variants import VARIANTS  # light; siftqual.synth is not imported here
+    from siftqual.ground.variants import VARIANTS  # light; siftqual.synth is not imported here
 
     synth_targets = ("xc7k410t", "ng-ultra")  # siftqual.synth.TARGETS
     y = sub.add_parser("synth", help="synthesis resources of the matching core (Yosys)")

@@ -19,7 +19,7 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from siftqual.paths import REPO_ROOT
+from siftqual.ground.paths import REPO_ROOT
 
 #: The campaign shape of the qualify job: small frames so that both variants'
 #: builds and a few hundred injections fit the 20-minute budget.  `make bench`

@@ -17,8 +17,8 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from siftqual import harness
-from siftqual.errors import SiftqualError
+from siftqual.dut.match.dv import match_harness as harness
+from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import Beat, MatchCore
 from siftqual.uvm_env.model.record import from_hex

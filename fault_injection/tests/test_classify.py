@@ -5,7 +5,7 @@ from __future__ import annotations
 from siftqual.fault_injection.classify import classify, hang_bound
 from siftqual.fault_injection.outcomes import Outcome
 from siftqual.fault_injection.simulator import RawResult
-from siftqual.harness import REG
+from siftqual.ground.regmap import REG
 
 GOLDEN = [0] * 32
 GOLDEN[REG["KP_IN"] // 4] = 700

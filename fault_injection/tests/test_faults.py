@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from siftqual.errors import SiftqualError
 from siftqual.fault_injection.faults import generate, read_csv, write_csv
 from siftqual.fault_injection.sites import Site
+from siftqual.ground.errors import SiftqualError
 
 SITES = [
     Site("g_way[0].u_ram.mem", "match_bank_ram", "mem", 100, 64, "memory", "ring_buffer"),

@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 from scipy.stats import binom, binomtest
 
-from siftqual.errors import SiftqualError
 from siftqual.fault_injection.orbits import (
     GEO,
     GEO_CREME96,
@@ -37,6 +36,7 @@ from siftqual.fault_injection.stats import (
     upper_bound_zero,
     wilson,
 )
+from siftqual.ground.errors import SiftqualError
 
 # -- outcome classes ----------------------------------------------------------
 

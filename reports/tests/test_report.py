@@ -16,7 +16,7 @@ import pytest
 from junitparser import JUnitXml
 
 from siftqual.cli import main
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 from siftqual.reports.certification import generate, spec_requirements
 
 SECTIONS = (

@@ -3,7 +3,7 @@
 The same DUT (``match_top``, LimitMax 4096) and the same stimulus
 (:func:`siftqual.bench.rtl.workload`, programmed as in ``rtl.py``) run
 
-* in the plain Verilator C++ harness (:mod:`siftqual.harness`), and
+* in the plain Verilator C++ harness (:mod:`siftqual.dut.match.dv.match_harness`), and
 * under cocotb through ``uvm_env/fastpath`` (SV clock, DPI-C source and sink,
   Python waking once per output frame),
 
@@ -29,7 +29,7 @@ from typing import Any
 
 import cocotb
 
-from siftqual.paths import REPO_ROOT
+from siftqual.ground.paths import REPO_ROOT
 
 LIMIT_MAX = 4096
 TARGET_RATIO = 0.5
@@ -136,10 +136,10 @@ def _signal_runner(ways: int) -> tuple[Any, Path]:
 
     from cocotb_tools.runner import get_runner
 
-    from siftqual.harness import rtl_sources
-    from siftqual.toolchain import verilator_env
+    from siftqual.ground import sources as manifest
+    from siftqual.ground.toolchain import verilator_env
 
-    srcs = rtl_sources()
+    srcs = manifest.sources(manifest.MATCH_TOP)
     h = hashlib.sha256(f"{LIMIT_MAX}/{ways}".encode())
     for src in srcs:
         h.update(src.read_bytes())
@@ -196,8 +196,8 @@ def measure(
     ``signal_cycles > 0`` adds the optional per-clock Python figure over that
     many cycles of the same stimulus (the whole run would take minutes).
     """
-    from siftqual import harness
     from siftqual.bench.rtl import workload
+    from siftqual.dut.match.dv import match_harness as harness
     from siftqual.uvm_env.fastpath.bridge import encode_beats
     from siftqual.uvm_env.fastpath.build import TB_TOP, build_dir, runner
     from siftqual.uvm_env.model.config import PipelineConfig

@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from siftqual import harness
-from siftqual.paths import REPO_ROOT
+from siftqual.dut.match.dv import match_harness as harness
+from siftqual.ground.paths import REPO_ROOT
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import Beat, MatchCore
 from siftqual.uvm_env.model.record import pack

@@ -26,7 +26,7 @@ CODE_MODULE = "siftqual.coverage.code"
 def cmd_merge(args: argparse.Namespace) -> int:
     """Merge every run database of the folders (and campaigns) into OUT."""
     from siftqual.coverage.functional import merge, run_files
-    from siftqual.errors import SiftqualError
+    from siftqual.ground.errors import SiftqualError
 
     outdir = args.output.resolve()
     files = [f for f in run_files(args.dirs) if outdir not in f.resolve().parents]

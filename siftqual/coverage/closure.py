@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 
 from .testplan import Entry, Waiver, load_testplan, load_waivers, spec_requirements
 

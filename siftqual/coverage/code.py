@@ -38,8 +38,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NoReturn
 
-from siftqual.errors import SiftqualError
-from siftqual.paths import REPO_ROOT
+from siftqual.ground.errors import SiftqualError
+from siftqual.ground.paths import REPO_ROOT
 
 #: The coverage types of the summary, in its order.
 TYPES = ("line", "toggle", "branch", "user")

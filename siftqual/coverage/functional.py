@@ -41,8 +41,8 @@ from typing import Any
 import cocotb_coverage
 from cocotb_coverage import coverage as cc
 
-from siftqual.errors import SiftqualError
 from siftqual.fault_injection.outcomes import Outcome
+from siftqual.ground.errors import SiftqualError
 
 #: Root of every siftqual coverage item in cocotb-coverage's coverage_db.
 ROOT = "siftqual"

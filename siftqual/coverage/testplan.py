@@ -42,8 +42,8 @@ from typing import Any
 
 import yaml
 
-from siftqual.errors import SiftqualError
-from siftqual.paths import REPO_ROOT
+from siftqual.ground.errors import SiftqualError
+from siftqual.ground.paths import REPO_ROOT
 
 SPEC = REPO_ROOT / "dut" / "SPEC.md"
 TESTPLAN = REPO_ROOT / "coverage" / "testplan.yaml"

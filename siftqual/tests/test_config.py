@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.model.config import FEATURE_LIMIT_MAX, PipelineConfig, parse_size
 
 

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 from siftqual.synth import (
     DEVICES,
     FLOWS,

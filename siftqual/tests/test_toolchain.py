@@ -5,7 +5,7 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-from siftqual.toolchain import (
+from siftqual.ground.toolchain import (
     MIN_VERILATOR,
     run_verilator,
     verilator_env,

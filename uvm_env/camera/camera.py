@@ -14,7 +14,7 @@ from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.net.packets import (
     ETH_MIN_FRAME,

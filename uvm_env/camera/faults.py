@@ -46,7 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.net.packets import (
     GVSP_HEADER_LEN,
     GVSP_LEADER,

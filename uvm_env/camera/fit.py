@@ -14,7 +14,7 @@ from fractions import Fraction
 import cv2
 import numpy as np
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from pyuvm import ConfigDB, uvm_analysis_port, uvm_subscriber
 
-from siftqual.harness import config_writes
+from siftqual.ground.regmap import config_writes
 from siftqual.uvm_env.agents.items import EthFrameItem, KpBeatItem, RegItem
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import Kind, MatchCore

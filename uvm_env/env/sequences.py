@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pyuvm import uvm_sequence
 
-from siftqual.harness import config_writes
+from siftqual.ground.regmap import config_writes
 from siftqual.uvm_env.agents.items import KpFrameItem, RegItem
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import CORE_COUNTERS

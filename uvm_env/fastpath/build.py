@@ -15,21 +15,21 @@ import os
 from pathlib import Path
 from typing import Any
 
-from siftqual.cocotb_build import build_lock
-from siftqual.harness import rtl_sources
-from siftqual.paths import REPO_ROOT
-from siftqual.toolchain import verilator_env, verilator_version
+from siftqual.ground import sources as manifest
+from siftqual.ground.cocotb_build import build_lock
+from siftqual.ground.paths import REPO_ROOT
+from siftqual.ground.toolchain import verilator_env, verilator_version
 
 HERE = Path(__file__).resolve().parent
 TB_TOP = "match_tb_top"
-SV = HERE / "sv" / f"{TB_TOP}.sv"
-C_SRC = HERE / "c" / "sq_fastpath.cpp"
+CORE = "siftqual:dv:fastpath"
+(C_SRC,) = manifest.cpp_sources(CORE)
 BUILD_ROOT = REPO_ROOT / "build" / "sim"
 
 #: The tb top's signals Python may touch (the rest stays optimised).
 VPI_SIGNALS = ("clk_i", "rst_ni", "cycles", "frames_done", "reads_done", "src_empty")
 
-#: Same optimisation as siftqual.harness.build, plus --timing for the SV clock.
+#: Same optimisation as siftqual.dut.match.dv.match_harness.build, plus --timing for the SV clock.
 BUILD_ARGS = [
     "--no-public-flat-rw",
     "--timing",
@@ -59,7 +59,7 @@ def _vlt_text() -> str:
 
 def sources() -> list[Path]:
     """HDL sources in compile order: the RTL (packages first), then the tb top."""
-    return [*rtl_sources(), SV]
+    return manifest.sources(CORE)
 
 
 def build_dir(limit_max: int = 4096, ways: int = 1) -> Path:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 
 #: Largest feature_limit the banks are built for (REQ-MATCH-1).
 FEATURE_LIMIT_MAX = 4096

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.net.checksum import ones_complement_sum
 from siftqual.uvm_env.net.packets import (
     ETH_HEADER_LEN,

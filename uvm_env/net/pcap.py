@@ -17,7 +17,7 @@ from typing import BinaryIO
 
 import dpkt
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 
 LINKTYPE_ETHERNET = 1
 #: Large enough for any jumbo frame the receiver accepts.

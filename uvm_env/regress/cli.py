@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 
 
 def _positive(text: str) -> int:
@@ -83,7 +83,7 @@ def configure(p: argparse.ArgumentParser) -> None:
         help="Verilator code coverage builds (line/branch, toggle, expression, SVA covers);"
         " each job's coverage.dat goes to OUT/coverage/<job-id>.dat",
     )
-    from siftqual.variants import VARIANTS
+    from siftqual.ground.variants import VARIANTS
 
     p.add_argument(
         "--variant",

@@ -25,8 +25,8 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any
 
-from siftqual.cocotb_build import build_lock, ports_vlt
-from siftqual.toolchain import verilator_env
+from siftqual.ground.cocotb_build import build_lock, ports_vlt
+from siftqual.ground.toolchain import verilator_env
 
 #: Environment variable the dut/match/dv tests read their build parameters from.
 PARAMS_ENV = "MATCH_DV_PARAMS"

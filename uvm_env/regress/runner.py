@@ -25,7 +25,8 @@ from typing import Any
 
 from junitparser import Error, Failure, JUnitXml, Skipped, TestCase, TestSuite
 
-from siftqual.errors import SiftqualError
+from siftqual.ground import sources as manifest
+from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.regress import jobs
 from siftqual.uvm_env.regress.testlist import REPO, Entry, params_text
 
@@ -34,9 +35,10 @@ BUILD_ROOT = REPO / "build" / "regress"
 OK = ("pass", "skip")
 DEFAULT_RTL_ROOT = REPO / "dut"
 #: SVA cover properties bound into the coverage builds (coverage/sva/).
-COVER_BINDS = REPO / "coverage" / "sva" / "match_cover.sv"
+(COVER_BINDS,) = manifest.sources("siftqual:cov:match_sva")
 #: Modules the bind file binds a cover module into: a coverage build whose
-#: sources hold one of them compiles the bind file with that module's define.
+#: toplevel instantiates one of them (or is one) compiles the bind file with
+#: that module's define.
 BOUND_MODULES = ("match_kp_filter", "match_engine", "match_tx", "match_top")
 
 
@@ -92,7 +94,7 @@ class Options:
     out: Path | None = None
     rtl_root: Path = DEFAULT_RTL_ROOT
     rerun_failures: bool = True
-    variant: str = "base"  #: siftqual.variants name, merged into every build that takes it
+    variant: str = "base"  #: siftqual.ground.variants name, merged into every build that takes it
     coverage: bool = False  #: coverage builds; each job's coverage.dat to <out>/coverage/
 
 
@@ -171,7 +173,7 @@ def _variant_params(entry: Entry, opt: Options) -> dict[str, int]:
     A block without a ``Tmr``/``Ecc`` parameter (match_bank_ram) is the same
     RTL in every variant and runs unchanged.
     """
-    from siftqual.variants import parameters
+    from siftqual.ground.variants import parameters
 
     wanted = parameters(opt.variant)
     if not wanted:
@@ -184,9 +186,21 @@ def _variant_params(entry: Entry, opt: Options) -> dict[str, int]:
 
 
 def _bound(entry: Entry) -> list[str]:
-    """The modules of ``entry``'s sources that the cover bind file binds into."""
-    stems = {Path(s).stem for s in entry.sources}
-    return [m for m in BOUND_MODULES if m in stems]
+    """The modules under ``entry``'s toplevel that the cover bind file binds into.
+
+    A source set is a whole core, so the toplevel's hierarchy is what counts:
+    the modules named in its file, and in theirs, transitively.
+    """
+    by_stem = {Path(s).stem: DEFAULT_RTL_ROOT / s for s in entry.sources}
+    seen, todo = set(), [entry.toplevel]
+    while todo:
+        m = todo.pop()
+        if m in seen or m not in by_stem:
+            continue
+        seen.add(m)
+        text = re.sub(r"//[^\n]*|/\*.*?\*/", "", by_stem[m].read_text(), flags=re.DOTALL)
+        todo += [s for s in by_stem if s not in seen and re.search(rf"\b{s}\b", text)]
+    return [m for m in BOUND_MODULES if m in seen]
 
 
 def _sources(entry: Entry, rtl_root: Path, coverage: bool = False) -> list[Path]:

@@ -16,7 +16,7 @@ from typing import Any
 
 import yaml
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 
 #: The testlist shipped next to this module (package data).
 TESTLIST = Path(__file__).resolve().parent / "testlist.yaml"
@@ -56,7 +56,7 @@ class Entry:
     timeout: float
     #: The build opens the TMR copies and RAM arrays to VPI (upset injection).
     internals: bool = False
-    #: The siftqual.variants the entry runs on; empty: every variant.
+    #: The siftqual.ground.variants the entry runs on; empty: every variant.
     variants: tuple[str, ...] = ()
     #: Why the entry cannot run (missing module or testcase), or None.
     error: str | None = field(default=None, compare=False)
@@ -103,7 +103,7 @@ def _str_list(where: str, key: str, value: Any) -> tuple[str, ...]:
 
 
 def _variants(where: str, value: Any) -> tuple[str, ...]:
-    from siftqual.variants import VARIANTS
+    from siftqual.ground.variants import VARIANTS
 
     names = _str_list(where, "variants", value)
     bad = [v for v in names if v not in VARIANTS]
@@ -146,6 +146,19 @@ def _missing(test_dir: Path, module: str, testcases: tuple[str, ...]) -> str | N
     if absent:
         return f"testcase(s) {', '.join(absent)} not found in {path}"
     return None
+
+
+def _core_files(where: str, ref: object) -> list[str]:
+    """The files of core ``ref`` relative to dut/ (the default RTL root)."""
+    from siftqual.ground import sources as manifest
+
+    if not isinstance(ref, str):
+        raise SiftqualError(f"{where}: a source set must name a core, not {ref!r}")
+    dut = REPO / "dut"
+    try:
+        return [str(p.relative_to(dut)) for p in manifest.sources(ref)]
+    except ValueError:
+        raise SiftqualError(f"{where}: core {ref} has files outside dut/") from None
 
 
 def load(path: Path | None = None) -> list[Entry]:
@@ -196,7 +209,7 @@ def load(path: Path | None = None) -> list[Entry]:
         if isinstance(src, str):
             if src not in source_sets:
                 raise SiftqualError(f"{where}: unknown source set {src!r}")
-            src = source_sets[src]
+            src = _core_files(where, source_sets[src])
         if not isinstance(src, list) or not src or not all(isinstance(s, str) for s in src):
             raise SiftqualError(f"{where}: 'sources' must be a set name or a list of files")
         profiles = _str_list(where, "profiles", e.get("profiles", ["nightly"]))

@@ -1,7 +1,9 @@
 # Regression testlist of siftqual (read by uvm_env/regress/runner.py).
 #
-# sources: named source sets, paths relative to the RTL root (dut/ by default,
-#   `siftqual regress --rtl-root DIR` points them at another copy).
+# sources: named source sets, each a core (vendor:library:name[:target]) whose
+#   files siftqual.ground.sources lists; they are taken relative to the RTL
+#   root (dut/ by default, `siftqual regress --rtl-root DIR` points them at
+#   another copy).
 # tests: one entry per cocotb test module and build shape.
 #   name       unique, used by --test
 #   module     cocotb test module: MODULE.py in test_dir, or a dotted package
@@ -36,63 +38,18 @@ defaults:
   timeout: 600
 
 sources:
-  l1_dist: [match/rtl/match_pkg.sv, prim/rtl/prim_tmr_reg.sv, match/rtl/match_l1_dist.sv]
-  bank_ram: [match/rtl/match_pkg.sv, match/rtl/match_bank_ram.sv]
-  fifo:
-    - prim/rtl/prim_secded_pkg.sv
-    - match/rtl/match_pkg.sv
-    - prim/rtl/prim_tmr_reg.sv
-    - prim/rtl/prim_secded_enc.sv
-    - prim/rtl/prim_secded_dec.sv
-    - match/rtl/match_bank_ram.sv
-    - match/rtl/match_ecc_ram.sv
-    - match/rtl/match_fifo.sv
-  engine:
-    - match/rtl/match_pkg.sv
-    - prim/rtl/prim_tmr_reg.sv
-    - match/rtl/match_l1_dist.sv
-    - match/rtl/match_engine.sv
-  kp_filter: [match/rtl/match_pkg.sv, prim/rtl/prim_tmr_reg.sv, match/rtl/match_kp_filter.sv]
-  regs: [match/rtl/match_pkg.sv, prim/rtl/prim_tmr_reg.sv, match/rtl/match_regs.sv]
-  eth: [prim/rtl/prim_tmr_reg.sv, eth/rtl/eth_udp_tx.sv]
-  secded_enc: [prim/rtl/prim_secded_pkg.sv, prim/rtl/prim_secded_enc.sv]
-  secded_dec: [prim/rtl/prim_secded_pkg.sv, prim/rtl/prim_secded_dec.sv]
-  ecc_ram:
-    - prim/rtl/prim_secded_pkg.sv
-    - match/rtl/match_pkg.sv
-    - prim/rtl/prim_tmr_reg.sv
-    - prim/rtl/prim_secded_enc.sv
-    - prim/rtl/prim_secded_dec.sv
-    - match/rtl/match_bank_ram.sv
-    - match/rtl/match_ecc_ram.sv
-  tx:
-    - match/rtl/match_pkg.sv
-    - prim/rtl/prim_tmr_reg.sv
-    - eth/rtl/eth_udp_tx.sv
-    - match/rtl/match_tx.sv
-  top:
-    - prim/rtl/prim_secded_pkg.sv
-    - match/rtl/match_pkg.sv
-    - prim/rtl/prim_tmr_reg.sv
-    - prim/rtl/prim_secded_enc.sv
-    - prim/rtl/prim_secded_dec.sv
-    - match/rtl/match_bank_ram.sv
-    - match/rtl/match_ecc_ram.sv
-    - match/rtl/match_fifo.sv
-    - match/rtl/match_l1_dist.sv
-    - match/rtl/match_engine.sv
-    - match/rtl/match_kp_filter.sv
-    - match/rtl/match_regs.sv
-    - match/rtl/match_tx.sv
-    - match/rtl/match_top.sv
-    - eth/rtl/eth_udp_tx.sv
+  # Source sets are cores (their .core files list the files and dependencies);
+  # each entry's toplevel picks its module.
+  match: siftqual:match:top
+  eth: siftqual:eth:udp_tx
+  prim: siftqual:prim:all
 
 tests:
   # ---- smoke: fast builds and the tests that catch a filter or engine slip
   - name: kp_filter
     module: test_match_kp_filter
     toplevel: match_kp_filter
-    sources: kp_filter
+    sources: match
     testcases: [suppression_and_limit, select_corners, malformed_streams, reset_mid_frame]
     params: [{LimitMax: 64}]
     seeds: [1, 2]
@@ -102,7 +59,7 @@ tests:
   - name: engine
     module: test_match_engine
     toplevel: match_engine
-    sources: engine
+    sources: match
     testcases: [ties, threshold_and_ratio_corners]
     params: [{LimitMax: 64, P: 1}]
     profiles: [smoke]
@@ -111,7 +68,7 @@ tests:
   - name: engine_all
     module: test_match_engine
     toplevel: match_engine
-    sources: engine
+    sources: match
     testcases: [random_banks, ties, threshold_and_ratio_corners, empty_bank_and_reset]
     params: [{LimitMax: 64, P: 4}, {LimitMax: 64, P: 1}]
     seeds: [1, 2, 3]
@@ -121,7 +78,7 @@ tests:
   - name: top_smoke
     module: test_match_top
     toplevel: match_top
-    sources: top
+    sources: match
     testcases: [real_images, stream_timing]
     params: [{LimitMax: 64, P: 1}]
     profiles: [smoke]
@@ -132,7 +89,7 @@ tests:
   - name: top_upsets
     module: test_match_top
     toplevel: match_top
-    sources: top
+    sources: match
     testcases: [upsets_repaired]
     params: [{LimitMax: 64, P: 4}]
     internals: true
@@ -144,7 +101,7 @@ tests:
   - name: top_uncorrectable
     module: test_match_top
     toplevel: match_top
-    sources: top
+    sources: match
     testcases: [uncorrectable_flagged]
     params: [{LimitMax: 64, P: 4}]
     internals: true
@@ -156,7 +113,7 @@ tests:
   - name: l1_dist
     module: test_match_l1_dist
     toplevel: match_l1_dist
-    sources: l1_dist
+    sources: match
     testcases: [distances]
     params: [{StageLevels: 3, SideW: 12}]
     seeds: [1, 2]
@@ -164,7 +121,7 @@ tests:
   - name: bank_ram
     module: test_match_bank_ram
     toplevel: match_bank_ram
-    sources: bank_ram
+    sources: match
     testcases: [random_traffic]
     params: [{Width: 1800, Depth: 64}]
     seeds: [1, 2]
@@ -172,7 +129,7 @@ tests:
   - name: fifo
     module: test_match_fifo
     toplevel: match_fifo
-    sources: fifo
+    sources: match
     testcases: [random_push_pop, fall_through_latency]
     params: [{Width: 128, Depth: 6}]
     seeds: [1, 2]
@@ -180,7 +137,7 @@ tests:
   - name: regs
     module: test_match_regs
     toplevel: match_regs
-    sources: regs
+    sources: match
     testcases: [reset_values, saturation, sampling, counters]
     params: [{LimitMax: 64}]
     seeds: [1, 2]
@@ -188,7 +145,7 @@ tests:
   - name: tx
     module: test_match_tx
     toplevel: match_tx
-    sources: tx
+    sources: match
     testcases:
       [empty_frame, packet_boundaries, payload_and_addresses, backpressure, full_rate,
        reset_mid_packet]
@@ -197,7 +154,7 @@ tests:
   - name: ecc_ram
     module: test_match_ecc_ram
     toplevel: match_ecc_ram
-    sources: ecc_ram
+    sources: match
     testcases:
       [fault_free, single_error_corrected_and_written_back, scrubber_repairs_idle_words,
        double_error_flagged_never_written_back]
@@ -215,7 +172,7 @@ tests:
     module: test_prim_secded
     test_dir: dut/prim/dv
     toplevel: prim_secded_enc
-    sources: secded_enc
+    sources: prim
     testcases: [matches_model]
     params: [{K: 72, R: 8}, {K: 64, R: 8}]
 
@@ -223,7 +180,7 @@ tests:
     module: test_prim_secded
     test_dir: dut/prim/dv
     toplevel: prim_secded_dec
-    sources: secded_dec
+    sources: prim
     testcases: [matches_model]
     params: [{K: 72, R: 8}, {K: 64, R: 8}]
 
@@ -238,7 +195,7 @@ tests:
   - name: top
     module: test_match_top
     toplevel: match_top
-    sources: top
+    sources: match
     testcases:
       - real_images
       - random_streams
@@ -255,7 +212,7 @@ tests:
   - name: top_default
     module: test_match_top
     toplevel: match_top
-    sources: top
+    sources: match
     testcases: [defaults_modest]
     params: [{}]
     timeout: 1800
@@ -268,7 +225,7 @@ tests:
     module: siftqual.uvm_env.env.cocotb_tests
     test_dir: uvm_env/env
     toplevel: match_top
-    sources: top
+    sources: match
     testcases:
       [SmokeRealImagesTest, CornerCasesTest, MalformedStreamTest, RegisterChangeTest,
        ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest, KeypointFloodTest,
@@ -281,7 +238,7 @@ tests:
     module: siftqual.uvm_env.env.cocotb_tests
     test_dir: uvm_env/env
     toplevel: match_top
-    sources: top
+    sources: match
     testcases:
       [SmokeRealImagesTest, RandomStreamTest, CornerCasesTest, BackpressureTest,
        MalformedStreamTest, ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest,

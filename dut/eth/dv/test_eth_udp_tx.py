@@ -25,15 +25,15 @@ import pytest
 from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, FallingEdge, RisingEdge
 
-from siftqual import toolchain
-from siftqual.cocotb_build import build_and_test
+from siftqual.ground import sources as manifest
+from siftqual.ground import toolchain
+from siftqual.ground.cocotb_build import build_and_test
 from siftqual.uvm_env.net.checksum import ones_complement_sum
 from siftqual.uvm_env.net.packets import build_udp_frame
 
 DV = Path(__file__).resolve().parent
 ROOT = DV.parents[2]
-RTL = ROOT / "dut" / "eth" / "rtl" / "eth_udp_tx.sv"
-PRIM_TMR = ROOT / "dut" / "prim" / "rtl" / "prim_tmr_reg.sv"
+SOURCES = manifest.sources("siftqual:eth:udp_tx")
 TOP = "eth_udp_tx"
 #: The build's parameters, handed to the simulator process by the wrapper.
 TTL = int(os.environ.get("ETH_UDP_TX_TTL", "64"))
@@ -323,7 +323,7 @@ def test_eth_udp_tx_sim(ttl: int, min_frame: int, tmr: int) -> None:
         params["Tmr"] = 1
     tests, failed = build_and_test(
         TOP,
-        [PRIM_TMR, RTL],
+        SOURCES,
         Path(__file__).stem,
         DV,
         parameters=params,
@@ -337,6 +337,6 @@ def test_lint() -> None:
     also with Tmr = 1."""
     for extra in ([], ["-GTmr=1"]):
         r = toolchain.run_verilator(
-            ["--lint-only", "-Wall", "--top-module", TOP, *extra, str(PRIM_TMR), str(RTL)]
+            ["--lint-only", "-Wall", "--top-module", TOP, *extra, *map(str, SOURCES)]
         )
         assert r.returncode == 0, r.stderr

@@ -20,9 +20,10 @@ from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, Timer
 from cocotb.utils import get_sim_time
 
-from siftqual.cocotb_build import build_and_test, build_dir_for
-from siftqual.cocotb_build import lint as _lint
-from siftqual.harness import COUNTER_REGS, HARDENED_REGS, REG, config_writes
+from siftqual.ground import sources as manifest
+from siftqual.ground.cocotb_build import build_and_test, build_dir_for
+from siftqual.ground.cocotb_build import lint as _lint
+from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, config_writes
 
 # re-exported for the block tests
 __all__ = ["COUNTER_REGS", "HARDENED_REGS", "REG", "config_writes"]
@@ -34,21 +35,14 @@ from siftqual.uvm_env.model.record import pack
 DV = Path(__file__).resolve().parent
 RTL = DV.parent / "rtl"
 REPO = DV.parents[2]
-PKG = RTL / "match_pkg.sv"
-PRIM_RTL = REPO / "dut" / "prim" / "rtl"
-#: The primitives every module may instantiate (REQ-HARD-1, REQ-HARD-3), package first.
-PRIM = [
-    PRIM_RTL / f"{m}.sv"
-    for m in ("prim_secded_pkg", "prim_tmr_reg", "prim_secded_enc", "prim_secded_dec")
-]
-
 #: Environment variable carrying the build parameters to the cocotb side.
 PARAMS_ENV = "MATCH_DV_PARAMS"
 
 
-def sources(*modules: str) -> list[Path]:
-    """The packages, the primitives and the named rtl/ files, in compile order."""
-    return [PKG, *PRIM, *(RTL / f"{m}.sv" for m in modules)]
+def sources() -> list[Path]:
+    """The matching core's files in compile order (dut/match/match.core); the
+    build's toplevel picks its module."""
+    return manifest.sources(manifest.MATCH_TOP)
 
 
 def run(

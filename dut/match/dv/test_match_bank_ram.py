@@ -14,7 +14,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import match_dv
 
 TOP = "match_bank_ram"
-SRCS = match_dv.sources(TOP)
+SRCS = match_dv.sources()
 PARAMS = [{"Width": 1800, "Depth": 64}]
 
 

@@ -20,7 +20,7 @@ import match_dv
 from siftqual.uvm_env.model import secded
 
 TOP = "match_ecc_ram"
-SRCS = match_dv.sources("match_bank_ram", TOP)
+SRCS = match_dv.sources()
 #: The FIFO's shape (Hold) and the bank's (25 lanes, no Hold), small depths.
 PARAMS = [
     {"Width": 128, "Depth": 8, "Ecc": 1, "Tmr": 1, "LaneK": 64, "LaneR": 8, "Hold": 1},

@@ -20,7 +20,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import match_dv
 
 TOP = "match_engine"
-SRCS = match_dv.sources("match_l1_dist", TOP)
+SRCS = match_dv.sources()
 PARAMS = [{"LimitMax": 64, "P": 4}, {"LimitMax": 64, "P": 1}]
 L1_LATENCY = 3  # match_l1_dist at the default StageLevels 3
 INF = (1 << 21) - 1

@@ -15,7 +15,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import match_dv
 
 TOP = "match_fifo"
-SRCS = match_dv.sources("match_bank_ram", "match_ecc_ram", TOP)
+SRCS = match_dv.sources()
 #: The core's FIFO shape, also hardened (REQ-HARD-1, REQ-HARD-3: same behaviour).
 PARAMS = [{"Width": 128, "Depth": 6}, {"Width": 128, "Depth": 6, "Tmr": 1, "Ecc": 1}]
 

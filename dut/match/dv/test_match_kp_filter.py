@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import match_dv
 
 TOP = "match_kp_filter"
-SRCS = match_dv.sources(TOP)
+SRCS = match_dv.sources()
 PARAMS = [{"LimitMax": 64}]
 
 

@@ -19,7 +19,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import match_dv
 
 TOP = "match_l1_dist"
-SRCS = match_dv.sources(TOP)
+SRCS = match_dv.sources()
 PARAMS = [{"StageLevels": 3, "SideW": 12}]
 DMAX = (1 << DESC_BITS) - 1
 

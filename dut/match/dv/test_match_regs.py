@@ -19,7 +19,7 @@ import match_dv
 from match_dv import REG, reg_read, reg_write
 
 TOP = "match_regs"
-SRCS = match_dv.sources(TOP)
+SRCS = match_dv.sources()
 PARAMS = [{"LimitMax": 64}]
 U32 = (1 << 32) - 1
 BASE = PipelineConfig(width=256, height=192)

@@ -24,8 +24,8 @@ from cocotb.triggers import FallingEdge, Timer
 from cocotb.utils import get_sim_time
 from skimage import data
 
-from siftqual import variants
 from siftqual.coverage.functional import FunctionalCoverage, export_run
+from siftqual.ground import variants
 from siftqual.uvm_env.camera.mosaic import mosaic_rggb
 from siftqual.uvm_env.model import secded
 from siftqual.uvm_env.model.config import PipelineConfig
@@ -41,25 +41,7 @@ import match_dv
 from match_dv import REG, reg_read, reg_write
 
 TOP = "match_top"
-SRCS = [
-    match_dv.PKG,
-    *match_dv.PRIM,
-    *(
-        match_dv.RTL / f"{m}.sv"
-        for m in (
-            "match_bank_ram",
-            "match_ecc_ram",
-            "match_fifo",
-            "match_l1_dist",
-            "match_engine",
-            "match_kp_filter",
-            "match_regs",
-            "match_tx",
-            "match_top",
-        )
-    ),
-    match_dv.REPO / "dut" / "eth" / "rtl" / "eth_udp_tx.sv",
-]
+SRCS = match_dv.sources()
 #: Build configurations: the small ones run every test, the default build one.
 BUILDS = {
     "p4": {"LimitMax": 64, "P": 4},

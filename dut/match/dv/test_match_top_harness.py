@@ -20,7 +20,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from siftqual import harness, variants
+from siftqual.dut.match.dv import match_harness as harness
+from siftqual.dut.match.dv import variants
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import MatchCore
 

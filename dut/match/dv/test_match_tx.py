@@ -27,8 +27,9 @@ import numpy as np
 from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, FallingEdge, RisingEdge
 
-from siftqual import toolchain
-from siftqual.cocotb_build import build_and_test
+from siftqual.ground import sources as manifest
+from siftqual.ground import toolchain
+from siftqual.ground.cocotb_build import build_and_test
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.record import RECORD_BYTES
 from siftqual.uvm_env.model.tx import Transmitter, pack_matches, parse_output
@@ -36,12 +37,7 @@ from siftqual.uvm_env.model.types import TxFrame
 
 DV = Path(__file__).resolve().parent
 ROOT = DV.parents[2]
-SOURCES = [
-    ROOT / "dut" / "match" / "rtl" / "match_pkg.sv",
-    ROOT / "dut" / "prim" / "rtl" / "prim_tmr_reg.sv",
-    ROOT / "dut" / "eth" / "rtl" / "eth_udp_tx.sv",
-    ROOT / "dut" / "match" / "rtl" / "match_tx.sv",
-]
+SOURCES = manifest.sources(manifest.MATCH_TOP)
 TOP = "match_tx"
 N_COCOTB_TESTS = 6
 _U16 = 0xFFFF

@@ -15,12 +15,11 @@ import os
 import sys
 from pathlib import Path
 
-from siftqual.cocotb_build import build_and_test
+from siftqual.ground import sources as manifest
+from siftqual.ground.cocotb_build import build_and_test
 
 DV = Path(__file__).resolve().parent
-PRIM_RTL = DV.parent / "rtl"
 REPO = DV.parents[2]
-MATCH_RTL = REPO / "dut" / "match" / "rtl"
 PARAMS_ENV = "PRIM_DV_PARAMS"
 
 MATCH_DV = REPO / "dut" / "match" / "dv"
@@ -32,13 +31,10 @@ from match_dv import internals_vlt, lint  # noqa: E402
 __all__ = ["internals_vlt", "lint", "params", "run", "sources"]
 
 
-def sources(*modules: str) -> list[Path]:
-    """The SECDED package and the named modules (prim/ or match/ rtl), in compile order."""
-    out = [PRIM_RTL / "prim_secded_pkg.sv"]
-    for m in modules:
-        p = PRIM_RTL / f"{m}.sv"
-        out.append(p if p.is_file() else MATCH_RTL / f"{m}.sv")
-    return out
+def sources(*_modules: str) -> list[Path]:
+    """The primitives' files in compile order (dut/prim/prim.core); the build's
+    toplevel picks its module."""
+    return manifest.sources("siftqual:prim:all")
 
 
 def run(toplevel: str, srcs: list[Path], test_module: str, parameters: dict[str, int]) -> None:

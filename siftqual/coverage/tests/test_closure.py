@@ -27,7 +27,7 @@ from siftqual.coverage.testplan import (
     normalise_test,
     spec_requirements,
 )
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 
 #: A requirement ID the SPEC lacks (built, so the traceability test does not see a citation).
 UNKNOWN = "REQ-FI-" + "99"

@@ -18,7 +18,7 @@ from siftqual.cli import main
 from siftqual.coverage import functional as fc
 from siftqual.fault_injection.faults import Fault
 from siftqual.fault_injection.store import ResultRow, Store
-from siftqual.paths import REPO_ROOT
+from siftqual.ground.paths import REPO_ROOT
 
 CFG = {
     "feature_limit": 8,

@@ -6,7 +6,7 @@ import dpkt
 import numpy as np
 import pytest
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.camera.camera import (
     CAMERA_IP,
     CAMERA_MAC,

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.camera.capture import (
     builtin_image,
     images_to_pcap,

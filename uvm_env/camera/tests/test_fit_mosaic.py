@@ -6,7 +6,7 @@ import cv2
 import numpy as np
 import pytest
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.camera.fit import FitTransform, fit, fit_image, to_rgb8
 from siftqual.uvm_env.camera.mosaic import mosaic_rggb
 

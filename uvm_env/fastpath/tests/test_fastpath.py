@@ -16,7 +16,7 @@ import cocotb
 from cocotb.triggers import RisingEdge, with_timeout
 
 from siftqual.bench.rtl import workload
-from siftqual.harness import COUNTER_REGS, REG, config_writes
+from siftqual.ground.regmap import COUNTER_REGS, REG, config_writes
 from siftqual.uvm_env.fastpath.bridge import FastPath, lib
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import Beat, MatchCore
@@ -184,7 +184,7 @@ def test_fastpath() -> None:
 def test_lint() -> None:
     """Verilator --lint-only -Wall of match_tb_top and the RTL under it: no message but
     the testbench-only waivers of sv/match_tb_top.vlt."""
-    from siftqual.toolchain import run_verilator
+    from siftqual.ground.toolchain import run_verilator
     from siftqual.uvm_env.fastpath.build import HERE, TB_TOP, sources
 
     waivers = HERE / "sv" / f"{TB_TOP}.vlt"

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from skimage import data
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.model.config import PipelineConfig, parse_size
 from siftqual.uvm_env.model.constants import (
     CLIP_SHIFT,

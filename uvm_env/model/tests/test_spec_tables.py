@@ -280,7 +280,7 @@ def test_sensor_size_rule(spec):
     assert _one(r"each a multiple of (\d+)", spec.text()).group(1) == "16"
     d = _one(r"(\d+) x (\d+) by default", spec.text())
     assert (PipelineConfig().width, PipelineConfig().height) == (int(d.group(1)), int(d.group(2)))
-    from siftqual.errors import SiftqualError
+    from siftqual.ground.errors import SiftqualError
 
     for w in range(wlo - 32, whi + 33, 8):
         ok = w % 16 == 0 and wlo <= w <= whi

@@ -7,7 +7,7 @@ import dpkt
 import numpy as np
 import pytest
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.tx import (
     FRAME_END,

@@ -6,7 +6,7 @@ import struct
 import dpkt
 import pytest
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.net.pcap import read_frames, write_frames
 
 FRAMES = [bytes([i]) * (60 + 37 * i) for i in range(5)]

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from junitparser import JUnitXml, Skipped
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.regress import cli, jobs, runner, testlist
 
 REPO = Path(__file__).resolve().parents[3]

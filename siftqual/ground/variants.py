@@ -10,7 +10,7 @@ everywhere.
 
 from __future__ import annotations
 
-from siftqual.errors import SiftqualError
+from siftqual.ground.errors import SiftqualError
 
 VARIANTS: dict[str, dict[str, int]] = {
     "base": {},

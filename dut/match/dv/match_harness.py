@@ -17,113 +17,28 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from siftqual.cocotb_build import build_lock
-from siftqual.errors import SiftqualError
-from siftqual.paths import REPO_ROOT
-from siftqual.toolchain import verilator_env, verilator_executable, verilator_version
+from siftqual.ground.cocotb_build import build_lock
+from siftqual.ground.errors import SiftqualError
+from siftqual.ground.paths import REPO_ROOT
+from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, config_writes
+from siftqual.ground.sources import MATCH_TOP, cpp_sources, digest, include_dirs, sources
+from siftqual.ground.toolchain import verilator_env, verilator_executable, verilator_version
+from siftqual.ground.variants import parameters
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import Beat, beat_data
-from siftqual.variants import parameters
 
-RTL_DIRS = (
-    REPO_ROOT / "dut" / "match" / "rtl",
-    REPO_ROOT / "dut" / "eth" / "rtl",
-    REPO_ROOT / "dut" / "prim" / "rtl",
-)
-HARNESS = REPO_ROOT / "dut" / "match" / "dv" / "harness" / "match_top_tb.cpp"
-#: The stimulus replay both C++ harnesses include (this one and
-#: fault_injection/harness/fi_tb.cpp); its folder goes on the include path.
-STIMULUS_HEADER = HARNESS.parent / "sq_stimulus.h"
+HARNESS_CORE = "siftqual:match:top:harness"
+#: The harness .cpp and the stimulus replay both C++ harnesses include (this
+#: one and fault_injection/harness/fi_tb.cpp), from the core file.
+(HARNESS,) = cpp_sources(HARNESS_CORE)
+(STIMULUS_DIR,) = include_dirs(HARNESS_CORE)
+STIMULUS_HEADER = STIMULUS_DIR / "sq_stimulus.h"
 BUILD_ROOT = REPO_ROOT / "build" / "harness"
-
-#: REQ-REG-1 addresses.
-REG = {
-    "ID": 0x00,
-    "CTRL": 0x04,
-    "MATCH_THRESHOLD": 0x08,
-    "FEATURE_LIMIT": 0x0C,
-    "SUPPRESS_RADIUS": 0x10,
-    "RATIO_Q8": 0x14,
-    "TX_SRC_MAC_HI": 0x18,
-    "TX_SRC_MAC_LO": 0x1C,
-    "TX_DST_MAC_HI": 0x20,
-    "TX_DST_MAC_LO": 0x24,
-    "TX_SRC_IP": 0x28,
-    "TX_DST_IP": 0x2C,
-    "TX_PORTS": 0x30,
-    "TX_MAX_PAYLOAD": 0x34,
-    "KP_IN": 0x40,
-    "KP_SUPPRESSED": 0x44,
-    "KP_OVER_LIMIT": 0x48,
-    "KP_STORED": 0x4C,
-    "MATCHES_OUT": 0x50,
-    "FRAMES_OUT": 0x54,
-    "TX_PACKETS": 0x58,
-    "TX_BYTES": 0x5C,
-    "KP_STREAM_ERRORS": 0x60,
-    "CFG_CLAMPED": 0x64,
-    "STATUS": 0x68,
-    "ECC_CORRECTED": 0x6C,
-    "ECC_UNCORRECTABLE": 0x70,
-    "TMR_MISMATCH": 0x74,
-    "SCRUB_PASSES": 0x78,
-    "HW_VARIANT": 0x7C,
-}
-#: Hardened-variant status registers (REQ-HARD-7) under the model's names
-#: (MatchCore.hardened, 0 in a fault-free run of any variant).  SCRUB_PASSES
-#: is timing-dependent and not predicted; HW_VARIANT is a build constant
-#: (hw_variant()).
-HARDENED_REGS = {
-    "ecc_corrected": "ECC_CORRECTED",
-    "ecc_uncorrectable": "ECC_UNCORRECTABLE",
-    "tmr_mismatch": "TMR_MISMATCH",
-}
-#: Status counter registers under the model's counter names (MatchCore.counters).
-COUNTER_REGS = {
-    "kp_in": "KP_IN",
-    "kp_suppressed": "KP_SUPPRESSED",
-    "kp_over_limit": "KP_OVER_LIMIT",
-    "kp_stored": "KP_STORED",
-    "matches_out": "MATCHES_OUT",
-    "frames_out": "FRAMES_OUT",
-    "tx_packets": "TX_PACKETS",
-    "tx_bytes": "TX_BYTES",
-    "kp_stream_errors": "KP_STREAM_ERRORS",
-    "stat_cfg_clamped": "CFG_CLAMPED",
-}
 
 
 def rtl_sources() -> list[Path]:
-    """Every synthesizable file of the block, packages first."""
-    files: list[Path] = []
-    for d in RTL_DIRS:
-        files.extend(sorted(d.glob("*.sv")))
-    return sorted(files, key=lambda p: (not p.name.endswith("_pkg.sv"), p.name))
-
-
-def config_writes(cfg: PipelineConfig) -> list[tuple[int, int]]:
-    """Register writes that program ``cfg`` (REQ-REG-1 encoding)."""
-
-    def mac(m: bytes) -> tuple[int, int]:
-        return int.from_bytes(m[:2], "big"), int.from_bytes(m[2:], "big")
-
-    smh, sml = mac(cfg.tx_src_mac)
-    dmh, dml = mac(cfg.tx_dst_mac)
-    return [
-        (REG["CTRL"], int(cfg.ratio_enable)),
-        (REG["MATCH_THRESHOLD"], cfg.match_threshold),
-        (REG["FEATURE_LIMIT"], cfg.feature_limit),
-        (REG["SUPPRESS_RADIUS"], cfg.suppress_radius),
-        (REG["RATIO_Q8"], cfg.ratio_q8),
-        (REG["TX_SRC_MAC_HI"], smh),
-        (REG["TX_SRC_MAC_LO"], sml),
-        (REG["TX_DST_MAC_HI"], dmh),
-        (REG["TX_DST_MAC_LO"], dml),
-        (REG["TX_SRC_IP"], int.from_bytes(cfg.tx_src_ip, "big")),
-        (REG["TX_DST_IP"], int.from_bytes(cfg.tx_dst_ip, "big")),
-        (REG["TX_PORTS"], (cfg.tx_src_port << 16) | cfg.tx_dst_port),
-        (REG["TX_MAX_PAYLOAD"], cfg.tx_max_payload),
-    ]
+    """Every synthesizable file behind ``match_top``, in compile order (its core file)."""
+    return sources(MATCH_TOP)
 
 
 @dataclass
@@ -189,8 +104,7 @@ def build(limit_max: int = 4096, ways: int = 1, variant: str = "base") -> Path:
     if not any(p.name == "match_top.sv" for p in sources):
         raise SiftqualError("dut/match/rtl/match_top.sv is missing: the RTL is not built yet")
     h = hashlib.sha256()
-    for p in [*sources, HARNESS, STIMULUS_HEADER]:
-        h.update(p.name.encode() + p.read_bytes())
+    h.update(digest(HARNESS_CORE).encode())
     h.update(f"{limit_max}/{ways}/{verilator_version()}".encode())
     if extra:  # the base variant keeps its old cache key
         h.update(repr(sorted(extra.items())).encode())
@@ -255,7 +169,7 @@ def verilator_command(
         "-CFLAGS",
         "-O2",
         "-CFLAGS",
-        f"-I{STIMULUS_HEADER.parent}",
+        f"-I{STIMULUS_DIR}",
         *map(str, files),
     ]
 

@@ -15,8 +15,8 @@ from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 
-from siftqual.paths import REPO_ROOT
-from siftqual.toolchain import run_verilator, verilator_env
+from siftqual.ground.paths import REPO_ROOT
+from siftqual.ground.toolchain import run_verilator, verilator_env
 
 #: cocotb's runner always passes --public-flat-rw; the tests touch only the
 #: top's ports, so the flag is taken back (a control file opens the ports)

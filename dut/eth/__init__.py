@@ -1,0 +1,1 @@
+"""eth (siftqual.dut)."""

@@ -1,0 +1,1 @@
+"""eth dv (siftqual.dut)."""

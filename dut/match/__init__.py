@@ -1,0 +1,1 @@
+"""match (siftqual.dut)."""

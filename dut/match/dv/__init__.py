@@ -1,0 +1,1 @@
+"""match dv (siftqual.dut)."""

@@ -1,0 +1,1 @@
+"""prim dv (siftqual.dut)."""
