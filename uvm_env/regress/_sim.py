@@ -17,6 +17,11 @@ def main(argv: list[str]) -> int:
     """Run the spec's testcase on its build; the cocotb results file is the outcome."""
     from cocotb_tools.runner import get_runner
 
+    from siftqual.ground.lifeline import bind_to_parent
+
+    # The job runs in a session of its own (for its timeout's killpg); tie
+    # it to the regression so that killing the regression ends it too.
+    bind_to_parent()
     spec = json.loads(argv[0])
     # The cocotb side imports the module (and its helpers) from test_dir; the
     # runner hands sys.path to the simulator as PYTHONPATH.

@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from siftqual.ground.cocotb_build import build_lock, ports_vlt
+from siftqual.ground.lifeline import PARENT_ENV
 from siftqual.ground.toolchain import verilator_env
 
 #: Environment variable the dut/match/dv tests read their build parameters from.
@@ -256,6 +257,7 @@ def run_job(spec: dict[str, Any]) -> dict[str, Any]:
     # in the job's own work_dir.
     if env.get("SIFTQUAL_COVERAGE_DIR"):
         env["SIFTQUAL_COVERAGE_DIR"] = str(Path(env["SIFTQUAL_COVERAGE_DIR"]).resolve())
+    env[PARENT_ENV] = str(os.getpid())  # the child ends when this process dies
     cmd = [sys.executable, "-m", "siftqual.uvm_env.regress._sim", json.dumps(spec)]
     t0 = time.monotonic()
     with log.open("w") as out:
