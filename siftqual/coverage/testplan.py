@@ -14,7 +14,7 @@ dut/SPEC.md::
           - code:match_kp_filter        # code coverage of one RTL module
 
 ``tests`` are the qualification evidence: ``make qualify`` runs every one
-of them (siftqual/qualify_steps.py reads this list), and a test of it that
+of them (siftqual/qualify.py reads this list), and a test of it that
 did not run is a hole.  ``also`` lists further tests of the requirement from
 the development regression (``make test``, nightly regress entries): their
 results count when given (a failure fails the requirement), their absence
