@@ -8,8 +8,9 @@ once, in its core file, with the cores it depends on.
 The reader takes the part of CAPI2 this project writes (``name``,
 ``filesets`` with ``files``, ``file_type`` and ``depend``, ``targets`` with
 ``filesets`` and ``toplevel``); the same files are valid input for FuseSoC
-itself.  A dependency names a core by ``vendor:library:name`` (any version),
-optionally with ``:target`` after it (``siftqual:match:top:harness``).
+itself (``fusesoc --cores-root dut core list`` lists them).  A dependency
+names a core by ``vendor:library:name``, with or without a version (any
+version matches); its ``default`` target is taken.
 Files come out dependencies first, each once, in the order written.
 """
 
@@ -111,13 +112,11 @@ def cores(root: Path = REPO_ROOT) -> dict[str, Core]:
 
 
 def _split(ref: str) -> tuple[str, str]:
-    """``vendor:lib:name[:target]`` -> (core name, target)."""
+    """``vendor:lib:name[:version]`` -> (core name, its default target)."""
     parts = ref.split(":")
-    if len(parts) == 3:
-        return ref, "default"
-    if len(parts) == 4:
-        return ":".join(parts[:3]), parts[3]
-    raise SiftqualError(f"bad core reference {ref!r} (vendor:library:name[:target])")
+    if len(parts) not in (3, 4) or not all(parts):
+        raise SiftqualError(f"bad core reference {ref!r} (vendor:library:name[:version])")
+    return ":".join(parts[:3]), "default"
 
 
 def files(ref: str, types: Iterable[str] | None = None) -> list[SourceFile]:

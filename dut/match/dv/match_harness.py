@@ -27,7 +27,7 @@ from siftqual.ground.variants import parameters
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import Beat, beat_data
 
-HARNESS_CORE = "siftqual:match:top:harness"
+HARNESS_CORE = "siftqual:match:harness"
 #: The harness .cpp and the stimulus replay both C++ harnesses include (this
 #: one and fault_injection/harness/fi_tb.cpp), from the core file.
 (HARNESS,) = cpp_sources(HARNESS_CORE)
