@@ -57,4 +57,3 @@ def test_killed_parent_takes_its_simulators_along() -> None:
         time.sleep(0.05)
     assert not _alive(child), "the job's launcher outlived the regression"
     assert not _alive(grandchild), "the simulator outlived the regression"
-
