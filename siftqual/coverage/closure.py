@@ -6,8 +6,15 @@ Per requirement of the testplan (coverage/testplan.yaml, see testplan.py):
 * ``not_covered`` a test of ``tests`` did not run (or only skipped; a test of
   ``also`` may be absent), or a coverpoint has a
   hole no waiver covers, or the requirement has no test and no coverpoint;
-* ``waived``      every hole it has is covered by a written waiver;
+* ``waived``      its verification itself is waived: a test of it did not run
+  and a written waiver accepts that (or nothing of it passed or was covered);
+* ``pass_with_waivers`` every test ran and passed, and the coverage holes it
+  has (functional bins, code points) are each covered by a written waiver;
 * ``pass``        every test passed and every coverpoint is covered.
+
+``level`` says where it was verified (testplan.verification_level): ``rtl``
+when a regress entry of it ran, ``model`` when only pytest-level tests did,
+``none`` when no test of it ran.
 
 Tests are matched against JUnit testcases: ``regress:<entry>.<testcase>`` is a
 ``siftqual regress`` case of classname ``regress.<entry>`` named
@@ -37,7 +44,15 @@ from typing import Any
 
 from siftqual.ground.errors import SiftqualError
 
-from .testplan import Entry, Waiver, load_testplan, load_waivers, spec_requirements
+from .testplan import (
+    LEVEL_NONE,
+    Entry,
+    Waiver,
+    load_testplan,
+    load_waivers,
+    spec_requirements,
+    verification_level,
+)
 
 # ---- test results -------------------------------------------------------------------------------
 
@@ -221,6 +236,7 @@ def closure(
                     "coverpoints": [],
                     "status": "not_covered",
                     "waiver": None,
+                    "level": LEVEL_NONE,
                 }
             )
             continue
@@ -252,6 +268,7 @@ def closure(
             problems.append(f"{rid}: the testplan lists no test and no coverpoint")
         rationales: list[str] = []
         unwaived = 0
+        test_waived = False  # a waiver accepts that a test of it did not run
         for kind, what in req_holes:
             w = _waiver_for(what, rid, good_waivers)
             h = holes.setdefault(
@@ -263,6 +280,7 @@ def closure(
                 problems.append(f"{rid}: {kind} hole {what} has no waiver")
             else:
                 used.add(id(w))
+                test_waived = test_waived or kind == "test"
                 h["rationale"] = h["rationale"] or w.rationale
                 if w.rationale not in rationales:
                     rationales.append(w.rationale)
@@ -271,7 +289,10 @@ def closure(
         elif unwaived or (not e.tests and not e.coverpoints):
             status = "not_covered"
         elif rationales:
-            status = "waived"
+            evidence = any(t["status"] == "pass" for t in tests) or any(
+                p["covered"] for p in points
+            )
+            status = "waived" if test_waived or not evidence else "pass_with_waivers"
         else:
             status = "pass"
         out_reqs.append(
@@ -282,6 +303,7 @@ def closure(
                 "coverpoints": points,
                 "status": status,
                 "waiver": "; ".join(rationales) if rationales else None,
+                "level": verification_level([(t["id"], t["status"]) for t in tests]),
             }
         )
     for h in holes.values():

@@ -20,6 +20,12 @@ the development regression (``make test``, nightly regress entries): their
 results count when given (a failure fails the requirement), their absence
 does not.
 
+The level a test verifies at follows from its kind: a ``regress:`` entry
+simulates the RTL in the regression (``siftqual regress``), a ``pytest:``
+test (also ``synth:`` and ``lint:``) is a model, unit or tool-level test.
+A requirement none of whose run tests is a regress entry is verified on the
+model only (:func:`verification_level`).
+
 ``synth:<test>`` stands for ``pytest:siftqual/tests/test_synth.py::<test>`` and
 ``lint:<path>`` for ``pytest:<path>::test_lint`` (the synthesis and Verilator
 lint evidence of RTL-structural requirements such as REQ-SYS-2).
@@ -86,6 +92,26 @@ def normalise_test(ref: str) -> str:
     if kind == "pytest" and ("::" not in rest or not rest.split("::")[0].endswith(".py")):
         raise SiftqualError(f"test {ref!r}: expected pytest:<path>.py::<test>")
     return ref
+
+
+#: Verification levels of a requirement (closure.json's ``level``).
+LEVEL_RTL = "rtl"  #: a regress entry of it ran: the RTL in the regression
+LEVEL_MODEL = "model"  #: only pytest-level tests of it ran
+LEVEL_NONE = "none"  #: no test of it ran
+
+
+def level_of_test(ref: str) -> str:
+    """``rtl`` for a regress entry, ``model`` for any other (normalised) test reference."""
+    return LEVEL_RTL if ref.startswith("regress:") else LEVEL_MODEL
+
+
+def verification_level(tests: list[tuple[str, str]]) -> str:
+    """The level of a requirement from its (test, status) pairs: a test that did not run
+    or was skipped verifies nothing, a failed one still says where it was verified."""
+    ran = [level_of_test(t) for t, st in tests if st in ("pass", "fail")]
+    if LEVEL_RTL in ran:
+        return LEVEL_RTL
+    return LEVEL_MODEL if ran else LEVEL_NONE
 
 
 @dataclass

@@ -23,9 +23,11 @@ from siftqual.coverage.closure import closure, status_of_test
 from siftqual.coverage.testplan import (
     SPEC,
     TESTPLAN,
+    level_of_test,
     load_testplan,
     normalise_test,
     spec_requirements,
+    verification_level,
 )
 from siftqual.ground.errors import SiftqualError
 
@@ -211,8 +213,64 @@ def test_hole_without_waiver_then_waived(consistent: dict[str, Path]) -> None:
     rc, doc = _run(consistent, functional=func, waivers=waivers)
     assert rc == 0, doc["problems"]
     r = next(r for r in doc["requirements"] if r["id"] == "REQ-MATCH-3")
-    assert r["status"] == "waived" and r["waiver"] == "covered by the dv kp_filter test instead"
+    # Its tests passed; only a coverage hole is waived: a pass with waivers, not a waiver
+    # of the requirement's verification.
+    assert r["status"] == "pass_with_waivers"
+    assert r["waiver"] == "covered by the dv kp_filter test instead"
     assert doc["holes"][0]["waived"] is True
+
+
+def _waive(cs: dict[str, Path], what: str, req: str) -> Path:
+    path = cs["dir"] / "waivers.yaml"
+    w = {"what": what, "requirement": req, "rationale": "why", "approved_by": "lead"}
+    path.write_text(yaml.safe_dump({"waivers": [w]}))
+    return path
+
+
+def test_waived_test_waives_the_requirement(consistent: dict[str, Path]) -> None:
+    """REQ-SYS-1 with a test that did not run and a waiver for it: its verification itself
+    is waived (status waived), not a pass with waivers."""
+    entries = load_testplan(TESTPLAN)
+    sys1 = next(e for e in entries if e.id == "REQ-SYS-1").tests[0]
+    tests = sorted({t for e in entries for t in e.tests} - {sys1})
+    j = _junit(consistent["dir"] / "j3.xml", tests)
+    rc, doc = _run(consistent, junit=j, waivers=_waive(consistent, sys1, "REQ-SYS-1"))
+    assert rc == 0, doc["problems"]
+    by = {r["id"]: r for r in doc["requirements"]}
+    assert by["REQ-SYS-1"]["status"] == "waived"
+    assert by["REQ-SYS-1"]["waiver"] == "why"
+    assert by["REQ-SYS-3"]["status"] == "pass"
+
+
+def test_level_is_rtl_only_when_a_regress_entry_ran(consistent: dict[str, Path]) -> None:
+    """REQ-MATCH-6 has regress entries (rtl); REQ-RX-1 only pytest tests (model); a
+    requirement whose tests did not run was verified at no level."""
+    rc, doc = _run(consistent)
+    assert rc == 0
+    by = {r["id"]: r for r in doc["requirements"]}
+    assert by["REQ-MATCH-6"]["level"] == "rtl"
+    assert by["REQ-RX-1"]["level"] == "model"
+    entries = load_testplan(TESTPLAN)
+    m6 = next(e for e in entries if e.id == "REQ-MATCH-6")
+    regress = {t for t in [*m6.tests, *m6.also] if t.startswith("regress:")}
+    tests = sorted({t for e in entries for t in e.tests} - regress)
+    rc, doc = _run(consistent, junit=_junit(consistent["dir"] / "j4.xml", tests))
+    by = {r["id"]: r for r in doc["requirements"]}
+    assert by["REQ-MATCH-6"]["level"] == ("model" if set(m6.tests) - regress else "none")
+    rx1 = next(e for e in entries if e.id == "REQ-RX-1")
+    tests = sorted({t for e in entries for t in e.tests} - set(rx1.tests))
+    rc, doc = _run(consistent, junit=_junit(consistent["dir"] / "j5.xml", tests))
+    assert {r["id"]: r for r in doc["requirements"]}["REQ-RX-1"]["level"] == "none"
+
+
+def test_verification_level_rules() -> None:
+    """A failed regress entry still verified at RTL; skipped and not run count nothing."""
+    rtl, model = "regress:engine.ties", "pytest:a/test_b.py::test_c"
+    assert level_of_test(rtl) == "rtl" and level_of_test(model) == "model"
+    assert verification_level([(rtl, "fail"), (model, "pass")]) == "rtl"
+    assert verification_level([(rtl, "skipped"), (model, "pass")]) == "model"
+    assert verification_level([(rtl, "not_run"), (model, "not_run")]) == "none"
+    assert verification_level([]) == "none"
 
 
 def test_code_holes_are_named_by_module_file_line_and_what(consistent: dict[str, Path]) -> None:
