@@ -15,18 +15,27 @@
 ``commands.json``                  the qualify job's steps
 =================================  ==========================================
 
-An input that is absent is ``None`` (the report says "not run"); one that
-exists but cannot be read is a :class:`SiftqualError` (one line).
+Each input is parsed once, here, into the types of ``inputs_*.py``; the
+sections read those, never the raw JSON.  An input that is absent is
+``None`` (the report says "not run"); one that exists but cannot be read,
+or whose fields have the wrong type, is a :class:`SiftqualError` (one line).
 """
 
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from siftqual.ground.errors import SiftqualError
+from siftqual.ground.variants import VARIANTS
+from siftqual.reports import inputs_campaigns, inputs_closure, inputs_evidence, inputs_runs
+from siftqual.reports.inputs_campaigns import Campaigns
+from siftqual.reports.inputs_closure import Closure, Waiver
+from siftqual.reports.inputs_evidence import CodeCoverage, Functional, Model, Synthesis
+from siftqual.reports.inputs_runs import Junit, Regression, Step, read_junit
 
 #: Input name -> path inside QUALIFY_DIR (regressions are found per variant).
 FILES = {
@@ -40,16 +49,50 @@ FILES = {
     "pytest": "pytest/junit.xml",
 }
 
+#: Input name -> (what it is, the command that produces it): the "not run" lines of
+#: the sections and the open items of the verdict, in section order.
+EXPECTED = {
+    "regressions": (
+        "regression (regress/<variant>/)",
+        "siftqual regress --profile smoke --variant base --out regress/base",
+    ),
+    "closure": (
+        "requirement closure (coverage/closure.json)",
+        "siftqual coverage closure ... -o coverage/closure.json",
+    ),
+    "functional": (
+        "functional coverage (coverage/functional.json)",
+        "siftqual coverage merge RUNS -o coverage",
+    ),
+    "code": (
+        "code coverage (coverage/code/summary.json)",
+        "siftqual coverage code regress/*/coverage -o coverage/code",
+    ),
+    "campaigns": (
+        "fault campaigns (campaigns/campaigns.json)",
+        "siftqual campaign-report base.sqlite hardened.sqlite -o campaigns",
+    ),
+    "synth": (
+        "synthesis (synth/synth.json)",
+        "siftqual synth --quick --target all --variant base --variant hardened "
+        "--json synth/synth.json",
+    ),
+    "model": (
+        "model path figures (model/summary.json)",
+        "siftqual qualify --out QUALIFY_DIR",
+    ),
+}
 
-@dataclass
-class Regression:
-    """One ``siftqual regress --out`` folder."""
-
-    variant: str
-    folder: Path
-    summary: dict[str, Any] | None
-    junit: dict[str, Any] | None  #: counts and failures read from junit.xml
-    command: str | None  #: command.txt or the summary's "command", if recorded
+#: How each JSON input is parsed.
+_PARSERS: dict[str, Callable[[Any, Path], Any]] = {
+    "campaigns": inputs_campaigns.campaigns,
+    "synth": inputs_evidence.synthesis,
+    "functional": inputs_evidence.functional,
+    "code": inputs_evidence.code,
+    "closure": inputs_closure.closure,
+    "model": inputs_evidence.model,
+    "commands": inputs_runs.steps,
+}
 
 
 @dataclass
@@ -58,15 +101,15 @@ class Inputs:
 
     root: Path
     regressions: list[Regression] = field(default_factory=list)
-    campaigns: dict[str, Any] | None = None
-    synth: dict[str, Any] | None = None
-    functional: dict[str, Any] | None = None
-    code: dict[str, Any] | None = None
-    closure: dict[str, Any] | None = None
-    model: dict[str, Any] | None = None
-    commands: list[dict[str, Any]] | None = None
-    pytest: dict[str, Any] | None = None
-    waivers: list[dict[str, Any]] | None = None
+    campaigns: Campaigns | None = None
+    synth: Synthesis | None = None
+    functional: Functional | None = None
+    code: CodeCoverage | None = None
+    closure: Closure | None = None
+    model: Model | None = None
+    commands: list[Step] | None = None
+    pytest: Junit | None = None
+    waivers: list[Waiver] | None = None
     waivers_file: Path | None = None
     found: list[str] = field(default_factory=list)  #: relative paths read
 
@@ -76,10 +119,31 @@ class Inputs:
         if txt.is_file():
             return txt.read_text().strip() or None
         for s in self.commands or []:
-            name = str(s.get("step", "")).lower()
+            name = s.step.lower()
             if step_words and all(w in name for w in step_words):
-                return s.get("command") or None
+                return s.command or None
         return None
+
+    def step(self, name: str) -> Step | None:
+        """The qualify step of exactly this name."""
+        return next((s for s in self.commands or [] if s.step == name), None)
+
+    def missing(self) -> list[tuple[str, str]]:
+        """(what, command) of every expected input that is not there, in section order."""
+        absent = {
+            "regressions": not self.regressions,
+            "campaigns": self.campaigns is None or not self.campaigns.campaigns,
+            **{
+                k: getattr(self, k) is None
+                for k in EXPECTED
+                if k not in ("regressions", "campaigns")
+            },
+        }
+        return [EXPECTED[k] for k in EXPECTED if absent[k]]
+
+    def is_missing(self, name: str) -> bool:
+        """Whether input ``name`` (a key of EXPECTED) is not there."""
+        return EXPECTED[name] in self.missing()
 
 
 def read_json(path: Path) -> Any:
@@ -92,65 +156,15 @@ def read_json(path: Path) -> Any:
         raise SiftqualError(f"{path}: not a text file") from exc
 
 
-def read_junit(path: Path) -> dict[str, Any]:
-    """Counts, time and the non-passing testcases of a JUnit XML file."""
-    from junitparser import Error, Failure, JUnitXml, Skipped
-
-    try:
-        xml = JUnitXml.fromfile(str(path))
-    except Exception as exc:  # junitparser raises lxml/ElementTree errors
-        raise SiftqualError(f"{path}: not a JUnit XML file ({exc})") from exc
-    suites = [xml] if xml._tag == "testsuite" else list(xml)
-    out: dict[str, Any] = {"tests": 0, "failures": 0, "errors": 0, "skipped": 0, "time": 0.0}
-    bad: list[dict[str, str]] = []
-    cases: list[dict[str, Any]] = []
-    for suite in suites:
-        out["time"] += float(suite.time or 0.0)
-        for case in suite:
-            out["tests"] += 1
-            status, message = "pass", ""
-            for r in case.result:
-                if isinstance(r, Failure):
-                    status = "fail"
-                elif isinstance(r, Error):
-                    status = "error"
-                elif isinstance(r, Skipped):
-                    status = "skipped"
-                message = (r.message or r.text or "").strip().splitlines()[0:1]
-                message = message[0] if message else ""
-            key = {"pass": None, "fail": "failures", "error": "errors", "skipped": "skipped"}
-            if key[status]:
-                out[key[status]] += 1
-            row = {
-                "suite": suite.name or "",
-                "name": f"{case.classname}.{case.name}" if case.classname else str(case.name),
-                "status": status,
-                "time": float(case.time or 0.0),
-                "message": message,
-            }
-            cases.append(row)
-            if status in ("fail", "error"):
-                bad.append(row)
-    out["time"] = round(out["time"], 3)
-    out["failed"] = bad
-    out["cases"] = cases
-    return out
-
-
 def _regression(variant: str, folder: Path) -> Regression:
     summary = read_json(folder / "summary.json") if (folder / "summary.json").is_file() else None
     if summary is not None and not isinstance(summary, dict):
         raise SiftqualError(f"{folder / 'summary.json'}: not a regression summary")
     junit = read_junit(folder / "junit.xml") if (folder / "junit.xml").is_file() else None
-    command = None
-    if (folder / "command.txt").is_file():
-        command = (folder / "command.txt").read_text().strip() or None
-    elif summary and summary.get("command"):
-        command = str(summary["command"])
-    return Regression(variant, folder, summary, junit, command)
+    return inputs_runs.regression(variant, folder, summary, junit)
 
 
-def _waivers(root: Path) -> tuple[list[dict[str, Any]] | None, Path | None]:
+def _waivers(root: Path) -> tuple[list[Waiver] | None, Path | None]:
     """coverage/waivers.yaml of the qualify folder, else the repository's."""
     import yaml
 
@@ -163,17 +177,20 @@ def _waivers(root: Path) -> tuple[list[dict[str, Any]] | None, Path | None]:
             data = yaml.safe_load(path.read_text())
         except yaml.YAMLError as exc:
             raise SiftqualError(f"{path}: not valid YAML ({exc})") from exc
-        if isinstance(data, dict):
-            data = data.get("waivers", [data])
-        rows = []
-        for w in data or []:
-            rows.append(w if isinstance(w, dict) else {"what": str(w)})
-        return rows, path
+        return inputs_closure.waivers(data), path
     return None, None
 
 
+def _throughputs(inp: Inputs) -> None:
+    """Each campaign's throughput, from its own summary (the campaign run timed it)."""
+    for c in inp.campaigns.campaigns if inp.campaigns else []:
+        path = inputs_campaigns.own_summary(inp.root, c)
+        if path is not None:
+            c.throughput = inputs_campaigns.throughput(read_json(path), path, c)
+
+
 def collect(root: Path) -> Inputs:
-    """Read every input that exists under ``root``."""
+    """Read and parse every input that exists under ``root``."""
     if not root.exists():
         raise SiftqualError(f"{root}: no such qualify folder (run 'siftqual qualify' first)")
     if not root.is_dir():
@@ -183,17 +200,14 @@ def collect(root: Path) -> Inputs:
         path = root / rel
         if not path.is_file():
             continue
-        value = read_junit(path) if path.suffix == ".xml" else read_json(path)
-        kind = list if name == "commands" else dict
-        if not isinstance(value, kind):
-            raise SiftqualError(f"{path}: expected a JSON {kind.__name__}")
+        value = read_junit(path) if path.suffix == ".xml" else _PARSERS[name](read_json(path), path)
         setattr(inp, name, value)
         inp.found.append(rel)
     legacy = root / "summary.json"  # a model-path-only `siftqual qualify` wrote it at the top
     if inp.model is None and legacy.is_file():
         value = read_json(legacy)
         if isinstance(value, dict) and ("pairs" in value or "speed" in value):
-            inp.model = value
+            inp.model = inputs_evidence.model(value, legacy)
             inp.found.append("summary.json")
     regress = root / "regress"
     if regress.is_dir():
@@ -201,13 +215,14 @@ def collect(root: Path) -> Inputs:
             if (folder / "summary.json").is_file() or (folder / "junit.xml").is_file():
                 inp.regressions.append(_regression(folder.name, folder))
                 inp.found.append(f"regress/{folder.name}/")
-    order = {"base": 0, "tmr": 1, "ecc": 2, "hardened": 3}
-    inp.regressions.sort(key=lambda r: (order.get(r.variant, 9), r.variant))
+    order = {v: i for i, v in enumerate(VARIANTS)}
+    inp.regressions.sort(key=lambda r: (order.get(r.variant, len(order)), r.variant))
     if not inp.found:
         raise SiftqualError(
             f"{root}: none of the qualify inputs (regress/<variant>/, "
             + ", ".join(FILES.values())
             + ") is there; is this the folder 'siftqual qualify --out' wrote?"
         )
+    _throughputs(inp)
     inp.waivers, inp.waivers_file = _waivers(root)
     return inp

@@ -1,8 +1,8 @@
 """The report as data: sections of paragraphs, tables and figures.
 
 The HTML and the PDF are two renderings of one :class:`Document`, so they
-cannot disagree.  Cell text is plain; a status cell (pass, fail, not
-covered, waived, not run) is coloured by both renderers alike.
+cannot disagree.  Cell text is plain; a status cell (pass, pass with
+waivers, fail, not covered, waived, not run) is coloured by both renderers alike.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from pathlib import Path
 #: Status words that renderers colour.
 STATUS_CLASS = {
     "pass": "ok",
+    "pass with waivers": "ok",
     "fail": "bad",
     "error": "bad",
     "timeout": "bad",

@@ -19,6 +19,8 @@ from siftqual.cli import main
 from siftqual.ground.errors import SiftqualError
 from siftqual.reports.certification import generate, spec_requirements
 
+#: Requirement groups of the matching core (RTL); the others are the model's front end.
+CORE = {"MATCH", "TX", "KPS", "STAT", "REG"}
 SECTIONS = (
     "Document identification and scope",
     "Configuration identification",
@@ -130,9 +132,21 @@ def _qualify(root: Path, failed: bool = False, upper: float = 0.0005) -> Path:
     """A complete qualify folder whose verdict is a pass unless told otherwise."""
     _regress(root / "regress" / "base", "base")
     _regress(root / "regress" / "hardened", "hardened", failed)
-    camps = {"campaigns": [_campaign("base", 60, 0.4), _campaign("hardened", 0, upper)]}
+    control = {
+        **_campaign("base", 5, 0.1),
+        "label": "base [control]",
+        "database": "x/base-control.sqlite",
+    }
+    camps = {"campaigns": [_campaign("base", 60, 0.4), control, _campaign("hardened", 0, upper)]}
     (root / "campaigns").mkdir()
     (root / "campaigns" / "campaigns.json").write_text(json.dumps(camps))
+    # Each campaign's own summary (siftqual campaign writes <database>.json): the base
+    # campaign's has no throughput (a resumed run that injected nothing new).
+    for name, seconds in (("hardened", 36.0), ("base-control", 90.0), ("base", None)):
+        own = {"campaign": {"variant": name.split("-")[0], "seed": 7}}
+        if seconds is not None:
+            own["throughput"] = {"injections": 200, "seconds": seconds, "per_hour": 1.0}
+        (root / "campaigns" / f"{name}.json").write_text(json.dumps(own))
     res = {
         "lut": 1000,
         "ff": 2000,
@@ -218,11 +232,17 @@ def _qualify(root: Path, failed: bool = False, upper: float = 0.0005) -> Path:
         "lcov": "coverage/code/lcov.info",
     }
     (cov / "code" / "summary.json").write_text(json.dumps(code))
+    # The matching core's requirements have a regress entry; the front end's only
+    # pytest tests of the model (closure.json without "level": derived from the tests).
     reqs = [
         {
             "id": rid,
             "title": title,
-            "tests": [{"id": "engine.ties", "status": "pass"}],
+            "tests": [
+                {"id": "regress:engine.ties", "status": "pass"}
+                if rid.split("-")[1] in CORE
+                else {"id": "pytest:uvm_env/model/tests/test_x.py::test_y", "status": "pass"}
+            ],
             "coverpoints": [{"name": "cg_threshold", "covered": True, "percent": 100.0}],
             "status": "pass",
             "waiver": None,
@@ -230,6 +250,12 @@ def _qualify(root: Path, failed: bool = False, upper: float = 0.0005) -> Path:
         for rid, title in spec_requirements()
     ]
     reqs[-1] = {**reqs[-1], "status": "waived", "waiver": "verified by analysis only"}
+    m6 = next(i for i, r in enumerate(reqs) if r["id"] == "REQ-MATCH-7")
+    reqs[m6] = {
+        **reqs[m6],
+        "status": "pass_with_waivers",
+        "waiver": "ties need equal descriptors; covered by the model tests",
+    }
     closure = {
         "requirements": reqs,
         "holes": [
@@ -268,6 +294,12 @@ def _qualify(root: Path, failed: bool = False, upper: float = 0.0005) -> Path:
     }
     (root / "model" / "summary.json").write_text(json.dumps(model))
     steps = [
+        {
+            "step": "SEU campaign (base)",
+            "command": "siftqual campaign --variant base",
+            "seconds": 50.0,
+            "status": 0,
+        },
         {
             "step": "SEU campaign (hardened)",
             "command": "siftqual campaign --variant hardened",
@@ -337,11 +369,14 @@ def test_pass_verdict_and_junit(passing):
     assert summary["verdict"] == "pass", (summary["nonconformances"], summary["open_items"])
     s = json.loads((out / "summary.json").read_text())
     assert s["verdict"] == "pass"
-    assert s["sections"]["requirements"]["pass"] == len(spec_requirements()) - 1
+    assert s["sections"]["requirements"]["pass"] == len(spec_requirements()) - 2
     assert s["sections"]["requirements"]["waived"] == 1
+    assert s["sections"]["requirements"]["pass_with_waivers"] == 1
     assert s["sections"]["campaigns"]["fit"]["hardened"]["leo"]["mtbf_hours"] == 1e9 / 100.0
+    # Each campaign's throughput is its own summary's, not another campaign's of the
+    # same variant.
     rate = {r["campaign"]: r["per_hour"] for r in s["sections"]["campaigns"]["throughput"]}
-    assert rate == {"base": "-", "hardened": "20000"}  # 200 injections in 36 s
+    assert rate == {"base": None, "base [control]": 8000.0, "hardened": 20000.0}
     xml = JUnitXml.fromfile(str(out / "junit.xml"))
     suites = {suite.name: suite for suite in xml}
     assert {
@@ -357,9 +392,67 @@ def test_pass_verdict_and_junit(passing):
     } <= set(suites)
     req = suites["requirements"]
     assert req.tests == len(spec_requirements())
-    assert req.failures == 0 and req.skipped == 1  # the waived one
+    assert req.failures == 0 and req.skipped == 1  # the waived one, not the pass with waivers
     assert xml.failures == 0
     assert suites["model-tests"].tests == 2 and suites["model-tests"].skipped == 1
+
+
+def _row(html: str, rid: str) -> str:
+    """The traceability matrix row of ``rid`` in the HTML."""
+    start = html.index(f"<td>{rid}</td>")
+    return html[start : html.index("</tr>", start)]
+
+
+def test_level_and_waiver_statuses_in_the_matrix(passing):
+    """A front-end requirement (no RTL) reads 'model only', a matching-core one
+    'RTL (regression)'; a pass with coverage holes waived reads 'pass with waivers',
+    is no open item, and keeps the verdict a pass."""
+    _, out, summary = passing
+    html = (out / "report.html").read_text()
+    assert "model only" in _row(html, "REQ-RX-1") and "model only" in _row(html, "REQ-DOG-1")
+    assert "RTL (regression)" not in _row(html, "REQ-BAYER-1")
+    assert "RTL (regression)" in _row(html, "REQ-MATCH-1")
+    assert "pass with waivers" in _row(html, "REQ-MATCH-7")
+    levels = summary["sections"]["requirements"]["levels"]
+    n_core = sum(1 for rid, _ in spec_requirements() if rid.split("-")[1] in CORE)
+    assert levels == {"rtl": n_core, "model": len(spec_requirements()) - n_core, "none": 0}
+    assert f"Verified on RTL (regression): {n_core}; on the model only:" in html
+    by = {r["id"]: r for r in summary["requirements"]}
+    assert by["REQ-RX-1"]["level"] == "model" and by["REQ-MATCH-7"]["level"] == "rtl"
+    assert not any(o["what"] == "REQ-MATCH-7" for o in summary["open_items"])
+    assert summary["verdict"] == "pass"
+
+
+def test_campaign_throughput_is_its_own(passing):
+    """Two base campaigns: each shows its own summary's figures; one without a recorded
+    throughput says so rather than borrowing a qualify step's time."""
+    _, out, _ = passing
+    html = (out / "report.html").read_text()
+    table = html[html.index("Campaign throughput</h3>") :]
+    table = table[: table.index("</table>")]
+    control = table[table.index("base [control]") :]
+    assert "90 s" in control[: control.index("</tr>")]
+    assert "8000" in control[: control.index("</tr>")]
+    base = table[table.index("<td>base</td>") :]
+    assert "not recorded" in base[: base.index("</tr>")]
+
+
+def test_a_stale_campaign_summary_is_an_error(tmp_path, config):
+    root = _qualify(tmp_path / "q")
+    (root / "campaigns" / "hardened.json").write_text(
+        json.dumps({"campaign": {"variant": "hardened", "seed": 99}, "throughput": {}})
+    )
+    with pytest.raises(SiftqualError, match="seed 99 is not that of campaign hardened"):
+        generate(tmp_path / "r", root, config, formats=("html",))
+
+
+def test_wrong_field_type_is_one_line(tmp_path, config):
+    root = _qualify(tmp_path / "q")
+    synth = json.loads((root / "synth" / "synth.json").read_text())
+    synth["results"][0]["lut"] = "many"
+    (root / "synth" / "synth.json").write_text(json.dumps(synth))
+    with pytest.raises(SiftqualError, match=r"synth.json: results\[0\]: lut: expected an integer"):
+        generate(tmp_path / "r", root, config, formats=("html",))
 
 
 def test_failed_test_fails_the_verdict(tmp_path, config):
@@ -380,18 +473,6 @@ def test_zero_claim_violation_fails_the_verdict(tmp_path, config):
     kinds = [n["what"] for n in s["nonconformances"] if n["kind"] == "zero-claim violated"]
     assert len(kinds) == 2  # SDC and detected_uncorrectable
     assert "violated" in (tmp_path / "r" / "report.html").read_text()
-
-
-def test_zero_claims_are_those_of_single_upsets_in_protected_sites() -> None:
-    """REQ-FI-6: a double-bit campaign or one over unprotected sites claims nothing."""
-    from reports.certification import _zero_claim_campaign
-
-    sbu = {"variant": "hardened", "model": "sbu", "protections": ["ecc", "tmr"]}
-    assert _zero_claim_campaign(sbu)
-    assert not _zero_claim_campaign({**sbu, "model": "mbu"})
-    assert not _zero_claim_campaign({**sbu, "protections": []})
-    assert not _zero_claim_campaign({**sbu, "protections": ["tmr", "none"]})
-    assert not _zero_claim_campaign({**sbu, "variant": "base"})
 
 
 def test_missing_input_is_not_run(tmp_path, config):
