@@ -7,6 +7,7 @@ from __future__ import annotations
 from siftqual.ground.variants import VARIANTS
 from siftqual.reports.context import NOT_RUN, Context
 from siftqual.reports.document import Para, Section, Table
+from siftqual.reports.section_traceability import LEVEL_WORD
 
 
 def variants(ctx: Context) -> list[str]:
@@ -28,6 +29,12 @@ def suite_status(cases: list[dict]) -> str:
     if skipped > waived:
         return "open"
     return "waived" if waived else "pass"
+
+
+def _levels(ctx: Context) -> str:
+    """How many requirements were verified on the RTL and how many on the model only."""
+    n = {level: sum(1 for r in ctx.requirements if r.level == level) for level in LEVEL_WORD}
+    return "; ".join(f"{LEVEL_WORD[k]} {v}" for k, v in n.items())
 
 
 def build(ctx: Context, sec: Section) -> None:
@@ -56,6 +63,7 @@ def build(ctx: Context, sec: Section) -> None:
                 ["evidence folder", str(inp.root)],
                 ["inputs read", ", ".join(inp.found)],
                 ["inputs not run", ", ".join(not_run) or "none"],
+                ["requirements by level", _levels(ctx)],
                 ["verdict", doc.verdict],
             ],
             widths=[1, 3],

@@ -417,6 +417,7 @@ def test_level_and_waiver_statuses_in_the_matrix(passing):
     n_core = sum(1 for rid, _ in spec_requirements() if rid.split("-")[1] in CORE)
     assert levels == {"rtl": n_core, "model": len(spec_requirements()) - n_core, "none": 0}
     assert f"Verified on RTL (regression): {n_core}; on the model only:" in html
+    assert f"RTL (regression) {n_core}; model only {len(spec_requirements()) - n_core}" in html
     by = {r["id"]: r for r in summary["requirements"]}
     assert by["REQ-RX-1"]["level"] == "model" and by["REQ-MATCH-7"]["level"] == "rtl"
     assert not any(o["what"] == "REQ-MATCH-7" for o in summary["open_items"])
