@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from siftqual.dut.match.dv import match_harness as harness
-from siftqual.dut.match.dv import variants
+from siftqual.ground import variants
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import MatchCore
 
