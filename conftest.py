@@ -18,7 +18,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent
 
-#: Test files that build or simulate RTL, or synthesize it (repository-relative globs).
+#: Test files (or ``file::test`` nodes) that build or simulate RTL, or synthesize
+#: it: repository-relative globs.
 SIM_FILES = (
     "dut/*",
     "uvm_env/env/tests_pytest/test_env.py",
@@ -35,6 +36,7 @@ SIM_FILES = (
     "siftqual/tests/test_full_size.py",
     "siftqual/tests/test_toolchain.py",
     "siftqual/bench/tests/*",
+    "siftqual/coverage/tests/test_functional.py::test_a_real_pyuvm_run_writes_its_database",
 )
 #: The one small RTL build of ``make test-fast``: the toolchain works end to end.
 FAST_RTL = ("dut/prim/dv/test_prim_tmr_reg.py",)
@@ -51,7 +53,8 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     """Mark ``sim`` and ``fast_rtl`` from the lists above."""
     for item in items:
         rel = _rel(item)
-        if any(fnmatch(rel, g) for g in SIM_FILES):
+        node = f"{rel}::{item.name.split('[')[0]}"
+        if any(fnmatch(rel, g) or fnmatch(node, g) for g in SIM_FILES):
             item.add_marker(pytest.mark.sim)
         if rel in FAST_RTL:
             item.add_marker(pytest.mark.fast_rtl)

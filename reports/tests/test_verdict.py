@@ -51,17 +51,17 @@ def test_failed_tests() -> None:
 
 def test_failed_requirements_and_not_covered() -> None:
     reqs = [
-        Requirement("REQ-A-1", "a", "pass"),
-        Requirement("REQ-A-2", "b", "fail", [Evidence("regress:x.y", "fail")]),
-        Requirement("REQ-A-3", "c", "not_covered"),
-        Requirement("REQ-A-4", "d", "pass_with_waivers", waiver="why"),
-        Requirement("REQ-A-5", "e", "waived", waiver="why"),
+        Requirement("XREQ-A-1", "a", "pass"),
+        Requirement("XREQ-A-2", "b", "fail", [Evidence("regress:x.y", "fail")]),
+        Requirement("XREQ-A-3", "c", "not_covered"),
+        Requirement("XREQ-A-4", "d", "pass_with_waivers", waiver="why"),
+        Requirement("XREQ-A-5", "e", "waived", waiver="why"),
     ]
     assert [(i.what, i.detail) for i in v.failed_requirements(reqs)] == [
-        ("REQ-A-2", "regress:x.y (fail)")
+        ("XREQ-A-2", "regress:x.y (fail)")
     ]
     # Neither a pass with waivers nor a waived requirement is open.
-    assert [i.what for i in v.requirements_not_covered(reqs)] == ["REQ-A-3"]
+    assert [i.what for i in v.requirements_not_covered(reqs)] == ["XREQ-A-3"]
 
 
 def test_failed_steps_and_the_closure_step() -> None:
@@ -127,12 +127,12 @@ def test_holes_and_closure_problems() -> None:
         [],
         [Hole("code", "code:m:line:f:1:if", True, "why"), Hole("functional", "g.b", False)],
         False,
-        ["REQ-A-1: functional hole g.b has no waiver", "REQ-B-1 is not in the testplan"],
+        ["XREQ-A-1: functional hole g.b has no waiver", "XREQ-B-1 is not in the testplan"],
         [],
     )
     assert [i.what for i in v.holes_without_waiver(closure)] == ["g.b"]
     # The hole is listed once, as a hole, not again as a problem.
-    assert [i.what for i in v.closure_problems(closure)] == ["REQ-B-1 is not in the testplan"]
+    assert [i.what for i in v.closure_problems(closure)] == ["XREQ-B-1 is not in the testplan"]
     assert v.holes_without_waiver(None) == [] and v.closure_problems(None) == []
     clean = Closure([], [Hole("code", "x", True, "why")], True, [], [])
     assert v.holes_without_waiver(clean) == [] and v.closure_problems(clean) == []
@@ -153,7 +153,7 @@ def test_assess_passes_only_a_clean_set() -> None:
     clean = {
         "regressions": [_reg("pass")],
         "pytest": None,
-        "requirements": [Requirement("REQ-A-1", "a", "pass_with_waivers", waiver="why")],
+        "requirements": [Requirement("XREQ-A-1", "a", "pass_with_waivers", waiver="why")],
         "closure": Closure([], [], True, [], []),
         "campaigns": Campaigns([_camp()]),
         "steps": [Step("synthesis", "s", 1.0, 0)],

@@ -16,6 +16,7 @@ dependency).  The rules:
 from __future__ import annotations
 
 import ast
+import functools
 from collections import defaultdict
 from pathlib import Path
 
@@ -81,6 +82,7 @@ def _imports(name: str, path: Path, mods: dict[str, Path]) -> set[str]:
     return out
 
 
+@functools.cache
 def _graph() -> tuple[dict[str, Path], dict[str, set[str]]]:
     mods = _modules()
     return mods, {m: _imports(m, p, mods) for m, p in mods.items()}
