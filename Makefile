@@ -6,7 +6,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed
 BIN := $(VENV)/bin
 
-.PHONY: all venv test test-slow qualify bench lint clean
+.PHONY: all venv test test-fast test-slow qualify bench lint clean
 
 all: test
 
@@ -17,13 +17,18 @@ $(STAMP): pyproject.toml constraints.txt
 
 venv: $(STAMP)
 
-## make test: the default regression (small frames, short streams; < 25 min on 2 cores)
+## make test-fast: the inner loop (< 3 min on 2 cores): every test that builds no RTL
+## (conftest.py lists those that do) and one small RTL build
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -m "(not sim and not slow) or fast_rtl" -n auto --dist loadgroup
+
+## make test: the regression CI runs (small frames, short streams; < 15 min on 2 cores)
 test: $(STAMP)
 	$(BIN)/python -m pytest -m "not slow" -n auto --dist loadgroup
 
 ## make test-slow: the nightly set (full 2048x1088 frames, long streams)
 test-slow: $(STAMP)
-	$(BIN)/python -m pytest -m slow
+	$(BIN)/python -m pytest -m slow -n auto --dist loadgroup
 
 ## make qualify: the whole main job (model path, tests, regression and campaigns on both
 ## variants, synthesis, coverage closure) ending in the certification report; prints its path
