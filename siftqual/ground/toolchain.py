@@ -70,7 +70,15 @@ def compiler_cache_env(base: dict[str, str]) -> dict[str, str]:
     exe = sccache_executable()
     if exe is None or base.get("SIFTQUAL_NO_CCACHE") == "1":
         return {}
+    # sccache hashes each compile's preprocessed source, and the preprocessor
+    # cannot read a precompiled header: a model compiled with "-include
+    # Vtop__pch.h.fast" (only its .gch exists) fails.  The models here have a
+    # few files each, so the header's saving is small; it is not included.
+    makeflags = base.get("MAKEFLAGS", "")
+    if "VK_PCH_I_FAST" not in makeflags:
+        makeflags = f"{makeflags} VK_PCH_I_FAST= VK_PCH_I_SLOW=".strip()
     return {
+        "MAKEFLAGS": makeflags,
         "OBJCACHE": str(exe),
         "SCCACHE_DIR": base.get("SCCACHE_DIR", str(REPO_ROOT / "build" / "sccache")),
         "SCCACHE_IDLE_TIMEOUT": base.get("SCCACHE_IDLE_TIMEOUT", str(SCCACHE_IDLE_SECONDS)),
