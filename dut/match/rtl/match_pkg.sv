@@ -32,21 +32,9 @@ package match_pkg;
     logic [15:0] flags;
   } frame_meta_t;
 
-  // Configuration registers, REQ-SYS-3 / REQ-REG-1 (already saturated).
-  typedef struct packed {
-    logic        ratio_enable;
-    logic [17:0] match_threshold;
-    logic [12:0] feature_limit;
-    logic [3:0]  suppress_radius;
-    logic [7:0]  ratio_q8;
-    logic [47:0] tx_src_mac;
-    logic [47:0] tx_dst_mac;
-    logic [31:0] tx_src_ip;
-    logic [31:0] tx_dst_ip;
-    logic [15:0] tx_src_port;
-    logic [15:0] tx_dst_port;
-    logic [10:0] tx_max_payload;
-  } cfg_t;
+  // Configuration registers, REQ-SYS-3 / REQ-REG-1 (already saturated); the
+  // layout is generated from dut/regs/match.rdl.
+  typedef match_reg_pkg::cfg_t cfg_t;
 
   // One match, REQ-MATCH-8 / REQ-TX-7 field order.
   typedef struct packed {
