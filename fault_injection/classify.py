@@ -29,7 +29,7 @@ from __future__ import annotations
 
 from siftqual.fault_injection.outcomes import Outcome
 from siftqual.fault_injection.simulator import RawResult
-from siftqual.ground.regmap import REG
+from siftqual.ground.regmap import HARDENED_REGS, REG
 
 #: Slack over the golden run's cycles before a run counts as hung.
 HANG_SLACK = 10_000
@@ -37,7 +37,8 @@ HANG_SLACK = 10_000
 HANG_FACTOR = 1.5
 
 _IDX = {name: addr // 4 for name, addr in REG.items()}
-DETECTION_REGS = ("ECC_CORRECTED", "ECC_UNCORRECTABLE", "TMR_MISMATCH", "SCRUB_PASSES")
+#: The REQ-HARD-7 counters (the model's, and the scrubber's sweeps).
+DETECTION_REGS = (*HARDENED_REGS.values(), "SCRUB_PASSES")
 _NOT_OUTPUT = {_IDX[n] for n in DETECTION_REGS if n in _IDX}
 
 

@@ -55,7 +55,6 @@ CLASS_RULES: tuple[tuple[str, str, str], ...] = (
     ("u_engine.g_way*", "descriptor", "distance_pipeline"),
     ("u_tx.front_q*", "descriptor", "tx_buffer"),
     ("u_tx.back_q*", "descriptor", "tx_buffer"),
-    ("u_regs.u_live_reg.*", "configuration", "config_registers"),
     ("u_regs.u_cfg_reg.*", "configuration", "config_registers"),
     ("u_tx.u_*mac_reg.*", "configuration", "tx_config"),
     ("u_tx.u_*ip_reg.*", "configuration", "tx_config"),
@@ -73,8 +72,9 @@ CLASS_RULES: tuple[tuple[str, str, str], ...] = (
 RAM_PORTS = ("we_i", "waddr_i", "re_i", "raddr_i")
 
 #: The flops of the correction counters (match_regs' ECC_CORRECTED and
-#: TMR_MISMATCH registers, any TMR copy).
-CORRECTION_COUNTER_SITES = ("u_regs.u_ecc_corr_reg.*", "u_regs.u_tmr_mism_reg.*")
+#: TMR_MISMATCH registers, any TMR copy): their own fault-site group "corr"
+#: of dut/regs/match.rdl, one prim_tmr_reg holding nothing else.
+CORRECTION_COUNTER_SITES = ("u_regs.u_corr_reg.*",)
 #: Protection classes (Site.protection).
 PROTECTIONS = ("tmr", "ecc", "none")
 

@@ -86,4 +86,4 @@ def test_every_rule_files_some_site(base: Built, hardened: Built) -> None:
     paths = [s.path for s in base.table.sites + hardened.table.sites]
     for pattern, _, _ in CLASS_RULES:
         assert any(fnmatch.fnmatchcase(p, pattern) for p in paths), pattern
-    assert classify("u_regs.u_live_reg.g_tmr.q0_q") == ("configuration", "config_registers")
+    assert classify("u_regs.u_cfg_reg.g_tmr.q0_q") == ("configuration", "config_registers")

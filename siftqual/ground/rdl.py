@@ -2,14 +2,11 @@
 
 ``load()`` compiles the SystemRDL with systemrdl-compiler and reduces it to
 plain dataclasses; the emitters (``rdl_sv``, ``rdl_py``, ``rdl_md``) turn that
-into the checked-in files.  ``python -m siftqual.ground.rdl --write``
-(``make regs``) rewrites them, ``--check`` fails on any drift.
+into the checked-in files, which ``rdl_gen`` writes and checks.
 """
 
 from __future__ import annotations
 
-import argparse
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -196,47 +193,3 @@ def cfg_layout(b: Block) -> list[tuple[str, int, list[tuple[Register, Field]]]]:
             raise SiftqualError(f"{name}: its fields do not cover bits {width - 1}:0 once")
         layout.append((name, width, parts))
     return layout
-
-
-def generated(blocks: tuple[Block, ...] | None = None) -> dict[Path, str]:
-    """Every generated file (path under the repository -> text), SPEC.md included."""
-    from siftqual.ground import rdl_md, rdl_py, rdl_sv
-
-    blocks = blocks if blocks is not None else load()
-    return {
-        REPO_ROOT / "dut/match/rtl/match_reg_pkg.sv": rdl_sv.package(block(blocks, MATCH_BLOCK)),
-        REPO_ROOT / "siftqual/ground/regmap.py": rdl_py.module(blocks),
-        REPO_ROOT / "dut/regs/siftqual_regs.md": rdl_md.address_map(blocks),
-        SPEC: rdl_md.spec(SPEC.read_text(), blocks),
-    }
-
-
-def drift(files: dict[Path, str] | None = None) -> list[Path]:
-    """Generated files whose checked-in text differs from a fresh generation."""
-    files = files if files is not None else generated()
-    return [p for p, text in files.items() if not p.exists() or p.read_text() != text]
-
-
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m siftqual.ground.rdl", description=__doc__)
-    mode = ap.add_mutually_exclusive_group(required=True)
-    mode.add_argument("--check", action="store_true", help="fail if a generated file drifted")
-    mode.add_argument("--write", action="store_true", help="rewrite the generated files")
-    args = ap.parse_args(argv)
-    files = generated()
-    stale = drift(files)
-    if args.write:
-        for p in stale:
-            p.write_text(files[p])
-            print(f"wrote {p.relative_to(REPO_ROOT)}")
-        return 0
-    for p in stale:
-        print(f"{p.relative_to(REPO_ROOT)} differs from dut/regs/*.rdl: run make regs")
-    return 1 if stale else 0
-
-
-if __name__ == "__main__":
-    # Through the package, so the emitters and this run share one Field class.
-    from siftqual.ground import rdl
-
-    sys.exit(rdl.main())

@@ -16,21 +16,16 @@ from __future__ import annotations
 
 from pyuvm import ConfigDB, uvm_analysis_port, uvm_subscriber
 
-from siftqual.ground.regmap import config_writes
+from siftqual.ground.regmap import CONFIG_REGS, REG, REGISTERS, config_values, config_writes
 from siftqual.uvm_env.agents.items import EthFrameItem, KpBeatItem, RegItem
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import Kind, MatchCore
 from siftqual.uvm_env.model.tx import Transmitter
 
-#: REQ-REG-1 addresses of the configuration registers and the field each sets.
-_SCALAR = {
-    0x08: "match_threshold",
-    0x0C: "feature_limit",
-    0x10: "suppress_radius",
-    0x14: "ratio_q8",
-    0x34: "tx_max_payload",
-}
-CONFIG_ADDRS = range(0x04, 0x38, 4)
+#: REQ-REG-1 addresses of the saturating configuration registers and the value each sets.
+_SCALAR = {REG[n]: REGISTERS[n].fields[0].model_name for n in CONFIG_REGS if REGISTERS[n].write_sat}
+#: The configuration registers (RW, REQ-REG-2: sampled at the next SOF), address order.
+CONFIG_ADDRS = tuple(REG[n] for n in CONFIG_REGS)
 
 
 def _get(comp: object, key: str, default: object) -> object:
@@ -42,23 +37,16 @@ def _get(comp: object, key: str, default: object) -> object:
 
 def config_from_registers(base: PipelineConfig, regs: dict[int, int]) -> PipelineConfig:
     """The (unclamped) configuration the REQ-REG-1 register values encode."""
-
-    def mac(hi: int, lo: int) -> bytes:
-        return (hi & 0xFFFF).to_bytes(2, "big") + (lo & 0xFFFFFFFF).to_bytes(4, "big")
-
-    ch: dict[str, object] = {name: regs[a] for a, name in _SCALAR.items() if a in regs}
-    if 0x04 in regs:
-        ch["ratio_enable"] = bool(regs[0x04] & 1)
-    if 0x18 in regs and 0x1C in regs:
-        ch["tx_src_mac"] = mac(regs[0x18], regs[0x1C])
-    if 0x20 in regs and 0x24 in regs:
-        ch["tx_dst_mac"] = mac(regs[0x20], regs[0x24])
-    if 0x28 in regs:
-        ch["tx_src_ip"] = regs[0x28].to_bytes(4, "big")
-    if 0x2C in regs:
-        ch["tx_dst_ip"] = regs[0x2C].to_bytes(4, "big")
-    if 0x30 in regs:
-        ch["tx_src_port"], ch["tx_dst_port"] = regs[0x30] >> 16, regs[0x30] & 0xFFFF
+    ch: dict[str, object] = {}
+    for name, v in config_values(regs).items():
+        # The model keeps addresses as bytes (big-endian), the rest as ints.
+        old = getattr(base, name)
+        if isinstance(old, bytes):
+            ch[name] = v.to_bytes(len(old), "big")
+        elif isinstance(old, bool):
+            ch[name] = bool(v)
+        else:
+            ch[name] = v
     return base.replace(**ch)
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pyuvm import uvm_sequence
 
-from siftqual.ground.regmap import config_writes
+from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, REGISTERS, config_writes
 from siftqual.uvm_env.agents.items import KpFrameItem, RegItem
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import CORE_COUNTERS
@@ -12,12 +12,12 @@ from siftqual.uvm_env.model.match_core import CORE_COUNTERS
 from .stimulus import Frames
 
 #: REQ-REG-1 addresses of the counters, in MatchCore.counters order (REQ-STAT-1).
-COUNTER_ADDRS = dict(zip(CORE_COUNTERS, range(0x40, 0x68, 4), strict=True))
-ID_ADDR, STATUS_ADDR = 0x00, 0x68
-ID_VALUE = 0x53510001
+COUNTER_ADDRS = {name: REG[COUNTER_REGS[name]] for name in CORE_COUNTERS}
+ID_ADDR, STATUS_ADDR = REG["ID"], REG["STATUS"]
+ID_VALUE = REGISTERS["ID"].reset
 #: REQ-HARD-7 counters the model predicts (MatchCore.hardened names; 0 without upsets).
-HARDENED_ADDRS = {"ecc_corrected": 0x6C, "ecc_uncorrectable": 0x70, "tmr_mismatch": 0x74}
-SCRUB_PASSES_ADDR, HW_VARIANT_ADDR = 0x78, 0x7C
+HARDENED_ADDRS = {name: REG[r] for name, r in HARDENED_REGS.items()}
+SCRUB_PASSES_ADDR, HW_VARIANT_ADDR = REG["SCRUB_PASSES"], REG["HW_VARIANT"]
 
 
 class KpFramesSeq(uvm_sequence):

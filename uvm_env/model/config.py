@@ -6,9 +6,11 @@ import dataclasses
 from dataclasses import dataclass, field
 
 from siftqual.ground.errors import SiftqualError
+from siftqual.ground.regmap import RANGES
 
-#: Largest feature_limit the banks are built for (REQ-MATCH-1).
-FEATURE_LIMIT_MAX = 4096
+#: Largest feature_limit the banks are built for (REQ-MATCH-1): the top of
+#: its REQ-SYS-3 range in the register description.
+FEATURE_LIMIT_MAX = RANGES["feature_limit"][1]
 
 
 def _mac(text: str) -> bytes:
@@ -72,22 +74,11 @@ class PipelineConfig:
     def clamped(self) -> tuple[PipelineConfig, int]:
         """Registers saturated to their legal ranges, and how many were clamped.
 
-        Hardware registers saturate instead of wrapping (REQ-SYS-3).
+        Hardware registers saturate instead of wrapping (REQ-SYS-3); the
+        ranges are the register description's (dut/regs/*.rdl).
         """
-        ranges = {
-            "rx_udp_port": (0, 0xFFFF),
-            "rx_max_payload": (1, (1 << 14) - 1),
-            "contrast_threshold": (0, (1 << 13) - 1),
-            "feature_limit": (1, FEATURE_LIMIT_MAX),
-            "suppress_radius": (0, 15),
-            "match_threshold": (0, (1 << 18) - 1),
-            "ratio_q8": (0, 255),
-            "tx_src_port": (0, 0xFFFF),
-            "tx_dst_port": (0, 0xFFFF),
-            "tx_max_payload": (16 + 225, (1 << 11) - 1),
-        }
         changes: dict[str, int] = {}
-        for name, (lo, hi) in ranges.items():
+        for name, (lo, hi) in RANGES.items():
             v = getattr(self, name)
             c = min(max(v, lo), hi)
             if c != v:

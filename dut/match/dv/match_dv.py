@@ -23,7 +23,7 @@ from cocotb.utils import get_sim_time
 from siftqual.ground import sources as manifest
 from siftqual.ground.cocotb_build import build_and_test, build_dir_for
 from siftqual.ground.cocotb_build import lint as _lint
-from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, config_writes
+from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, cfg_pack, config_writes
 
 # re-exported for the block tests
 __all__ = ["COUNTER_REGS", "HARDENED_REGS", "REG", "config_writes"]
@@ -161,32 +161,10 @@ async def start(dut: Any, clk: str = "clk_i") -> None:
     await FallingEdge(getattr(dut, clk))
 
 
-#: cfg_t fields, most significant first, with their widths (match_pkg.sv).
-CFG_FIELDS = (
-    ("ratio_enable", 1),
-    ("match_threshold", 18),
-    ("feature_limit", 13),
-    ("suppress_radius", 4),
-    ("ratio_q8", 8),
-    ("tx_src_mac", 48),
-    ("tx_dst_mac", 48),
-    ("tx_src_ip", 32),
-    ("tx_dst_ip", 32),
-    ("tx_src_port", 16),
-    ("tx_dst_port", 16),
-    ("tx_max_payload", 11),
-)
-
-
 def cfg_int(cfg: PipelineConfig) -> int:
-    """The packed cfg_t value of an (already saturated) configuration."""
-    v = 0
-    for name, width in CFG_FIELDS:
-        f = getattr(cfg, name)
-        f = int.from_bytes(f, "big") if isinstance(f, bytes) else int(f)
-        assert 0 <= f < 1 << width, f"{name} = {f} does not fit cfg_t"
-        v = (v << width) | f
-    return v
+    """The packed cfg_t value of an (already saturated) configuration; the layout
+    is the register description's (regmap.CFG_FIELDS, match_reg_pkg)."""
+    return cfg_pack(cfg)
 
 
 def kp_beats(

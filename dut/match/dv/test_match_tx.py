@@ -30,6 +30,7 @@ from cocotb.triggers import ClockCycles, FallingEdge, RisingEdge
 from siftqual.ground import sources as manifest
 from siftqual.ground import toolchain
 from siftqual.ground.cocotb_build import build_and_test
+from siftqual.ground.regmap import CFG_FIELDS
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.record import RECORD_BYTES
 from siftqual.uvm_env.model.tx import Transmitter, pack_matches, parse_output
@@ -55,24 +56,24 @@ def pack_fields(fields: list[tuple[int, int]]) -> int:
     return out
 
 
+#: Odd values for the cfg_t fields match_tx does not read, to show they are ignored.
+_NOT_TX = {
+    "ratio_enable": 1,
+    "match_threshold": 0x2AAAA,
+    "feature_limit": 0x1555,
+    "suppress_radius": 9,
+    "ratio_q8": 0xA5,
+}
+
+
 def cfg_word(cfg: PipelineConfig) -> int:
-    """``cfg_t``; the non-tx fields get odd values to show they are ignored."""
-    return pack_fields(
-        [
-            (1, 1),
-            (0x2AAAA, 18),
-            (0x1555, 13),
-            (9, 4),
-            (0xA5, 8),
-            (int.from_bytes(cfg.tx_src_mac, "big"), 48),
-            (int.from_bytes(cfg.tx_dst_mac, "big"), 48),
-            (int.from_bytes(cfg.tx_src_ip, "big"), 32),
-            (int.from_bytes(cfg.tx_dst_ip, "big"), 32),
-            (cfg.tx_src_port, 16),
-            (cfg.tx_dst_port, 16),
-            (cfg.tx_max_payload, 11),
-        ]
-    )
+    """``cfg_t`` (layout: regmap.CFG_FIELDS, generated from dut/regs/*.rdl); the
+    non-tx fields get odd values to show they are ignored."""
+    fields = []
+    for name, width in CFG_FIELDS:
+        v = _NOT_TX[name] if name in _NOT_TX else getattr(cfg, name)
+        fields.append((int.from_bytes(v, "big") if isinstance(v, bytes) else int(v), width))
+    return pack_fields(fields)
 
 
 def meta_word(fr: TxFrame) -> int:
