@@ -6,7 +6,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed
 BIN := $(VENV)/bin
 
-.PHONY: all venv test test-slow qualify bench lint clean
+.PHONY: all venv test test-slow qualify bench lint regs clean
 
 all: test
 
@@ -33,6 +33,10 @@ qualify: $(STAMP)
 ## make bench: speed and quality figures, measured side by side in one run
 bench: $(STAMP)
 	$(BIN)/siftqual bench --out build/bench
+
+## make regs: regenerate the files made from dut/regs/*.rdl (dut/regs/README.md)
+regs: $(STAMP)
+	$(BIN)/python -m siftqual.ground.rdl_gen --write
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
