@@ -159,20 +159,23 @@ def _functions(
         "  endfunction",
         "",
     ]
-    # Saturating write and its clamp flag.
+    # Saturating write, and whether it saturated (two functions: a function
+    # with an output argument cannot be called from a continuous assignment).
     out += [
         "  // A write of wdata to addr: saturating registers take the whole value",
-        "  // clamped to their range, the others their field bits; clamp_o says",
-        "  // the write saturated (one count in CFG_CLAMPED).",
+        "  // clamped to their range, the others their field bits.",
         "  function automatic cfg_t cfg_write(cfg_t q, logic [RegAddrW-1:0] addr,",
-        "                                     logic [31:0] wdata, int unsigned LimitMax,",
-        "                                     output logic clamp_o);",
+        "                                     logic [31:0] wdata, int unsigned LimitMax);",
         "    cfg_t c;",
-        "    logic [31:0] lo, hi;",
         "    c = q;",
-        "    clamp_o = 1'b0;",
-        "    lo = '0;",
-        "    hi = '0;",
+        "    unique case (addr)",
+    ]
+    clamp = [
+        "  // The write saturated: one count in CFG_CLAMPED.",
+        "  function automatic logic cfg_clamp(logic [RegAddrW-1:0] addr, logic [31:0] wdata,",
+        "                                     int unsigned LimitMax);",
+        "    logic c;",
+        "    c = 1'b0;",
         "    unique case (addr)",
     ]
     for r in b.regs:
@@ -182,18 +185,31 @@ def _functions(
         out.append(f"      Addr{camel(r.name)}: begin")
         if r.write_sat:
             f = fs[0]
-            assert f.sat is not None
+            lo, hi = f"{camel(r.name)}Min", _limit(r, f, "LimitMax")
+            # No lower test for a range from 0: constant for unsigned data.
+            low = bool(f.sat and f.sat[0])
+            if low:
+                out += [
+                    f"        if (wdata < {lo}) begin",
+                    f"          {cfg_ref(f)} = {f.width}'({lo});",
+                    f"        end else if (wdata > {hi}) begin",
+                ]
+            else:
+                out += [f"        if (wdata > {hi}) begin"]
             out += [
-                f"        lo = {camel(r.name)}Min;",
-                f"        hi = {_limit(r, f, 'LimitMax')};",
-                "        clamp_o = (wdata < lo) | (wdata > hi);",
-                f"        {cfg_ref(f)} = (wdata < lo) ? lo[{f.width - 1}:0] :",
-                f"            (wdata > hi) ? hi[{f.width - 1}:0] : wdata{_bits(f)};",
+                f"          {cfg_ref(f)} = {f.width}'({hi});",
+                "        end else begin",
+                f"          {cfg_ref(f)} = wdata{_bits(f)};",
+                "        end",
             ]
+            test = f"(wdata < {lo}) | (wdata > {hi})" if low else f"(wdata > {hi})"
+            clamp += [f"      Addr{camel(r.name)}: c = {test};"]
         else:
             out += [f"        {cfg_ref(f)} = wdata{_bits(f)};" for f in fs]
         out.append("      end")
     out += ["      default: ;", "    endcase", "    return c;", "  endfunction", ""]
+    clamp += ["      default: ;", "    endcase", "    return c;", "  endfunction", ""]
+    out += clamp
     out += [
         "  function automatic logic [31:0] sat_add(logic [31:0] a, logic [31:0] b);",
         "    logic [32:0] s;",

@@ -142,48 +142,44 @@ package match_reg_pkg;
   endfunction
 
   // A write of wdata to addr: saturating registers take the whole value
-  // clamped to their range, the others their field bits; clamp_o says
-  // the write saturated (one count in CFG_CLAMPED).
+  // clamped to their range, the others their field bits.
   function automatic cfg_t cfg_write(cfg_t q, logic [RegAddrW-1:0] addr,
-                                     logic [31:0] wdata, int unsigned LimitMax,
-                                     output logic clamp_o);
+                                     logic [31:0] wdata, int unsigned LimitMax);
     cfg_t c;
-    logic [31:0] lo, hi;
     c = q;
-    clamp_o = 1'b0;
-    lo = '0;
-    hi = '0;
     unique case (addr)
       AddrCtrl: begin
         c.ratio_enable = wdata[0:0];
       end
       AddrMatchThreshold: begin
-        lo = MatchThresholdMin;
-        hi = MatchThresholdMax;
-        clamp_o = (wdata < lo) | (wdata > hi);
-        c.match_threshold = (wdata < lo) ? lo[17:0] :
-            (wdata > hi) ? hi[17:0] : wdata[17:0];
+        if (wdata > MatchThresholdMax) begin
+          c.match_threshold = 18'(MatchThresholdMax);
+        end else begin
+          c.match_threshold = wdata[17:0];
+        end
       end
       AddrFeatureLimit: begin
-        lo = FeatureLimitMin;
-        hi = ((32'(LimitMax) < FeatureLimitMax) ? 32'(LimitMax) : FeatureLimitMax);
-        clamp_o = (wdata < lo) | (wdata > hi);
-        c.feature_limit = (wdata < lo) ? lo[12:0] :
-            (wdata > hi) ? hi[12:0] : wdata[12:0];
+        if (wdata < FeatureLimitMin) begin
+          c.feature_limit = 13'(FeatureLimitMin);
+        end else if (wdata > ((32'(LimitMax) < FeatureLimitMax) ? 32'(LimitMax) : FeatureLimitMax)) begin
+          c.feature_limit = 13'(((32'(LimitMax) < FeatureLimitMax) ? 32'(LimitMax) : FeatureLimitMax));
+        end else begin
+          c.feature_limit = wdata[12:0];
+        end
       end
       AddrSuppressRadius: begin
-        lo = SuppressRadiusMin;
-        hi = SuppressRadiusMax;
-        clamp_o = (wdata < lo) | (wdata > hi);
-        c.suppress_radius = (wdata < lo) ? lo[3:0] :
-            (wdata > hi) ? hi[3:0] : wdata[3:0];
+        if (wdata > SuppressRadiusMax) begin
+          c.suppress_radius = 4'(SuppressRadiusMax);
+        end else begin
+          c.suppress_radius = wdata[3:0];
+        end
       end
       AddrRatioQ8: begin
-        lo = RatioQ8Min;
-        hi = RatioQ8Max;
-        clamp_o = (wdata < lo) | (wdata > hi);
-        c.ratio_q8 = (wdata < lo) ? lo[7:0] :
-            (wdata > hi) ? hi[7:0] : wdata[7:0];
+        if (wdata > RatioQ8Max) begin
+          c.ratio_q8 = 8'(RatioQ8Max);
+        end else begin
+          c.ratio_q8 = wdata[7:0];
+        end
       end
       AddrTxSrcMacHi: begin
         c.tx_src_mac[47:32] = wdata[15:0];
@@ -208,12 +204,30 @@ package match_reg_pkg;
         c.tx_src_port = wdata[31:16];
       end
       AddrTxMaxPayload: begin
-        lo = TxMaxPayloadMin;
-        hi = TxMaxPayloadMax;
-        clamp_o = (wdata < lo) | (wdata > hi);
-        c.tx_max_payload = (wdata < lo) ? lo[10:0] :
-            (wdata > hi) ? hi[10:0] : wdata[10:0];
+        if (wdata < TxMaxPayloadMin) begin
+          c.tx_max_payload = 11'(TxMaxPayloadMin);
+        end else if (wdata > TxMaxPayloadMax) begin
+          c.tx_max_payload = 11'(TxMaxPayloadMax);
+        end else begin
+          c.tx_max_payload = wdata[10:0];
+        end
       end
+      default: ;
+    endcase
+    return c;
+  endfunction
+
+  // The write saturated: one count in CFG_CLAMPED.
+  function automatic logic cfg_clamp(logic [RegAddrW-1:0] addr, logic [31:0] wdata,
+                                     int unsigned LimitMax);
+    logic c;
+    c = 1'b0;
+    unique case (addr)
+      AddrMatchThreshold: c = (wdata > MatchThresholdMax);
+      AddrFeatureLimit: c = (wdata < FeatureLimitMin) | (wdata > ((32'(LimitMax) < FeatureLimitMax) ? 32'(LimitMax) : FeatureLimitMax));
+      AddrSuppressRadius: c = (wdata > SuppressRadiusMax);
+      AddrRatioQ8: c = (wdata > RatioQ8Max);
+      AddrTxMaxPayload: c = (wdata < TxMaxPayloadMin) | (wdata > TxMaxPayloadMax);
       default: ;
     endcase
     return c;

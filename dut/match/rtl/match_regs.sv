@@ -30,7 +30,7 @@
 // The map itself (addresses, ranges, reset values, the decode, the
 // saturating write and the read mux) is match_reg_pkg, generated from
 // dut/regs/match.rdl; this module holds the flops and wires the events.
-module match_regs import match_pkg::*; import match_reg_pkg::*; #(
+module match_regs import match_reg_pkg::*; #(
   parameter int unsigned LimitMax = 4096,
   parameter bit          Tmr = 1'b0,
   parameter bit          Ecc = 1'b0,
@@ -83,7 +83,8 @@ module match_regs import match_pkg::*; import match_reg_pkg::*; #(
   logic      clamp;
   logic      own_tmr_err;
 
-  assign written = cfg_write(cfg_q.live, reg_addr_i, reg_wdata_i, LimitMax, clamp);
+  assign written = cfg_write(cfg_q.live, reg_addr_i, reg_wdata_i, LimitMax);
+  assign clamp   = cfg_clamp(reg_addr_i, reg_wdata_i, LimitMax);
 
   always_comb begin
     cfg_d = cfg_q;
