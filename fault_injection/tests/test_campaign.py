@@ -101,7 +101,7 @@ def test_replay_a_fault_list(base: Built, tmp_path: Path) -> None:
     """A fault list written outside the project replays with the outcomes its faults
     must have (REQ-FI-2, REQ-FI-4)."""
     ram = next(s for s in base.table.sites if s.structure == "ring_buffer" and s.kind == "mem")
-    state = base.site("u_filter.u_state_reg.g_plain.q_q")
+    state = base.site("u_filter.u_ctrl_reg.g_plain.q_q")
     csv = tmp_path / "faults.csv"
     csv.write_text(
         "site,bits,cycle\n"

@@ -63,12 +63,13 @@ def test_base_variant_classes(base: Built, tmp_path: Path) -> None:
             # The register read port's bit 31 is reloaded every cycle and the
             # bench polls STATUS bits 0 and 2 only.
             (base.site("u_regs.u_rdata_reg.g_plain.q_q"), 0, (31,), 1000),
-            # TxIdle (0) -> TxBusy (2), a legal encoding: at the first EOF the
+            # match_top's TxIdle (0) -> TxBusy (2), a legal encoding (the state
+            # is bits 1:0 of the top's control register): at the first EOF the
             # filter waits for a done of a transmission that never started.
-            (base.site("u_tx_state_reg.g_plain.q_q"), 0, (1,), 200),
-            # The filter's StIdle (0) -> 7, no state_e encoding: the bound
-            # checker stops the simulation.
-            (base.site("u_filter.u_state_reg.g_plain.q_q"), 0, (0, 1, 2), 0),
+            ("u_ctrl_reg.g_plain.q_q", 0, (1,), 200),
+            # The filter's StIdle (0) -> 7, no state_e encoding (bits 2:0 of
+            # its control register): the bound checker stops the simulation.
+            (base.site("u_filter.u_ctrl_reg.g_plain.q_q"), 0, (0, 1, 2), 0),
         ],
         tmp_path,
     )
@@ -90,7 +91,7 @@ def test_hardened_variant_detects(hardened: Built, tmp_path: Path) -> None:
     ram = _ram(hardened)
     assert hardened.table.sites[ram].width == 25 * 80  # 25 (80,72) lanes
     w5 = _first_write(hardened, ram, 5)
-    copy = hardened.site("u_filter.u_state_reg.g_tmr.q1_q")
+    copy = hardened.site("u_filter.u_ctrl_reg.g_tmr.q1_q")
     got = _outcomes(
         hardened,
         [
@@ -99,7 +100,8 @@ def test_hardened_variant_detects(hardened: Built, tmp_path: Path) -> None:
             (ram, 5, (3,), w5),
             # Two adjacent bits of one 80-bit lane: detected, not correctable.
             (ram, 5, (3, 4), w5),
-            # One of three copies of the filter's state: outvoted, repaired.
+            # One of three copies of the filter's state (bit 0 of its control
+            # register): outvoted, repaired.
             (copy, 0, (0,), 500),
             # The same upset that is an SDC on the base variant's unused word
             # is found by the scrubber here.

@@ -77,7 +77,9 @@ def test_hardened_sites(hardened: Built) -> None:
     assert [(s.width, s.protection) for s in ram] == [(2000, "ecc")]
     tmr = [s.path for s in t.sites if s.protection == "tmr"]
     regs = {p.rsplit(".g_tmr.", 1)[0] for p in tmr}
-    assert len(tmr) == 3 * len(regs) > 100
+    # One register per fault-site class of each module (and one per match_regs
+    # register): 33 at LimitMax 64, P 1.
+    assert len(tmr) == 3 * len(regs) > 90
     assert any(s.correction_counter for s in t.sites)
 
 
@@ -87,3 +89,10 @@ def test_every_rule_files_some_site(base: Built, hardened: Built) -> None:
     for pattern, _, _ in CLASS_RULES:
         assert any(fnmatch.fnmatchcase(p, pattern) for p in paths), pattern
     assert classify("u_regs.u_live_reg.g_tmr.q0_q") == ("configuration", "config_registers")
+    # The transmitter's and the framer's header fields are one class, the rest
+    # of either block another.
+    assert classify("u_tx.u_cfg_reg.g_tmr.q0_q") == ("configuration", "tx_config")
+    assert classify("u_tx.u_eth_udp_tx.u_cfg_reg.g_plain.q_q") == ("configuration", "tx_config")
+    assert classify("u_tx.u_eth_udp_tx.u_ctrl_reg.g_plain.q_q") == ("control", "udp_framer")
+    assert classify("u_engine.u_desc_reg.g_tmr.q2_q") == ("descriptor", "match_result")
+    assert classify("u_engine.u_ctrl_reg.g_tmr.q2_q") == ("control", "search_engine")

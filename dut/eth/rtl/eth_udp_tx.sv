@@ -273,80 +273,122 @@ module eth_udp_tx #(
     end
   end
 
-  // ---- Flops (TMR at Tmr = 1) -------------------------------------------------
+  // ---- Flops (TMR at Tmr = 1) ----------------------------------------------
+  //
+  // One prim_tmr_reg per fault-site class (fault_injection/sites.py): the
+  // addresses and ports of the descriptor are configuration, the rest is
+  // control (the FSM at the low end, so its bits are the register's bit 0
+  // up).
 
-  logic [21:0] mm;
-  logic [$bits(state_e)-1:0] state_raw;
-  assign state_q = state_e'(state_raw);
+  typedef struct packed {
+    logic [15:0] dst_port;
+    logic [15:0] src_port;
+    logic [31:0] dst_ip;
+    logic [31:0] src_ip;
+    logic [47:0] src_mac;
+    logic [47:0] dst_mac;
+  } eth_cfg_t;
 
-  prim_tmr_reg #(.Width($bits(state_e)), .ResetValue(StIdle), .Tmr(Tmr)) u_state_reg (
-    .clk_i, .rst_ni, .d_i(state_d), .q_o(state_raw), .mismatch_o(mm[0])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_cnt_reg (
-    .clk_i, .rst_ni, .d_i(cnt_d), .q_o(cnt_q), .mismatch_o(mm[1])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_frame_last_reg (
-    .clk_i, .rst_ni, .d_i(frame_last_d), .q_o(frame_last_q), .mismatch_o(mm[2])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_pay_last_reg (
-    .clk_i, .rst_ni, .d_i(pay_last_d), .q_o(pay_last_q), .mismatch_o(mm[3])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_drop_reg (
-    .clk_i, .rst_ni, .d_i(drop_d), .q_o(drop_q), .mismatch_o(mm[4])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_err_reg (
-    .clk_i, .rst_ni, .d_i(err_d), .q_o(err_q), .mismatch_o(mm[5])
-  );
-  prim_tmr_reg #(.Width(48), .Tmr(Tmr)) u_dst_mac_reg (
-    .clk_i, .rst_ni, .d_i(dst_mac_d), .q_o(dst_mac_q), .mismatch_o(mm[6])
-  );
-  prim_tmr_reg #(.Width(48), .Tmr(Tmr)) u_src_mac_reg (
-    .clk_i, .rst_ni, .d_i(src_mac_d), .q_o(src_mac_q), .mismatch_o(mm[7])
-  );
-  prim_tmr_reg #(.Width(32), .Tmr(Tmr)) u_src_ip_reg (
-    .clk_i, .rst_ni, .d_i(src_ip_d), .q_o(src_ip_q), .mismatch_o(mm[8])
-  );
-  prim_tmr_reg #(.Width(32), .Tmr(Tmr)) u_dst_ip_reg (
-    .clk_i, .rst_ni, .d_i(dst_ip_d), .q_o(dst_ip_q), .mismatch_o(mm[9])
-  );
-  prim_tmr_reg #(.Width(16), .Tmr(Tmr)) u_ident_reg (
-    .clk_i, .rst_ni, .d_i(ident_d), .q_o(ident_q), .mismatch_o(mm[10])
-  );
-  prim_tmr_reg #(.Width(16), .Tmr(Tmr)) u_src_port_reg (
-    .clk_i, .rst_ni, .d_i(src_port_d), .q_o(src_port_q), .mismatch_o(mm[11])
-  );
-  prim_tmr_reg #(.Width(16), .Tmr(Tmr)) u_dst_port_reg (
-    .clk_i, .rst_ni, .d_i(dst_port_d), .q_o(dst_port_q), .mismatch_o(mm[12])
-  );
-  prim_tmr_reg #(.Width(16), .Tmr(Tmr)) u_pay_len_reg (
-    .clk_i, .rst_ni, .d_i(pay_len_d), .q_o(pay_len_q), .mismatch_o(mm[13])
-  );
-  prim_tmr_reg #(.Width(16), .Tmr(Tmr)) u_ip_csum_reg (
-    .clk_i, .rst_ni, .d_i(~ip_sum_f2), .q_o(ip_csum_q), .mismatch_o(mm[14])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_int_ready_reg (
-    .clk_i, .rst_ni, .d_i(int_ready_early), .q_o(int_ready_q), .mismatch_o(mm[15])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_out_valid_reg (
-    .clk_i, .rst_ni, .d_i(out_valid_d), .q_o(out_valid_q), .mismatch_o(mm[16])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_tmp_valid_reg (
-    .clk_i, .rst_ni, .d_i(tmp_valid_d), .q_o(tmp_valid_q), .mismatch_o(mm[17])
-  );
-  prim_tmr_reg #(.Width(8), .Tmr(Tmr)) u_out_data_reg (
-    .clk_i, .rst_ni, .d_i(out_data_d), .q_o(out_data_q), .mismatch_o(mm[18])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_out_last_reg (
-    .clk_i, .rst_ni, .d_i(out_last_d), .q_o(out_last_q), .mismatch_o(mm[19])
-  );
-  prim_tmr_reg #(.Width(8), .Tmr(Tmr)) u_tmp_data_reg (
-    .clk_i, .rst_ni, .d_i(tmp_data_d), .q_o(tmp_data_q), .mismatch_o(mm[20])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_tmp_last_reg (
-    .clk_i, .rst_ni, .d_i(tmp_last_d), .q_o(tmp_last_q), .mismatch_o(mm[21])
+  eth_cfg_t cfg_d, cfg_q;
+  logic cfg_mm;
+
+  assign cfg_d = '{
+    dst_port: dst_port_d,
+    src_port: src_port_d,
+    dst_ip:   dst_ip_d,
+    src_ip:   src_ip_d,
+    src_mac:  src_mac_d,
+    dst_mac:  dst_mac_d
+  };
+
+  prim_tmr_reg #(
+    .Width($bits(eth_cfg_t)),
+    .Tmr  (Tmr)
+  ) u_cfg_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (cfg_d),
+    .q_o       (cfg_q),
+    .mismatch_o(cfg_mm)
   );
 
-  assign tmr_err_o = |mm;
+  assign dst_port_q = cfg_q.dst_port;
+  assign src_port_q = cfg_q.src_port;
+  assign dst_ip_q   = cfg_q.dst_ip;
+  assign src_ip_q   = cfg_q.src_ip;
+  assign src_mac_q  = cfg_q.src_mac;
+  assign dst_mac_q  = cfg_q.dst_mac;
+
+  typedef struct packed {
+    logic            tmp_last;
+    logic [7:0]      tmp_data;
+    logic            out_last;
+    logic [7:0]      out_data;
+    logic            tmp_valid;
+    logic            out_valid;
+    logic            int_ready;
+    logic [15:0]     ip_csum;
+    logic [15:0]     pay_len;
+    logic [15:0]     ident;
+    logic            err;
+    logic            drop;
+    logic [CntW-1:0] pay_last;
+    logic [CntW-1:0] frame_last;
+    logic [CntW-1:0] cnt;
+    state_e          state;
+  } ctrl_t;
+
+  ctrl_t ctrl_d, ctrl_q;
+  logic ctrl_mm;
+
+  assign ctrl_d = '{
+    tmp_last:   tmp_last_d,
+    tmp_data:   tmp_data_d,
+    out_last:   out_last_d,
+    out_data:   out_data_d,
+    tmp_valid:  tmp_valid_d,
+    out_valid:  out_valid_d,
+    int_ready:  int_ready_early,
+    ip_csum:    ~ip_sum_f2,
+    pay_len:    pay_len_d,
+    ident:      ident_d,
+    err:        err_d,
+    drop:       drop_d,
+    pay_last:   pay_last_d,
+    frame_last: frame_last_d,
+    cnt:        cnt_d,
+    state:      state_d
+  };
+
+  prim_tmr_reg #(
+    .Width($bits(ctrl_t)),
+    .Tmr  (Tmr)
+  ) u_ctrl_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (ctrl_d),
+    .q_o       (ctrl_q),
+    .mismatch_o(ctrl_mm)
+  );
+
+  assign tmp_last_q   = ctrl_q.tmp_last;
+  assign tmp_data_q   = ctrl_q.tmp_data;
+  assign out_last_q   = ctrl_q.out_last;
+  assign out_data_q   = ctrl_q.out_data;
+  assign tmp_valid_q  = ctrl_q.tmp_valid;
+  assign out_valid_q  = ctrl_q.out_valid;
+  assign int_ready_q  = ctrl_q.int_ready;
+  assign ip_csum_q    = ctrl_q.ip_csum;
+  assign pay_len_q    = ctrl_q.pay_len;
+  assign ident_q      = ctrl_q.ident;
+  assign err_q        = ctrl_q.err;
+  assign drop_q       = ctrl_q.drop;
+  assign pay_last_q   = ctrl_q.pay_last;
+  assign frame_last_q = ctrl_q.frame_last;
+  assign cnt_q        = ctrl_q.cnt;
+  assign state_q      = ctrl_q.state;
+
+  assign tmr_err_o = cfg_mm | ctrl_mm;
 
   assign m_tdata_o  = out_data_q;
   assign m_tvalid_o = out_valid_q;

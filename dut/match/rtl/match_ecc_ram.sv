@@ -198,32 +198,52 @@ module match_ecc_ram #(
 
     // ---- Control flops (TMR at Tmr = 1) -------------------------------------
 
-    logic       sweep_d;
-    logic [5:0] mm;
+    logic sweep_d;
     assign sweep_d = scrub & (scrub_addr_q == AddrW'(Depth - 1));
 
-    prim_tmr_reg #(.Width(AddrW), .Tmr(Tmr)) u_scrub_addr_reg (
-      .clk_i, .rst_ni, .d_i(scrub_addr_d), .q_o(scrub_addr_q), .mismatch_o(mm[0])
-    );
-    prim_tmr_reg #(.Width(AddrW), .Tmr(Tmr)) u_rd_addr_reg (
-      .clk_i, .rst_ni, .d_i(praddr), .q_o(rd_addr_q), .mismatch_o(mm[1])
-    );
-    prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_user_reg (
-      .clk_i, .rst_ni, .d_i(re_i), .q_o(user_q), .mismatch_o(mm[2])
-    );
-    prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_hit_reg (
-      .clk_i, .rst_ni, .d_i(pwe & (pwaddr == praddr)), .q_o(hit_q), .mismatch_o(mm[3])
-    );
-    // No word is checked in the cycle after reset (the read register may
-    // hold anything).
-    prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_any_reg (
-      .clk_i, .rst_ni, .d_i(1'b1), .q_o(any_q), .mismatch_o(mm[4])
-    );
-    prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_sweep_reg (
-      .clk_i, .rst_ni, .d_i(sweep_d), .q_o(sweep_o), .mismatch_o(mm[5])
+    // The scrubber and read tracking: one register.  No word is checked in
+    // the cycle after reset (any resets to 0; the read register may hold
+    // anything).
+    typedef struct packed {
+      logic             sweep;
+      logic             any;
+      logic             hit;
+      logic             user;
+      logic [AddrW-1:0] rd_addr;
+      logic [AddrW-1:0] scrub_addr;
+    } ctrl_t;
+
+    ctrl_t ctrl_d, ctrl_q;
+    logic ctrl_mm;
+
+    assign ctrl_d = '{
+      sweep:      sweep_d,
+      any:        1'b1,
+      hit:        pwe & (pwaddr == praddr),
+      user:       re_i,
+      rd_addr:    praddr,
+      scrub_addr: scrub_addr_d
+    };
+
+    prim_tmr_reg #(
+      .Width($bits(ctrl_t)),
+      .Tmr  (Tmr)
+    ) u_ctrl_reg (
+      .clk_i,
+      .rst_ni,
+      .d_i       (ctrl_d),
+      .q_o       (ctrl_q),
+      .mismatch_o(ctrl_mm)
     );
 
-    assign tmr_err_o = (|mm) | held_mm;
+    assign sweep_o      = ctrl_q.sweep;
+    assign any_q        = ctrl_q.any;
+    assign hit_q        = ctrl_q.hit;
+    assign user_q       = ctrl_q.user;
+    assign rd_addr_q    = ctrl_q.rd_addr;
+    assign scrub_addr_q = ctrl_q.scrub_addr;
+
+    assign tmr_err_o = ctrl_mm | held_mm;
   end
 
 endmodule

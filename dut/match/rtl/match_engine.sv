@@ -280,61 +280,103 @@ module match_engine import match_pkg::*; #(
     end
   end
 
-  // ---- Control flops (TMR at Tmr = 1) ---------------------------------------
+  // ---- Flops (TMR at Tmr = 1) ----------------------------------------------
+  //
+  // One prim_tmr_reg per fault-site class (fault_injection/sites.py): the
+  // control state (the FSM at the low end, so its bits are the register's
+  // bit 0 up, the result's valid and match flags) and the descriptor-class
+  // running best and result values.
 
-  logic [15:0] mm;
-  logic [$bits(state_e)-1:0] state_raw;
-  assign state_q = state_e'(state_raw);
+  typedef struct packed {
+    logic             res_match;
+    logic             res_valid;
+    logic             row_valid;
+    logic [P-1:0]     iss_ok;
+    logic             iss_valid;
+    logic             fin;  // final_q ("final" is a keyword)
+    logic [RowW-1:0]  mrow;
+    logic [RowW-1:0]  last_row;
+    logic [RowW-1:0]  row;
+    logic [SlotW-1:0] slot;
+    state_e           state;
+  } ctrl_t;
 
-  prim_tmr_reg #(.Width($bits(state_e)), .ResetValue(StIdle), .Tmr(Tmr)) u_state_reg (
-    .clk_i, .rst_ni, .d_i(state_d), .q_o(state_raw), .mismatch_o(mm[0])
-  );
-  prim_tmr_reg #(.Width(SlotW), .Tmr(Tmr)) u_slot_reg (
-    .clk_i, .rst_ni, .d_i(slot_d), .q_o(slot_q), .mismatch_o(mm[1])
-  );
-  prim_tmr_reg #(.Width(RowW), .Tmr(Tmr)) u_row_reg (
-    .clk_i, .rst_ni, .d_i(row_d), .q_o(row_q), .mismatch_o(mm[2])
-  );
-  prim_tmr_reg #(.Width(RowW), .Tmr(Tmr)) u_last_row_reg (
-    .clk_i, .rst_ni, .d_i(last_row_d), .q_o(last_row_q), .mismatch_o(mm[3])
-  );
-  prim_tmr_reg #(.Width(RowW), .Tmr(Tmr)) u_mrow_reg (
-    .clk_i, .rst_ni, .d_i(mrow_d), .q_o(mrow_q), .mismatch_o(mm[4])
-  );
-  prim_tmr_reg #(.Width($bits(best_t)), .Tmr(Tmr)) u_best_reg (
-    .clk_i, .rst_ni, .d_i(best_d), .q_o(best_q), .mismatch_o(mm[5])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_final_reg (
-    .clk_i, .rst_ni, .d_i(final_d), .q_o(final_q), .mismatch_o(mm[6])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_iss_valid_reg (
-    .clk_i, .rst_ni, .d_i(rd_en_o), .q_o(iss_valid_q), .mismatch_o(mm[7])
-  );
-  prim_tmr_reg #(.Width(P), .Tmr(Tmr)) u_iss_ok_reg (
-    .clk_i, .rst_ni, .d_i(iss_ok), .q_o(iss_ok_q), .mismatch_o(mm[8])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_row_valid_reg (
-    .clk_i, .rst_ni, .d_i(&l1_valid), .q_o(row_valid_q), .mismatch_o(mm[9])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_res_valid_reg (
-    .clk_i, .rst_ni, .d_i(res_valid_d), .q_o(res_valid_o), .mismatch_o(mm[10])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_res_match_reg (
-    .clk_i, .rst_ni, .d_i(res_match_d), .q_o(res_match_o), .mismatch_o(mm[11])
-  );
-  prim_tmr_reg #(.Width($bits(match_t)), .Tmr(Tmr)) u_res_data_reg (
-    .clk_i, .rst_ni, .d_i(res_data_d), .q_o(res_data_o), .mismatch_o(mm[12])
-  );
-  prim_tmr_reg #(.Width(DistW), .Tmr(Tmr)) u_res_d1_reg (
-    .clk_i, .rst_ni, .d_i(res_d1_d), .q_o(res_d1_o), .mismatch_o(mm[13])
-  );
-  prim_tmr_reg #(.Width(SlotW), .Tmr(Tmr)) u_res_j1_reg (
-    .clk_i, .rst_ni, .d_i(res_j1_d), .q_o(res_j1_o), .mismatch_o(mm[14])
-  );
-  prim_tmr_reg #(.Width(DistW), .Tmr(Tmr)) u_res_d2_reg (
-    .clk_i, .rst_ni, .d_i(res_d2_d), .q_o(res_d2_o), .mismatch_o(mm[15])
+  ctrl_t ctrl_d, ctrl_q;
+  logic ctrl_mm;
+
+  assign ctrl_d = '{
+    res_match: res_match_d,
+    res_valid: res_valid_d,
+    row_valid: &l1_valid,
+    iss_ok:    iss_ok,
+    iss_valid: rd_en_o,
+    fin:       final_d,
+    mrow:      mrow_d,
+    last_row:  last_row_d,
+    row:       row_d,
+    slot:      slot_d,
+    state:     state_d
+  };
+
+  prim_tmr_reg #(
+    .Width($bits(ctrl_t)),
+    .Tmr  (Tmr)
+  ) u_ctrl_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (ctrl_d),
+    .q_o       (ctrl_q),
+    .mismatch_o(ctrl_mm)
   );
 
-  assign tmr_err_o = (|mm) | (|l1_tmr_err);
+  assign res_match_o = ctrl_q.res_match;
+  assign res_valid_o = ctrl_q.res_valid;
+  assign row_valid_q = ctrl_q.row_valid;
+  assign iss_ok_q    = ctrl_q.iss_ok;
+  assign iss_valid_q = ctrl_q.iss_valid;
+  assign final_q     = ctrl_q.fin;
+  assign mrow_q      = ctrl_q.mrow;
+  assign last_row_q  = ctrl_q.last_row;
+  assign row_q       = ctrl_q.row;
+  assign slot_q      = ctrl_q.slot;
+  assign state_q     = ctrl_q.state;
+
+  typedef struct packed {
+    logic [DistW-1:0] res_d2;
+    logic [SlotW-1:0] res_j1;
+    logic [DistW-1:0] res_d1;
+    match_t           res_data;
+    best_t            best;
+  } desc_t;
+
+  desc_t desc_d, desc_q;
+  logic desc_mm;
+
+  assign desc_d = '{
+    res_d2:   res_d2_d,
+    res_j1:   res_j1_d,
+    res_d1:   res_d1_d,
+    res_data: res_data_d,
+    best:     best_d
+  };
+
+  prim_tmr_reg #(
+    .Width($bits(desc_t)),
+    .Tmr  (Tmr)
+  ) u_desc_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (desc_d),
+    .q_o       (desc_q),
+    .mismatch_o(desc_mm)
+  );
+
+  assign res_d2_o   = desc_q.res_d2;
+  assign res_j1_o   = desc_q.res_j1;
+  assign res_d1_o   = desc_q.res_d1;
+  assign res_data_o = desc_q.res_data;
+  assign best_q     = desc_q.best;
+
+  assign tmr_err_o = ctrl_mm | desc_mm | (|l1_tmr_err);
 
 endmodule

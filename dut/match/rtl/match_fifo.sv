@@ -67,21 +67,39 @@ module match_fifo #(
     out_valid_d = load | (out_valid_q & ~pop);
   end
 
-  // Control state: TMR'd at Tmr = 1 (REQ-HARD-1).
-  logic [3:0] mm;
+  // Control state: one register, TMR'd at Tmr = 1 (REQ-HARD-1).
+  typedef struct packed {
+    logic            out_valid;
+    logic [CntW-1:0] ram_cnt;
+    logic [PtrW-1:0] rd_ptr;
+    logic [PtrW-1:0] wr_ptr;
+  } ctrl_t;
 
-  prim_tmr_reg #(.Width(PtrW), .Tmr(Tmr)) u_wr_ptr_reg (
-    .clk_i, .rst_ni, .d_i(wr_ptr_d), .q_o(wr_ptr_q), .mismatch_o(mm[0])
+  ctrl_t ctrl_d, ctrl_q;
+  logic ctrl_mm;
+
+  assign ctrl_d = '{
+    out_valid: out_valid_d,
+    ram_cnt:   ram_cnt_d,
+    rd_ptr:    rd_ptr_d,
+    wr_ptr:    wr_ptr_d
+  };
+
+  prim_tmr_reg #(
+    .Width($bits(ctrl_t)),
+    .Tmr  (Tmr)
+  ) u_ctrl_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (ctrl_d),
+    .q_o       (ctrl_q),
+    .mismatch_o(ctrl_mm)
   );
-  prim_tmr_reg #(.Width(PtrW), .Tmr(Tmr)) u_rd_ptr_reg (
-    .clk_i, .rst_ni, .d_i(rd_ptr_d), .q_o(rd_ptr_q), .mismatch_o(mm[1])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_ram_cnt_reg (
-    .clk_i, .rst_ni, .d_i(ram_cnt_d), .q_o(ram_cnt_q), .mismatch_o(mm[2])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_out_valid_reg (
-    .clk_i, .rst_ni, .d_i(out_valid_d), .q_o(out_valid_q), .mismatch_o(mm[3])
-  );
+
+  assign out_valid_q = ctrl_q.out_valid;
+  assign ram_cnt_q   = ctrl_q.ram_cnt;
+  assign rd_ptr_q    = ctrl_q.rd_ptr;
+  assign wr_ptr_q    = ctrl_q.wr_ptr;
 
   logic ram_tmr_err, unused_sweep;
 
@@ -108,7 +126,7 @@ module match_fifo #(
     .tmr_err_o(ram_tmr_err)
   );
 
-  assign tmr_err_o = (|mm) | ram_tmr_err;
+  assign tmr_err_o = ctrl_mm | ram_tmr_err;
 
   assign valid_o = out_valid_q;
   assign empty_o = ~out_valid_q;

@@ -246,61 +246,101 @@ module match_kp_filter import match_pkg::*; #(
     end
   end
 
-  // ---- Control flops (TMR at Tmr = 1) ---------------------------------------
+  // ---- Flops (TMR at Tmr = 1) ----------------------------------------------
+  //
+  // One prim_tmr_reg per fault-site class and structure
+  // (fault_injection/sites.py): the filter's control state (the FSM at the
+  // low end, so its bits are the register's bit 0 up) and the suppression
+  // history.
 
-  logic [14:0] mm;
-  logic [$bits(state_e)-1:0] state_raw;
-  logic [$bits(kind_e)-1:0]  kind_raw;
-  assign state_q = state_e'(state_raw);
-  assign kind_q  = kind_e'(kind_raw);
+  typedef struct packed {
+    logic            stream_err;
+    logic [CntW-1:0] prev_count;
+    logic            prev_valid;
+    logic            cur_bank;
+    logic [31:0]     kp_over;
+    logic [31:0]     kp_sup;
+    logic [31:0]     kp_in;
+    logic [CntW-1:0] stored;
+    frame_meta_t     meta;
+    logic            open;
+    kind_e           kind;
+    state_e          state;
+  } ctrl_t;
 
-  prim_tmr_reg #(.Width($bits(state_e)), .ResetValue(StIdle), .Tmr(Tmr)) u_state_reg (
-    .clk_i, .rst_ni, .d_i(state_d), .q_o(state_raw), .mismatch_o(mm[0])
-  );
-  prim_tmr_reg #(.Width($bits(kind_e)), .ResetValue(KindKp), .Tmr(Tmr)) u_kind_reg (
-    .clk_i, .rst_ni, .d_i(kind_d), .q_o(kind_raw), .mismatch_o(mm[1])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_open_reg (
-    .clk_i, .rst_ni, .d_i(open_d), .q_o(open_q), .mismatch_o(mm[2])
-  );
-  prim_tmr_reg #(.Width($bits(frame_meta_t)), .Tmr(Tmr)) u_meta_reg (
-    .clk_i, .rst_ni, .d_i(meta_d), .q_o(meta_q), .mismatch_o(mm[3])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_stored_reg (
-    .clk_i, .rst_ni, .d_i(stored_d), .q_o(stored_q), .mismatch_o(mm[4])
-  );
-  prim_tmr_reg #(.Width(32), .Tmr(Tmr)) u_kp_in_reg (
-    .clk_i, .rst_ni, .d_i(kp_in_d), .q_o(kp_in_q), .mismatch_o(mm[5])
-  );
-  prim_tmr_reg #(.Width(32), .Tmr(Tmr)) u_kp_sup_reg (
-    .clk_i, .rst_ni, .d_i(kp_sup_d), .q_o(kp_sup_q), .mismatch_o(mm[6])
-  );
-  prim_tmr_reg #(.Width(32), .Tmr(Tmr)) u_kp_over_reg (
-    .clk_i, .rst_ni, .d_i(kp_over_d), .q_o(kp_over_q), .mismatch_o(mm[7])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_cur_bank_reg (
-    .clk_i, .rst_ni, .d_i(cur_bank_d), .q_o(cur_bank_q), .mismatch_o(mm[8])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_prev_valid_reg (
-    .clk_i, .rst_ni, .d_i(prev_valid_d), .q_o(prev_valid_q), .mismatch_o(mm[9])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_prev_count_reg (
-    .clk_i, .rst_ni, .d_i(prev_count_d), .q_o(prev_count_q), .mismatch_o(mm[10])
-  );
-  prim_tmr_reg #(.Width(SuppDepth), .Tmr(Tmr)) u_hist_v_reg (
-    .clk_i, .rst_ni, .d_i(hist_v_d), .q_o(hist_v_q), .mismatch_o(mm[11])
-  );
-  prim_tmr_reg #(.Width(SuppDepth * CoordW), .Tmr(Tmr)) u_hist_x_reg (
-    .clk_i, .rst_ni, .d_i(hist_x_d), .q_o(hist_x_q), .mismatch_o(mm[12])
-  );
-  prim_tmr_reg #(.Width(SuppDepth * CoordW), .Tmr(Tmr)) u_hist_y_reg (
-    .clk_i, .rst_ni, .d_i(hist_y_d), .q_o(hist_y_q), .mismatch_o(mm[13])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_stream_err_reg (
-    .clk_i, .rst_ni, .d_i(stream_err_d), .q_o(stream_err_o), .mismatch_o(mm[14])
+  ctrl_t ctrl_d, ctrl_q;
+  logic ctrl_mm;
+
+  assign ctrl_d = '{
+    stream_err: stream_err_d,
+    prev_count: prev_count_d,
+    prev_valid: prev_valid_d,
+    cur_bank:   cur_bank_d,
+    kp_over:    kp_over_d,
+    kp_sup:     kp_sup_d,
+    kp_in:      kp_in_d,
+    stored:     stored_d,
+    meta:       meta_d,
+    open:       open_d,
+    kind:       kind_d,
+    state:      state_d
+  };
+
+  prim_tmr_reg #(
+    .Width($bits(ctrl_t)),
+    .Tmr  (Tmr)
+  ) u_ctrl_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (ctrl_d),
+    .q_o       (ctrl_q),
+    .mismatch_o(ctrl_mm)
   );
 
-  assign tmr_err_o = |mm;
+  assign stream_err_o = ctrl_q.stream_err;
+  assign prev_count_q = ctrl_q.prev_count;
+  assign prev_valid_q = ctrl_q.prev_valid;
+  assign cur_bank_q   = ctrl_q.cur_bank;
+  assign kp_over_q    = ctrl_q.kp_over;
+  assign kp_sup_q     = ctrl_q.kp_sup;
+  assign kp_in_q      = ctrl_q.kp_in;
+  assign stored_q     = ctrl_q.stored;
+  assign meta_q       = ctrl_q.meta;
+  assign open_q       = ctrl_q.open;
+  assign kind_q       = ctrl_q.kind;
+  assign state_q      = ctrl_q.state;
+
+  typedef struct packed {
+    logic [SuppDepth-1:0][CoordW-1:0] y;
+    logic [SuppDepth-1:0][CoordW-1:0] x;
+    logic [SuppDepth-1:0]             v;
+  } hist_t;
+
+  hist_t hist_d, hist_q;
+  logic hist_mm;
+
+  assign hist_d = '{
+    y: hist_y_d,
+    x: hist_x_d,
+    v: hist_v_d
+  };
+
+  prim_tmr_reg #(
+    .Width($bits(hist_t)),
+    .Tmr  (Tmr)
+  ) u_hist_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (hist_d),
+    .q_o       (hist_q),
+    .mismatch_o(hist_mm)
+  );
+
+  assign hist_y_q = hist_q.y;
+  assign hist_x_q = hist_q.x;
+  assign hist_v_q = hist_q.v;
+
+  assign tmr_err_o = ctrl_mm | hist_mm;
 
   assign kp_ready_o   = (state_q == StIdle);
   assign sof_o        = open_beat;

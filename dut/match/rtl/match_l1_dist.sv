@@ -95,16 +95,35 @@ module match_l1_dist import match_pkg::*; #(
     end
   end
 
-  logic [1:0] mm;
+  // The valid and side pipelines: one register, TMR'd at Tmr = 1.
+  typedef struct packed {
+    logic [Latency-1:0][SideW-1:0] side;
+    logic [Latency-1:0]            valid;
+  } ctrl_t;
 
-  prim_tmr_reg #(.Width(Latency), .Tmr(Tmr)) u_valid_reg (
-    .clk_i, .rst_ni, .d_i(valid_d), .q_o(valid_q), .mismatch_o(mm[0])
-  );
-  prim_tmr_reg #(.Width(Latency * SideW), .Tmr(Tmr)) u_side_reg (
-    .clk_i, .rst_ni, .d_i(side_d), .q_o(side_q), .mismatch_o(mm[1])
+  ctrl_t ctrl_d, ctrl_q;
+  logic ctrl_mm;
+
+  assign ctrl_d = '{
+    side:  side_d,
+    valid: valid_d
+  };
+
+  prim_tmr_reg #(
+    .Width($bits(ctrl_t)),
+    .Tmr  (Tmr)
+  ) u_ctrl_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (ctrl_d),
+    .q_o       (ctrl_q),
+    .mismatch_o(ctrl_mm)
   );
 
-  assign tmr_err_o = |mm;
+  assign side_q  = ctrl_q.side;
+  assign valid_q = ctrl_q.valid;
+
+  assign tmr_err_o = ctrl_mm;
 
   assign valid_o = valid_q[Latency-1];
   assign side_o  = side_q[Latency-1];

@@ -222,14 +222,7 @@ module match_top import match_pkg::*; #(
   logic [WayW-1:0] rec_way_d;
   assign rec_way_d = rec_req ? WayW'(rec_slot) : rec_way_q;
 
-  logic [3:0] mm;
-
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_rec_valid_reg (
-    .clk_i, .rst_ni, .d_i(rec_req & ~eng_rd_en), .q_o(rec_valid_q), .mismatch_o(mm[0])
-  );
-  prim_tmr_reg #(.Width(WayW), .Tmr(Tmr)) u_rec_way_reg (
-    .clk_i, .rst_ni, .d_i(rec_way_d), .q_o(rec_way_q), .mismatch_o(mm[1])
-  );
+  // rec_valid_q and rec_way_q are flops of u_ctrl_reg (Transmission below).
 
   // ---- Search ---------------------------------------------------------------
 
@@ -336,15 +329,40 @@ module match_top import match_pkg::*; #(
     endcase
   end
 
-  logic [$bits(tx_state_e)-1:0] tx_state_raw;
-  assign tx_state_q = tx_state_e'(tx_state_raw);
+  // The top's own control state: one register, TMR'd at Tmr = 1 (the
+  // transmit state at the low end, so its bits are the register's bit 0 up).
+  typedef struct packed {
+    logic [CntW-1:0] n_matches;
+    logic [WayW-1:0] rec_way;
+    logic            rec_valid;
+    tx_state_e       tx_state;
+  } ctrl_t;
 
-  prim_tmr_reg #(.Width($bits(tx_state_e)), .ResetValue(TxIdle), .Tmr(Tmr)) u_tx_state_reg (
-    .clk_i, .rst_ni, .d_i(tx_state_d), .q_o(tx_state_raw), .mismatch_o(mm[2])
+  ctrl_t ctrl_d, ctrl_q;
+  logic ctrl_mm;
+
+  assign ctrl_d = '{
+    n_matches: n_matches_d,
+    rec_way:   rec_way_d,
+    rec_valid: rec_req & ~eng_rd_en,
+    tx_state:  tx_state_d
+  };
+
+  prim_tmr_reg #(
+    .Width($bits(ctrl_t)),
+    .Tmr  (Tmr)
+  ) u_ctrl_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (ctrl_d),
+    .q_o       (ctrl_q),
+    .mismatch_o(ctrl_mm)
   );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_n_matches_reg (
-    .clk_i, .rst_ni, .d_i(n_matches_d), .q_o(n_matches_q), .mismatch_o(mm[3])
-  );
+
+  assign n_matches_q = ctrl_q.n_matches;
+  assign rec_way_q   = ctrl_q.rec_way;
+  assign rec_valid_q = ctrl_q.rec_valid;
+  assign tx_state_q  = ctrl_q.tx_state;
 
   match_tx #(
     .LimitMax(LimitMax),
@@ -390,7 +408,7 @@ module match_top import match_pkg::*; #(
 
   // The ways read in lockstep, so their scrubbers do too: way 0's sweeps.
   assign scrub_sweep = way_sweep[0];
-  assign top_tmr_err = |mm;
+  assign top_tmr_err = ctrl_mm;
   assign tmr_err_any = filter_tmr_err | engine_tmr_err | fifo_tmr_err | tx_tmr_err |
                        top_tmr_err | (|way_tmr_err);
 

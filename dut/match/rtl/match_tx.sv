@@ -417,100 +417,140 @@ module match_tx import match_pkg::*; #(
     end
   end
 
-  // ---- Control flops (TMR at Tmr = 1) ---------------------------------------
+  // ---- Flops (TMR at Tmr = 1) --------------------------------------------
+  //
+  // One prim_tmr_reg per fault-site class (fault_injection/sites.py): the
+  // frame's header fields are configuration, the rest is control.  The
+  // state is the low end of ctrl_t, so its bits are the register's bit 0 up.
 
-  logic [27:0] mm;
-  logic [$bits(state_e)-1:0] state_raw;
-  logic [1:0] ptype_raw;
-  assign state_q = state_e'(state_raw);
-  assign ptype_q = pkt_e'(ptype_raw);
+  typedef struct packed {
+    logic [47:0] src_mac;
+    logic [47:0] dst_mac;
+    logic [31:0] src_ip;
+    logic [31:0] dst_ip;
+    logic [15:0] src_port;
+    logic [15:0] dst_port;
+    logic [10:0] max_payload;
+  } tx_cfg_t;
 
-  prim_tmr_reg #(.Width($bits(state_e)), .ResetValue(StIdle), .Tmr(Tmr)) u_state_reg (
-    .clk_i, .rst_ni, .d_i(state_d), .q_o(state_raw), .mismatch_o(mm[0])
-  );
-  prim_tmr_reg #(.Width($bits(frame_meta_t)), .Tmr(Tmr)) u_meta_reg (
-    .clk_i, .rst_ni, .d_i(meta_d), .q_o(meta_q), .mismatch_o(mm[1])
-  );
-  prim_tmr_reg #(.Width($bits(frame_end_t)), .Tmr(Tmr)) u_fend_reg (
-    .clk_i, .rst_ni, .d_i(fend_d), .q_o(fend_q), .mismatch_o(mm[2])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_n_rec_reg (
-    .clk_i, .rst_ni, .d_i(n_rec_d), .q_o(n_rec_q), .mismatch_o(mm[3])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_n_match_reg (
-    .clk_i, .rst_ni, .d_i(n_match_d), .q_o(n_match_q), .mismatch_o(mm[4])
-  );
-  prim_tmr_reg #(.Width(48), .Tmr(Tmr)) u_src_mac_reg (
-    .clk_i, .rst_ni, .d_i(src_mac_d), .q_o(src_mac_q), .mismatch_o(mm[5])
-  );
-  prim_tmr_reg #(.Width(48), .Tmr(Tmr)) u_dst_mac_reg (
-    .clk_i, .rst_ni, .d_i(dst_mac_d), .q_o(dst_mac_q), .mismatch_o(mm[6])
-  );
-  prim_tmr_reg #(.Width(32), .Tmr(Tmr)) u_src_ip_reg (
-    .clk_i, .rst_ni, .d_i(src_ip_d), .q_o(src_ip_q), .mismatch_o(mm[7])
-  );
-  prim_tmr_reg #(.Width(32), .Tmr(Tmr)) u_dst_ip_reg (
-    .clk_i, .rst_ni, .d_i(dst_ip_d), .q_o(dst_ip_q), .mismatch_o(mm[8])
-  );
-  prim_tmr_reg #(.Width(16), .Tmr(Tmr)) u_src_port_reg (
-    .clk_i, .rst_ni, .d_i(src_port_d), .q_o(src_port_q), .mismatch_o(mm[9])
-  );
-  prim_tmr_reg #(.Width(16), .Tmr(Tmr)) u_dst_port_reg (
-    .clk_i, .rst_ni, .d_i(dst_port_d), .q_o(dst_port_q), .mismatch_o(mm[10])
-  );
-  prim_tmr_reg #(.Width(11), .Tmr(Tmr)) u_max_payload_reg (
-    .clk_i, .rst_ni, .d_i(max_payload_d), .q_o(max_payload_q), .mismatch_o(mm[11])
-  );
-  prim_tmr_reg #(.Width(2), .ResetValue(PktKeypoints), .Tmr(Tmr)) u_ptype_reg (
-    .clk_i, .rst_ni, .d_i(ptype_d), .q_o(ptype_raw), .mismatch_o(mm[12])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_first_reg (
-    .clk_i, .rst_ni, .d_i(first_d), .q_o(first_q), .mismatch_o(mm[13])
-  );
-  prim_tmr_reg #(.Width(PerW), .Tmr(Tmr)) u_count_reg (
-    .clk_i, .rst_ni, .d_i(count_d), .q_o(count_q), .mismatch_o(mm[14])
-  );
-  prim_tmr_reg #(.Width(PayW), .Tmr(Tmr)) u_pay_last_reg (
-    .clk_i, .rst_ni, .d_i(pay_last_d), .q_o(pay_last_q), .mismatch_o(mm[15])
-  );
-  prim_tmr_reg #(.Width(PayW), .Tmr(Tmr)) u_pay_idx_reg (
-    .clk_i, .rst_ni, .d_i(pay_idx_d), .q_o(pay_idx_q), .mismatch_o(mm[16])
-  );
-  prim_tmr_reg #(.Width(16), .Tmr(Tmr)) u_seq_reg (
-    .clk_i, .rst_ni, .d_i(seq_d), .q_o(seq_q), .mismatch_o(mm[17])
-  );
-  prim_tmr_reg #(.Width(16), .Tmr(Tmr)) u_ident_reg (
-    .clk_i, .rst_ni, .d_i(ident_d), .q_o(ident_q), .mismatch_o(mm[18])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_rd_slot_reg (
-    .clk_i, .rst_ni, .d_i(rd_slot_d), .q_o(rd_slot_q), .mismatch_o(mm[19])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_req_pend_reg (
-    .clk_i, .rst_ni, .d_i(req_pend_d), .q_o(req_pend_q), .mismatch_o(mm[20])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_back_valid_reg (
-    .clk_i, .rst_ni, .d_i(back_valid_d), .q_o(back_valid_q), .mismatch_o(mm[21])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_front_valid_reg (
-    .clk_i, .rst_ni, .d_i(front_valid_d), .q_o(front_valid_q), .mismatch_o(mm[22])
-  );
-  prim_tmr_reg #(.Width(8), .Tmr(Tmr)) u_front_cnt_reg (
-    .clk_i, .rst_ni, .d_i(front_cnt_d), .q_o(front_cnt_q), .mismatch_o(mm[23])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_done_reg (
-    .clk_i, .rst_ni, .d_i(done_d), .q_o(done_q), .mismatch_o(mm[24])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_pkt_sent_reg (
-    .clk_i, .rst_ni, .d_i(pkt_sent_d), .q_o(pkt_sent_q), .mismatch_o(mm[25])
-  );
-  prim_tmr_reg #(.Width(12), .Tmr(Tmr)) u_pkt_bytes_reg (
-    .clk_i, .rst_ni, .d_i(pkt_bytes_d), .q_o(pkt_bytes_q), .mismatch_o(mm[26])
-  );
-  prim_tmr_reg #(.Width(12), .Tmr(Tmr)) u_byte_cnt_reg (
-    .clk_i, .rst_ni, .d_i(byte_cnt_d), .q_o(byte_cnt_q), .mismatch_o(mm[27])
+  typedef struct packed {
+    logic [11:0]     byte_cnt;
+    logic [11:0]     pkt_bytes;
+    logic            pkt_sent;
+    logic            done;
+    logic [7:0]      front_cnt;
+    logic            front_valid;
+    logic            back_valid;
+    logic            req_pend;
+    logic [CntW-1:0] rd_slot;
+    logic [15:0]     ident;
+    logic [15:0]     seq;
+    logic [PayW-1:0] pay_idx;
+    logic [PayW-1:0] pay_last;
+    logic [PerW-1:0] count;
+    logic [CntW-1:0] first;
+    pkt_e            ptype;
+    logic [CntW-1:0] n_match;
+    logic [CntW-1:0] n_rec;
+    frame_end_t      fend;
+    frame_meta_t     meta;
+    state_e          state;
+  } ctrl_t;
+
+  localparam ctrl_t CtrlReset = '{ptype: PktKeypoints, state: StIdle, default: '0};
+
+  tx_cfg_t cfg_d, cfg_q;
+  ctrl_t   ctrl_d, ctrl_q;
+  logic    cfg_mm, ctrl_mm;
+
+  assign cfg_d = '{
+    src_mac:     src_mac_d,
+    dst_mac:     dst_mac_d,
+    src_ip:      src_ip_d,
+    dst_ip:      dst_ip_d,
+    src_port:    src_port_d,
+    dst_port:    dst_port_d,
+    max_payload: max_payload_d
+  };
+
+  assign ctrl_d = '{
+    byte_cnt:    byte_cnt_d,
+    pkt_bytes:   pkt_bytes_d,
+    pkt_sent:    pkt_sent_d,
+    done:        done_d,
+    front_cnt:   front_cnt_d,
+    front_valid: front_valid_d,
+    back_valid:  back_valid_d,
+    req_pend:    req_pend_d,
+    rd_slot:     rd_slot_d,
+    ident:       ident_d,
+    seq:         seq_d,
+    pay_idx:     pay_idx_d,
+    pay_last:    pay_last_d,
+    count:       count_d,
+    first:       first_d,
+    ptype:       ptype_d,
+    n_match:     n_match_d,
+    n_rec:       n_rec_d,
+    fend:        fend_d,
+    meta:        meta_d,
+    state:       state_d
+  };
+
+  prim_tmr_reg #(
+    .Width($bits(tx_cfg_t)),
+    .Tmr  (Tmr)
+  ) u_cfg_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (cfg_d),
+    .q_o       (cfg_q),
+    .mismatch_o(cfg_mm)
   );
 
-  assign tmr_err_o = (|mm) | eth_tmr_err;
+  prim_tmr_reg #(
+    .Width     ($bits(ctrl_t)),
+    .ResetValue(CtrlReset),
+    .Tmr       (Tmr)
+  ) u_ctrl_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (ctrl_d),
+    .q_o       (ctrl_q),
+    .mismatch_o(ctrl_mm)
+  );
+
+  assign src_mac_q     = cfg_q.src_mac;
+  assign dst_mac_q     = cfg_q.dst_mac;
+  assign src_ip_q      = cfg_q.src_ip;
+  assign dst_ip_q      = cfg_q.dst_ip;
+  assign src_port_q    = cfg_q.src_port;
+  assign dst_port_q    = cfg_q.dst_port;
+  assign max_payload_q = cfg_q.max_payload;
+
+  assign byte_cnt_q    = ctrl_q.byte_cnt;
+  assign pkt_bytes_q   = ctrl_q.pkt_bytes;
+  assign pkt_sent_q    = ctrl_q.pkt_sent;
+  assign done_q        = ctrl_q.done;
+  assign front_cnt_q   = ctrl_q.front_cnt;
+  assign front_valid_q = ctrl_q.front_valid;
+  assign back_valid_q  = ctrl_q.back_valid;
+  assign req_pend_q    = ctrl_q.req_pend;
+  assign rd_slot_q     = ctrl_q.rd_slot;
+  assign ident_q       = ctrl_q.ident;
+  assign seq_q         = ctrl_q.seq;
+  assign pay_idx_q     = ctrl_q.pay_idx;
+  assign pay_last_q    = ctrl_q.pay_last;
+  assign count_q       = ctrl_q.count;
+  assign first_q       = ctrl_q.first;
+  assign ptype_q       = ctrl_q.ptype;
+  assign n_match_q     = ctrl_q.n_match;
+  assign n_rec_q       = ctrl_q.n_rec;
+  assign fend_q        = ctrl_q.fend;
+  assign meta_q        = ctrl_q.meta;
+  assign state_q       = ctrl_q.state;
+
+  assign tmr_err_o = cfg_mm | ctrl_mm | eth_tmr_err;
 
   assign busy_o      = (state_q != StIdle);
   assign done_o      = done_q;
