@@ -121,7 +121,9 @@ def _verilate(out: Path, table: SiteTable) -> None:
         "fi_tb",
         [out / "sites.vlt", *manifest.sources(CORE), HARNESS],
         parameters=table.parameters.items(),
-        flags=["--assert"],
+        # SIFTQUAL_FI leaves out the RTL's own assertions: an upset may break
+        # them, and only the bound FSM checkers make a crash (REQ-FI-4).
+        flags=["--assert", "-DSIFTQUAL_FI"],
         what="the fault-injection harness",
     )
 

@@ -20,8 +20,11 @@ from siftqual.ground.toolchain import run_verilator, verilator_env
 
 #: cocotb's runner always passes --public-flat-rw; the tests touch only the
 #: top's ports, so the flag is taken back (a control file opens the ports)
-#: and Verilator keeps optimising the internals.
-BUILD_ARGS = ("--no-public-flat-rw", "-Wno-fatal", "-O3")
+#: and Verilator keeps optimising the internals.  ``--assert`` checks the
+#: RTL's assertions in every test (a failed one stops the simulation, so the
+#: test fails); an illegal parameter's elaboration ``$fatal`` stays an error
+#: despite ``-Wno-fatal``.
+BUILD_ARGS = ("--no-public-flat-rw", "-Wno-fatal", "-Werror-USERFATAL", "--assert", "-O3")
 
 
 def ports_vlt(build_dir: Path, toplevel: str) -> Path:

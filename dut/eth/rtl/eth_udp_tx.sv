@@ -394,4 +394,51 @@ module eth_udp_tx #(
   assign m_tvalid_o = out_valid_q;
   assign m_tlast_o  = out_last_q;
 
+  // ---- Checks ---------------------------------------------------------------
+
+  // Parameters: TTL is one header byte; a minimum frame beyond the largest
+  // untagged frame (1514 bytes without FCS) makes no sense.
+  if (Ttl > 255) begin : g_bad_ttl
+    $fatal(1, "eth_udp_tx: Ttl %0d does not fit the 8-bit TTL field", Ttl);
+  end
+  if (MinFrameBytes > 1514) begin : g_bad_min_frame
+    $fatal(1, "eth_udp_tx: MinFrameBytes %0d exceeds 1514", MinFrameBytes);
+  end
+
+  // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
+  // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
+  // only the bound FSM checkers decide a crash (REQ-FI-4).
+`ifndef SYNTHESIS
+`ifndef SIFTQUAL_FI
+  // Checked from the first clock after reset: sampling the asynchronous
+  // rst_ni itself would make it a synchronous net too (SYNCASYNCNET).
+  logic chk_on_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      chk_on_q <= 1'b0;
+    end else begin
+      chk_on_q <= 1'b1;
+    end
+  end
+
+  HdrHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      s_hdr_valid_i && !s_hdr_ready_o |=> s_hdr_valid_i && $stable({s_eth_dst_mac_i,
+      s_eth_src_mac_i, s_ip_src_ip_i, s_ip_dst_ip_i, s_ip_identification_i, s_udp_src_port_i,
+      s_udp_dst_port_i, s_udp_payload_len_i}))
+    else $error("eth_udp_tx: header descriptor dropped or changed while not accepted");
+  SHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      s_tvalid_i && !s_tready_o |=> s_tvalid_i && $stable({s_tdata_i, s_tlast_i}))
+    else $error("eth_udp_tx: payload beat dropped or changed while not accepted");
+  MHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      m_tvalid_o && !m_tready_i |=> m_tvalid_o && $stable({m_tdata_o, m_tlast_o}))
+    else $error("eth_udp_tx: output beat dropped or changed while not accepted");
+  State_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      state_q inside {StIdle, StHeader, StPayload, StPad, StDrop})
+    else $error("eth_udp_tx: illegal state %0d", state_q);
+  // The spare register holds a byte only behind a full output register.
+  Skid_A: assert property (@(posedge clk_i) disable iff (!chk_on_q) tmp_valid_q |-> out_valid_q)
+    else $error("eth_udp_tx: spare byte without an output byte");
+`endif
+`endif
+
 endmodule

@@ -32,4 +32,8 @@ module match_bank_ram #(
     end
   end
 
+  if (Width < 1 || Depth < 1) begin : g_bad_shape
+    $fatal(1, "match_bank_ram: Width %0d, Depth %0d (at least 1)", Width, Depth);
+  end
+
 endmodule

@@ -379,4 +379,47 @@ module match_engine import match_pkg::*; #(
 
   assign tmr_err_o = ctrl_mm | desc_mm | (|l1_tmr_err);
 
+  // ---- Checks ---------------------------------------------------------------
+
+  // Parameters (siftqual/synth.py check_shape): P ways of a bank of LimitMax
+  // slots, both powers of two; at least one adder level per pipeline stage.
+  if (LimitMax < 2 || (LimitMax & (LimitMax - 1)) != 0) begin : g_bad_limit
+    $fatal(1, "match_engine: LimitMax %0d is not a power of two, at least 2", LimitMax);
+  end
+  if (P < 1 || (P & (P - 1)) != 0 || P > LimitMax) begin : g_bad_p
+    $fatal(1, "match_engine: P %0d is not a power of two dividing LimitMax %0d", P, LimitMax);
+  end
+  if (StageLevels < 1) begin : g_bad_stage
+    $fatal(1, "match_engine: StageLevels %0d, at least 1", StageLevels);
+  end
+
+  // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
+  // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
+  // only the bound FSM checkers decide a crash (REQ-FI-4).
+`ifndef SYNTHESIS
+`ifndef SIFTQUAL_FI
+  // Checked from the first clock after reset: sampling the asynchronous
+  // rst_ni itself would make it a synchronous net too (SYNCASYNCNET).
+  logic chk_on_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      chk_on_q <= 1'b0;
+    end else begin
+      chk_on_q <= 1'b1;
+    end
+  end
+
+  QHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      q_valid_i && !q_ready_o |=> q_valid_i && $stable({q_record_i, q_slot_i}))
+    else $error("match_engine: query dropped or changed while not accepted");
+  // The caller holds the record for the whole search (it is not latched).
+  RecHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      !q_ready_o |-> $stable(q_record_i))
+    else $error("match_engine: query record changed during the search");
+  State_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      state_q inside {StIdle, StRead, StWait})
+    else $error("match_engine: illegal state %0d", state_q);
+`endif
+`endif
+
 endmodule

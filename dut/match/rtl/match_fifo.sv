@@ -131,4 +131,40 @@ module match_fifo #(
   assign valid_o = out_valid_q;
   assign empty_o = ~out_valid_q;
 
+  // ---- Checks ---------------------------------------------------------------
+
+  if (Width < 1 || Depth < 2) begin : g_bad_shape
+    $fatal(1, "match_fifo: Width %0d, Depth %0d (at least 1 and 2)", Width, Depth);
+  end
+
+  // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
+  // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
+  // only the bound FSM checkers decide a crash (REQ-FI-4).
+`ifndef SYNTHESIS
+`ifndef SIFTQUAL_FI
+  // Checked from the first clock after reset: sampling the asynchronous
+  // rst_ni itself would make it a synchronous net too (SYNCASYNCNET).
+  logic chk_on_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      chk_on_q <= 1'b0;
+    end else begin
+      chk_on_q <= 1'b1;
+    end
+  end
+
+  // Never more words than the depth (no overflow), the RAM never read
+  // empty (no underflow), and the pointers ram_cnt_q apart.
+  Count_A: assert property (@(posedge clk_i) disable iff (!chk_on_q) 32'(count_o) <= Depth)
+    else $error("match_fifo: count %0d exceeds the depth", count_o);
+  Under_A: assert property (@(posedge clk_i) disable iff (!chk_on_q) load |-> ram_cnt_q != '0)
+    else $error("match_fifo: read of an empty RAM");
+  Ptr_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      32'(wr_ptr_q) < Depth && 32'(rd_ptr_q) < Depth &&
+      (32'(rd_ptr_q) + 32'(ram_cnt_q)) % Depth == 32'(wr_ptr_q))
+    else $error("match_fifo: pointers %0d, %0d and count %0d disagree", wr_ptr_q, rd_ptr_q,
+                ram_cnt_q);
+`endif
+`endif
+
 endmodule

@@ -366,4 +366,42 @@ module match_kp_filter import match_pkg::*; #(
   assign kp_stored_o     = stored_q;
   assign frame_open_o    = open_q;
 
+  // ---- Checks ---------------------------------------------------------------
+
+  if (LimitMax < 2 || (LimitMax & (LimitMax - 1)) != 0) begin : g_bad_limit
+    $fatal(1, "match_kp_filter: LimitMax %0d is not a power of two, at least 2", LimitMax);
+  end
+
+  // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
+  // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
+  // only the bound FSM checkers decide a crash (REQ-FI-4).
+`ifndef SYNTHESIS
+`ifndef SIFTQUAL_FI
+  // Checked from the first clock after reset: sampling the asynchronous
+  // rst_ni itself would make it a synchronous net too (SYNCASYNCNET).
+  logic chk_on_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      chk_on_q <= 1'b0;
+    end else begin
+      chk_on_q <= 1'b1;
+    end
+  end
+
+  KpHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      kp_valid_i && !kp_ready_o |=> kp_valid_i && $stable({kp_kind_i, kp_data_i}))
+    else $error("match_kp_filter: keypoint beat dropped or changed while not accepted");
+  QHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      q_valid_o && !q_ready_i |=> q_valid_o && $stable({q_record_o, q_slot_o}))
+    else $error("match_kp_filter: query dropped or changed while not accepted");
+  State_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      state_q inside {StIdle, StBeat, StQuery, StSearch, StClose})
+    else $error("match_kp_filter: illegal state %0d", state_q);
+  // Never more stored keypoints than slots.
+  Stored_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      32'(stored_q) <= LimitMax)
+    else $error("match_kp_filter: %0d stored keypoints exceed LimitMax", stored_q);
+`endif
+`endif
+
 endmodule

@@ -128,4 +128,13 @@ module match_l1_dist import match_pkg::*; #(
   assign valid_o = valid_q[Latency-1];
   assign side_o  = side_q[Latency-1];
 
+  // ---- Checks ---------------------------------------------------------------
+
+  if (StageLevels < 1 || SideW < 1) begin : g_bad_param
+    $fatal(1, "match_l1_dist: StageLevels %0d, SideW %0d (at least 1)", StageLevels, SideW);
+  end
+  if (DescN > Leaves) begin : g_bad_leaves
+    $fatal(1, "match_l1_dist: %0d descriptor elements exceed %0d leaves", DescN, Leaves);
+  end
+
 endmodule

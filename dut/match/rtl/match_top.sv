@@ -416,4 +416,42 @@ module match_top import match_pkg::*; #(
   assign unused_top = ^{unused_d1, unused_d2, unused_j1, unused_fifo, unused_empty, tx_busy, rec_way_q,
                         way_sweep};
 
+  // ---- Checks ---------------------------------------------------------------
+
+  // Parameters (siftqual/synth.py check_shape, dut/match/README.md).
+  if (LimitMax < 2 || (LimitMax & (LimitMax - 1)) != 0) begin : g_bad_limit
+    $fatal(1, "match_top: LimitMax %0d is not a power of two, at least 2", LimitMax);
+  end
+  if (P < 1 || (P & (P - 1)) != 0 || P > LimitMax) begin : g_bad_p
+    $fatal(1, "match_top: P %0d is not a power of two dividing LimitMax %0d", P, LimitMax);
+  end
+
+  // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
+  // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
+  // only the bound FSM checkers decide a crash (REQ-FI-4).
+`ifndef SYNTHESIS
+`ifndef SIFTQUAL_FI
+  // Checked from the first clock after reset: sampling the asynchronous
+  // rst_ni itself would make it a synchronous net too (SYNCASYNCNET).
+  logic chk_on_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      chk_on_q <= 1'b0;
+    end else begin
+      chk_on_q <= 1'b1;
+    end
+  end
+
+  KpHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      kp_valid_i && !kp_ready_o |=> kp_valid_i && $stable({kp_kind_i, kp_data_i}))
+    else $error("match_top: keypoint beat dropped or changed while not accepted");
+  EthHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      eth_tvalid_o && !eth_tready_i |=> eth_tvalid_o && $stable({eth_tdata_o, eth_tlast_o}))
+    else $error("match_top: Ethernet beat dropped or changed while not accepted");
+  TxState_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      tx_state_q inside {TxIdle, TxStart, TxBusy})
+    else $error("match_top: illegal transmit state %0d", tx_state_q);
+`endif
+`endif
+
 endmodule

@@ -561,4 +561,42 @@ module match_tx import match_pkg::*; #(
   assign unused_cfg = ^{cfg_i.ratio_enable, cfg_i.match_threshold, cfg_i.feature_limit,
                         cfg_i.suppress_radius, cfg_i.ratio_q8};
 
+  // ---- Checks ---------------------------------------------------------------
+
+  // Parameters: the slot counters and the SQ header's 16-bit first field.
+  if (LimitMax < 2 || (LimitMax & (LimitMax - 1)) != 0 || LimitMax > 65536) begin : g_bad_limit
+    $fatal(1, "match_tx: LimitMax %0d is not a power of two in 2..65536", LimitMax);
+  end
+
+  // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
+  // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
+  // only the bound FSM checkers decide a crash (REQ-FI-4).
+`ifndef SYNTHESIS
+`ifndef SIFTQUAL_FI
+  // Checked from the first clock after reset: sampling the asynchronous
+  // rst_ni itself would make it a synchronous net too (SYNCASYNCNET).
+  logic chk_on_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      chk_on_q <= 1'b0;
+    end else begin
+      chk_on_q <= 1'b1;
+    end
+  end
+
+  State_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      state_q inside {StIdle, StPlan, StDesc, StPayload, StWaitEnd})
+    else $error("match_tx: illegal state %0d", state_q);
+  // One record request outstanding at a time, answered into an empty buffer.
+  OneReq_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      rec_req_o |-> !req_pend_q && !back_valid_q)
+    else $error("match_tx: record request while one is pending");
+  // The match FIFO is popped only when it has a match.
+  PopValid_A: assert property (@(posedge clk_i) disable iff (!chk_on_q) m_pop_o |-> m_valid_i)
+    else $error("match_tx: pop of an empty match FIFO");
+  StartIdle_A: assert property (@(posedge clk_i) disable iff (!chk_on_q) start_i |-> !busy_o)
+    else $error("match_tx: start while busy");
+`endif
+`endif
+
 endmodule

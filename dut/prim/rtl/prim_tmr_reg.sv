@@ -75,4 +75,8 @@ module prim_tmr_reg #(
     assign mismatch_o = 1'b0;
   end
 
+  if (Width < 1) begin : g_bad_width
+    $fatal(1, "prim_tmr_reg: Width %0d, at least 1", Width);
+  end
+
 endmodule
