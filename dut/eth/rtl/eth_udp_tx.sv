@@ -292,14 +292,12 @@ module eth_udp_tx #(
   eth_cfg_t cfg_d, cfg_q;
   logic cfg_mm;
 
-  assign cfg_d = '{
-    dst_port: dst_port_d,
-    src_port: src_port_d,
-    dst_ip:   dst_ip_d,
-    src_ip:   src_ip_d,
-    src_mac:  src_mac_d,
-    dst_mac:  dst_mac_d
-  };
+  assign cfg_d.dst_port = dst_port_d;
+  assign cfg_d.src_port = src_port_d;
+  assign cfg_d.dst_ip   = dst_ip_d;
+  assign cfg_d.src_ip   = src_ip_d;
+  assign cfg_d.src_mac  = src_mac_d;
+  assign cfg_d.dst_mac  = dst_mac_d;
 
   prim_tmr_reg #(
     .Width($bits(eth_cfg_t)),
@@ -341,24 +339,22 @@ module eth_udp_tx #(
   ctrl_t ctrl_d, ctrl_q;
   logic ctrl_mm;
 
-  assign ctrl_d = '{
-    tmp_last:   tmp_last_d,
-    tmp_data:   tmp_data_d,
-    out_last:   out_last_d,
-    out_data:   out_data_d,
-    tmp_valid:  tmp_valid_d,
-    out_valid:  out_valid_d,
-    int_ready:  int_ready_early,
-    ip_csum:    ~ip_sum_f2,
-    pay_len:    pay_len_d,
-    ident:      ident_d,
-    err:        err_d,
-    drop:       drop_d,
-    pay_last:   pay_last_d,
-    frame_last: frame_last_d,
-    cnt:        cnt_d,
-    state:      state_d
-  };
+  assign ctrl_d.tmp_last   = tmp_last_d;
+  assign ctrl_d.tmp_data   = tmp_data_d;
+  assign ctrl_d.out_last   = out_last_d;
+  assign ctrl_d.out_data   = out_data_d;
+  assign ctrl_d.tmp_valid  = tmp_valid_d;
+  assign ctrl_d.out_valid  = out_valid_d;
+  assign ctrl_d.int_ready  = int_ready_early;
+  assign ctrl_d.ip_csum    = ~ip_sum_f2;
+  assign ctrl_d.pay_len    = pay_len_d;
+  assign ctrl_d.ident      = ident_d;
+  assign ctrl_d.err        = err_d;
+  assign ctrl_d.drop       = drop_d;
+  assign ctrl_d.pay_last   = pay_last_d;
+  assign ctrl_d.frame_last = frame_last_d;
+  assign ctrl_d.cnt        = cnt_d;
+  assign ctrl_d.state      = state_d;
 
   prim_tmr_reg #(
     .Width($bits(ctrl_t)),

@@ -216,14 +216,12 @@ module match_ecc_ram #(
     ctrl_t ctrl_d, ctrl_q;
     logic ctrl_mm;
 
-    assign ctrl_d = '{
-      sweep:      sweep_d,
-      any:        1'b1,
-      hit:        pwe & (pwaddr == praddr),
-      user:       re_i,
-      rd_addr:    praddr,
-      scrub_addr: scrub_addr_d
-    };
+    assign ctrl_d.sweep      = sweep_d;
+    assign ctrl_d.any        = 1'b1;
+    assign ctrl_d.hit        = pwe & (pwaddr == praddr);
+    assign ctrl_d.user       = re_i;
+    assign ctrl_d.rd_addr    = praddr;
+    assign ctrl_d.scrub_addr = scrub_addr_d;
 
     prim_tmr_reg #(
       .Width($bits(ctrl_t)),

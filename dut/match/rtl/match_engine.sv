@@ -304,19 +304,17 @@ module match_engine import match_pkg::*; #(
   ctrl_t ctrl_d, ctrl_q;
   logic ctrl_mm;
 
-  assign ctrl_d = '{
-    res_match: res_match_d,
-    res_valid: res_valid_d,
-    row_valid: &l1_valid,
-    iss_ok:    iss_ok,
-    iss_valid: rd_en_o,
-    fin:       final_d,
-    mrow:      mrow_d,
-    last_row:  last_row_d,
-    row:       row_d,
-    slot:      slot_d,
-    state:     state_d
-  };
+  assign ctrl_d.res_match = res_match_d;
+  assign ctrl_d.res_valid = res_valid_d;
+  assign ctrl_d.row_valid = &l1_valid;
+  assign ctrl_d.iss_ok    = iss_ok;
+  assign ctrl_d.iss_valid = rd_en_o;
+  assign ctrl_d.fin       = final_d;
+  assign ctrl_d.mrow      = mrow_d;
+  assign ctrl_d.last_row  = last_row_d;
+  assign ctrl_d.row       = row_d;
+  assign ctrl_d.slot      = slot_d;
+  assign ctrl_d.state     = state_d;
 
   prim_tmr_reg #(
     .Width($bits(ctrl_t)),
@@ -352,13 +350,11 @@ module match_engine import match_pkg::*; #(
   desc_t desc_d, desc_q;
   logic desc_mm;
 
-  assign desc_d = '{
-    res_d2:   res_d2_d,
-    res_j1:   res_j1_d,
-    res_d1:   res_d1_d,
-    res_data: res_data_d,
-    best:     best_d
-  };
+  assign desc_d.res_d2   = res_d2_d;
+  assign desc_d.res_j1   = res_j1_d;
+  assign desc_d.res_d1   = res_d1_d;
+  assign desc_d.res_data = res_data_d;
+  assign desc_d.best     = best_d;
 
   prim_tmr_reg #(
     .Width($bits(desc_t)),

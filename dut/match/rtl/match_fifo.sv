@@ -78,12 +78,10 @@ module match_fifo #(
   ctrl_t ctrl_d, ctrl_q;
   logic ctrl_mm;
 
-  assign ctrl_d = '{
-    out_valid: out_valid_d,
-    ram_cnt:   ram_cnt_d,
-    rd_ptr:    rd_ptr_d,
-    wr_ptr:    wr_ptr_d
-  };
+  assign ctrl_d.out_valid = out_valid_d;
+  assign ctrl_d.ram_cnt   = ram_cnt_d;
+  assign ctrl_d.rd_ptr    = rd_ptr_d;
+  assign ctrl_d.wr_ptr    = wr_ptr_d;
 
   prim_tmr_reg #(
     .Width($bits(ctrl_t)),

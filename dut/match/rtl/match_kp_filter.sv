@@ -271,20 +271,18 @@ module match_kp_filter import match_pkg::*; #(
   ctrl_t ctrl_d, ctrl_q;
   logic ctrl_mm;
 
-  assign ctrl_d = '{
-    stream_err: stream_err_d,
-    prev_count: prev_count_d,
-    prev_valid: prev_valid_d,
-    cur_bank:   cur_bank_d,
-    kp_over:    kp_over_d,
-    kp_sup:     kp_sup_d,
-    kp_in:      kp_in_d,
-    stored:     stored_d,
-    meta:       meta_d,
-    open:       open_d,
-    kind:       kind_d,
-    state:      state_d
-  };
+  assign ctrl_d.stream_err = stream_err_d;
+  assign ctrl_d.prev_count = prev_count_d;
+  assign ctrl_d.prev_valid = prev_valid_d;
+  assign ctrl_d.cur_bank   = cur_bank_d;
+  assign ctrl_d.kp_over    = kp_over_d;
+  assign ctrl_d.kp_sup     = kp_sup_d;
+  assign ctrl_d.kp_in      = kp_in_d;
+  assign ctrl_d.stored     = stored_d;
+  assign ctrl_d.meta       = meta_d;
+  assign ctrl_d.open       = open_d;
+  assign ctrl_d.kind       = kind_d;
+  assign ctrl_d.state      = state_d;
 
   prim_tmr_reg #(
     .Width($bits(ctrl_t)),
@@ -319,11 +317,9 @@ module match_kp_filter import match_pkg::*; #(
   hist_t hist_d, hist_q;
   logic hist_mm;
 
-  assign hist_d = '{
-    y: hist_y_d,
-    x: hist_x_d,
-    v: hist_v_d
-  };
+  assign hist_d.y = hist_y_d;
+  assign hist_d.x = hist_x_d;
+  assign hist_d.v = hist_v_d;
 
   prim_tmr_reg #(
     .Width($bits(hist_t)),

@@ -104,10 +104,8 @@ module match_l1_dist import match_pkg::*; #(
   ctrl_t ctrl_d, ctrl_q;
   logic ctrl_mm;
 
-  assign ctrl_d = '{
-    side:  side_d,
-    valid: valid_d
-  };
+  assign ctrl_d.side  = side_d;
+  assign ctrl_d.valid = valid_d;
 
   prim_tmr_reg #(
     .Width($bits(ctrl_t)),

@@ -341,12 +341,10 @@ module match_top import match_pkg::*; #(
   ctrl_t ctrl_d, ctrl_q;
   logic ctrl_mm;
 
-  assign ctrl_d = '{
-    n_matches: n_matches_d,
-    rec_way:   rec_way_d,
-    rec_valid: rec_req & ~eng_rd_en,
-    tx_state:  tx_state_d
-  };
+  assign ctrl_d.n_matches = n_matches_d;
+  assign ctrl_d.rec_way   = rec_way_d;
+  assign ctrl_d.rec_valid = rec_req & ~eng_rd_en;
+  assign ctrl_d.tx_state  = tx_state_d;
 
   prim_tmr_reg #(
     .Width($bits(ctrl_t)),

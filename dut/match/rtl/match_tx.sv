@@ -463,39 +463,34 @@ module match_tx import match_pkg::*; #(
   ctrl_t   ctrl_d, ctrl_q;
   logic    cfg_mm, ctrl_mm;
 
-  assign cfg_d = '{
-    src_mac:     src_mac_d,
-    dst_mac:     dst_mac_d,
-    src_ip:      src_ip_d,
-    dst_ip:      dst_ip_d,
-    src_port:    src_port_d,
-    dst_port:    dst_port_d,
-    max_payload: max_payload_d
-  };
-
-  assign ctrl_d = '{
-    byte_cnt:    byte_cnt_d,
-    pkt_bytes:   pkt_bytes_d,
-    pkt_sent:    pkt_sent_d,
-    done:        done_d,
-    front_cnt:   front_cnt_d,
-    front_valid: front_valid_d,
-    back_valid:  back_valid_d,
-    req_pend:    req_pend_d,
-    rd_slot:     rd_slot_d,
-    ident:       ident_d,
-    seq:         seq_d,
-    pay_idx:     pay_idx_d,
-    pay_last:    pay_last_d,
-    count:       count_d,
-    first:       first_d,
-    ptype:       ptype_d,
-    n_match:     n_match_d,
-    n_rec:       n_rec_d,
-    fend:        fend_d,
-    meta:        meta_d,
-    state:       state_d
-  };
+  assign cfg_d.src_mac     = src_mac_d;
+  assign cfg_d.dst_mac     = dst_mac_d;
+  assign cfg_d.src_ip      = src_ip_d;
+  assign cfg_d.dst_ip      = dst_ip_d;
+  assign cfg_d.src_port    = src_port_d;
+  assign cfg_d.dst_port    = dst_port_d;
+  assign cfg_d.max_payload = max_payload_d;
+  assign ctrl_d.byte_cnt    = byte_cnt_d;
+  assign ctrl_d.pkt_bytes   = pkt_bytes_d;
+  assign ctrl_d.pkt_sent    = pkt_sent_d;
+  assign ctrl_d.done        = done_d;
+  assign ctrl_d.front_cnt   = front_cnt_d;
+  assign ctrl_d.front_valid = front_valid_d;
+  assign ctrl_d.back_valid  = back_valid_d;
+  assign ctrl_d.req_pend    = req_pend_d;
+  assign ctrl_d.rd_slot     = rd_slot_d;
+  assign ctrl_d.ident       = ident_d;
+  assign ctrl_d.seq         = seq_d;
+  assign ctrl_d.pay_idx     = pay_idx_d;
+  assign ctrl_d.pay_last    = pay_last_d;
+  assign ctrl_d.count       = count_d;
+  assign ctrl_d.first       = first_d;
+  assign ctrl_d.ptype       = ptype_d;
+  assign ctrl_d.n_match     = n_match_d;
+  assign ctrl_d.n_rec       = n_rec_d;
+  assign ctrl_d.fend        = fend_d;
+  assign ctrl_d.meta        = meta_d;
+  assign ctrl_d.state       = state_d;
 
   prim_tmr_reg #(
     .Width($bits(tx_cfg_t)),
