@@ -2,10 +2,10 @@
 // recompilation per fault.
 //
 // The model is built once per variant with exactly the fault sites writable
-// (a Verilator control file generated from the site table makes them public, read-only to Verilator's optimiser), and the sites are
-// reached through Verilator's symbol table (VerilatedScope / VerilatedVar):
-// the raw storage of each variable, so a flip is a read-modify-write of one
-// bit and a state hash is a pass over a few hundred kilobytes.
+// (a Verilator control file generated from the site table makes them public, read-only to
+// Verilator's optimiser), and the sites are reached through Verilator's symbol table
+// (VerilatedScope / VerilatedVar): the raw storage of each variable, so a flip is a
+// read-modify-write of one bit and a state hash is a pass over a few hundred kilobytes.
 //
 // golden STIM SITES GOLDEN K
 //   Runs the workload fault-free and writes GOLDEN: total cycles, every
@@ -103,8 +103,8 @@ uint32_t read_small(const VerilatedVar* v) {
 const VerilatedVar* find_var(VerilatedContext* ctx, const std::string& path) {
   const size_t dot = path.rfind('.');
   const std::string var = dot == std::string::npos ? path : path.substr(dot + 1);
-  const std::string scope =
-      dot == std::string::npos ? std::string("TOP.match_top") : "TOP.match_top." + path.substr(0, dot);
+  const std::string scope = dot == std::string::npos ? std::string("TOP.match_top")
+                                                     : "TOP.match_top." + path.substr(0, dot);
   const VerilatedScope* sc = ctx->scopeFind(scope.c_str());
   const VerilatedVar* vp = sc ? sc->varFind(var.c_str()) : nullptr;
   if (!vp && dot == std::string::npos) {  // a port of the top module
@@ -311,7 +311,8 @@ struct Checkpoint {
 void word_hashes(const std::vector<Site>& sites, std::vector<uint64_t>& out) {
   for (const Site& s : sites)
     if (s.we)
-      for (uint32_t w = 0; w < s.depth; ++w) out.push_back(hash_bytes(w, s.data + size_t(w) * s.ent, s.ent));
+      for (uint32_t w = 0; w < s.depth; ++w)
+        out.push_back(hash_bytes(w, s.data + size_t(w) * s.ent, s.ent));
 }
 
 struct Access {
@@ -332,9 +333,9 @@ struct Golden {
 void write_golden(const char* path, const Golden& g) {
   FILE* f = fopen(path, "wb");
   if (!f) die("cannot write the golden file");
-  const uint64_t hdr[9] = {g.cycles,           g.final_hash,         g.interval,
-                           g.out.size(),       g.regs.size(),        g.checkpoints.size(),
-                           g.accesses.size(),  g.words.size(),       g.words_per_checkpoint};
+  const uint64_t hdr[9] = {g.cycles,          g.final_hash,   g.interval,
+                           g.out.size(),      g.regs.size(),  g.checkpoints.size(),
+                           g.accesses.size(), g.words.size(), g.words_per_checkpoint};
   fwrite("SQGOLD03", 1, 8, f);
   fwrite(hdr, 8, 9, f);
   fwrite(g.out.data(), 2, g.out.size(), f);
@@ -464,9 +465,7 @@ void report(const Fault& ft, const char* status, uint64_t cycles, bool out_eq, b
 // times slower), so nothing re-evaluates after a write to their storage;
 // the settle region Verilator runs at time zero recomputes all
 // combinational logic from the current state, flops untouched.
-void settle(Bench& b) {
-  Vmatch_top___024root___eval_settle(b.top->rootp);
-}
+void settle(Bench& b) { Vmatch_top___024root___eval_settle(b.top->rootp); }
 
 using WordAccess = std::vector<std::vector<std::vector<uint64_t>>>;  // site -> word -> keys
 
@@ -633,7 +632,8 @@ int run_inject(const char* stim, const char* sites_path, const char* golden_path
       } else if (msg[0] == 'L') {
         report(ft, "done", strtoull(msg.c_str() + 2, nullptr, 10), true, true, false, true, g.regs);
       } else if (msg[0] == 'S') {
-        report(ft, "done", strtoull(msg.c_str() + 2, nullptr, 10), false, true, false, true, g.regs);
+        report(ft, "done", strtoull(msg.c_str() + 2, nullptr, 10), false, true, false, true,
+               g.regs);
       } else if (msg[0] == 'K') {
         // The golden run's final registers with the correction counters as
         // far as they got: they count no more events than the golden run's.
@@ -658,8 +658,10 @@ int run_inject(const char* stim, const char* sites_path, const char* golden_path
       }
     }
     if (next >= faults.size()) break;
-    if (!done) done = b.step();
-    else ++b.cycle;  // past the end: the idle core's state does not change
+    if (!done)
+      done = b.step();
+    else
+      ++b.cycle;  // past the end: the idle core's state does not change
   }
   return 0;
 }
@@ -681,7 +683,8 @@ int main(int argc, char** argv) {
                       strcmp(argv[7], "1") == 0, counter_regs);
   }
   fprintf(stderr,
-          "usage: %s check STIM SITES | golden STIM SITES GOLDEN K | inject STIM SITES GOLDEN FAULTS MAX_CYCLES CONVERGE COUNTERS\n",
+          "usage: %s check STIM SITES | golden STIM SITES GOLDEN K | inject STIM SITES GOLDEN "
+          "FAULTS MAX_CYCLES CONVERGE COUNTERS\n",
           argv[0]);
   return 2;
 }

@@ -18,7 +18,7 @@
 
 namespace {
 
-constexpr int kRecordBytes = 225;  // one 1800-bit kp_data word, MSB first
+constexpr int kRecordBytes = 225;             // one 1800-bit kp_data word, MSB first
 constexpr int kBeatBytes = 1 + kRecordBytes;  // kind byte, then the word
 
 struct Beat {
@@ -196,8 +196,6 @@ uint64_t sq_reg_push(int we, int addr, uint32_t wdata) {
 }
 
 uint64_t sq_reg_results() { return g.reg_results.size(); }
-uint32_t sq_reg_result_at(uint64_t i) {
-  return i < g.reg_results.size() ? g.reg_results[i] : 0;
-}
+uint32_t sq_reg_result_at(uint64_t i) { return i < g.reg_results.size() ? g.reg_results[i] : 0; }
 
 }  // extern "C"

@@ -33,7 +33,8 @@ namespace {
 using sq::Op;
 
 using sq::kStatusAddr;
-constexpr uint64_t kQuietCycles = 64;  // STATUS idle and the output idle this long: the core is done
+constexpr uint64_t kQuietCycles =
+    64;  // STATUS idle and the output idle this long: the core is done
 
 std::vector<Op> load(const char* path, uint32_t* seed, uint32_t* stall) {
   std::vector<Op> ops;

@@ -17,9 +17,9 @@
 #ifndef SQ_STIMULUS_H_
 #define SQ_STIMULUS_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
-#include <cstddef>
 #include <cstring>
 #include <vector>
 
@@ -67,7 +67,9 @@ inline StimulusError load_stimulus(const char* path, std::vector<Op>* ops, uint3
     bool ok = true;
     switch (op.code) {
       case 1: ok = read_exact(f, &op.kind_or_addr, 1) && read_exact(f, &op.value, 4); break;
-      case 2: ok = read_exact(f, &op.kind_or_addr, 1) && read_exact(f, op.data, kRecordBytes); break;
+      case 2:
+        ok = read_exact(f, &op.kind_or_addr, 1) && read_exact(f, op.data, kRecordBytes);
+        break;
       case 3:
       case 4: ok = read_exact(f, &op.value, 4); break;
       default: ok = false;
@@ -141,8 +143,15 @@ inline void drive_inputs(Vmatch_top* top, const std::vector<Op>& ops, Rng& rng,
         set_data(top, op.data);
         beat_pending = true;
         break;
-      case 3: wait = op.value; ++pc; break;
-      case 4: wait = op.value; in_reset = true; ++pc; break;
+      case 3:
+        wait = op.value;
+        ++pc;
+        break;
+      case 4:
+        wait = op.value;
+        in_reset = true;
+        ++pc;
+        break;
     }
   }
   top->kp_valid_i = beat_pending;
