@@ -61,13 +61,13 @@ module eth_udp_tx #(
 
   localparam int unsigned HdrBytes = 42;  // 14 Ethernet + 20 IPv4 + 8 UDP
   // Byte counter over the longest frame: 42 + 65507 bytes.
-  localparam int unsigned CntW     = 17;
+  localparam int unsigned CntW = 17;
   localparam logic [CntW-1:0] MinFrame = CntW'(MinFrameBytes);
-  localparam logic [CntW-1:0] HdrLast  = CntW'(HdrBytes - 1);
-  localparam logic [7:0]  TtlByte  = 8'(Ttl);
+  localparam logic [CntW-1:0] HdrLast = CntW'(HdrBytes - 1);
+  localparam logic [7:0] TtlByte = 8'(Ttl);
   localparam logic [15:0] IpVerIhl = 16'h4500;  // version 4, IHL 5, DSCP/ECN 0
-  localparam logic [15:0] IpFlags  = 16'h4000;  // DF, fragment offset 0
-  localparam logic [7:0]  IpProtoUdp = 8'd17;
+  localparam logic [15:0] IpFlags = 16'h4000;  // DF, fragment offset 0
+  localparam logic [7:0] IpProtoUdp = 8'd17;
 
   typedef enum logic [2:0] {
     StIdle,
@@ -83,10 +83,10 @@ module eth_udp_tx #(
   logic [31:0] src_ip_q, dst_ip_q;
   logic [15:0] ident_q, src_port_q, dst_port_q, pay_len_q;
   logic [15:0] ip_csum_q;
-  logic [CntW-1:0] cnt_q, cnt_d;          // index of the next frame byte
+  logic [CntW-1:0] cnt_q, cnt_d;  // index of the next frame byte
   logic [CntW-1:0] frame_last_q;          // index of the frame's last byte
   logic [CntW-1:0] pay_last_q;            // index of the last payload byte
-  logic drop_q, drop_d;                   // tlast still to come after the frame
+  logic drop_q, drop_d;  // tlast still to come after the frame
   logic err_q, err_d;
 
   logic hdr_fire;
@@ -123,10 +123,22 @@ module eth_udp_tx #(
 
   logic [HdrBytes*8-1:0] hdr_bytes;
   assign hdr_bytes = {
-    dst_mac_q, src_mac_q, 16'h0800,
-    IpVerIhl, ip_total_len, ident_q, IpFlags, TtlByte, IpProtoUdp, ip_csum_q,
-    src_ip_q, dst_ip_q,
-    src_port_q, dst_port_q, udp_len, 16'h0000
+    dst_mac_q,
+    src_mac_q,
+    16'h0800,
+    IpVerIhl,
+    ip_total_len,
+    ident_q,
+    IpFlags,
+    TtlByte,
+    IpProtoUdp,
+    ip_csum_q,
+    src_ip_q,
+    dst_ip_q,
+    src_port_q,
+    dst_port_q,
+    udp_len,
+    16'h0000
   };
 
   logic [5:0] hdr_idx;
@@ -198,9 +210,9 @@ module eth_udp_tx #(
   end
 
   // Descriptor fields, loaded on hdr_fire.
-  logic [47:0]     dst_mac_d, src_mac_d;
-  logic [31:0]     src_ip_d, dst_ip_d;
-  logic [15:0]     ident_d, src_port_d, dst_port_d, pay_len_d;
+  logic [47:0] dst_mac_d, src_mac_d;
+  logic [31:0] src_ip_d, dst_ip_d;
+  logic [15:0] ident_d, src_port_d, dst_port_d, pay_len_d;
   logic [CntW-1:0] pay_last_d, frame_last_d;
 
   always_comb begin
@@ -223,11 +235,11 @@ module eth_udp_tx #(
   // the producer may push one byte per cycle while int_ready_q is high; the
   // spare absorbs the byte already committed when m_tready_i falls.
   logic [7:0] out_data_q, tmp_data_q;
-  logic       out_valid_q, tmp_valid_q;
-  logic       out_last_q, tmp_last_q;
-  logic       out_valid_d, tmp_valid_d;
-  logic       int_to_out, int_to_tmp, tmp_to_out;
-  logic       int_ready_early;
+  logic out_valid_q, tmp_valid_q;
+  logic out_last_q, tmp_last_q;
+  logic out_valid_d, tmp_valid_d;
+  logic int_to_out, int_to_tmp, tmp_to_out;
+  logic int_ready_early;
 
   assign int_ready_early = m_tready_i || (!tmp_valid_q && (!out_valid_q || !int_valid));
 
@@ -253,7 +265,7 @@ module eth_udp_tx #(
   end
 
   logic [7:0] out_data_d, tmp_data_d;
-  logic       out_last_d, tmp_last_d;
+  logic out_last_d, tmp_last_d;
 
   always_comb begin
     out_data_d = out_data_q;
@@ -404,6 +416,7 @@ module eth_udp_tx #(
   // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
   // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
   // only the bound FSM checkers decide a crash (REQ-FI-4).
+  // verilog_format: off  (the formatter splits labelled concurrent assertions)
 `ifndef SYNTHESIS
 `ifndef SIFTQUAL_FI
   // Checked from the first clock after reset: sampling the asynchronous
@@ -436,5 +449,6 @@ module eth_udp_tx #(
     else $error("eth_udp_tx: spare byte without an output byte");
 `endif
 `endif
+// verilog_format: on
 
 endmodule

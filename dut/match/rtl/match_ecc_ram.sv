@@ -93,11 +93,17 @@ module match_ecc_ram #(
     logic [Lanes-1:0] fix_single, fix_double, held_single, held_double;
 
     for (genvar l = 0; l < Lanes; l++) begin : g_lane
-      prim_secded_enc #(.K(LaneK), .R(LaneR)) u_enc (
+      prim_secded_enc #(
+        .K(LaneK),
+        .R(LaneR)
+      ) u_enc (
         .data_i(wdata_i[l*LaneK +: LaneK]),
         .code_o(wcode[l*CodeK +: CodeK])
       );
-      prim_secded_dec #(.K(LaneK), .R(LaneR)) u_dec (
+      prim_secded_dec #(
+        .K(LaneK),
+        .R(LaneR)
+      ) u_dec (
         .code_i  (raw[l*CodeK +: CodeK]),
         .data_o  (fix_data[l*LaneK +: LaneK]),
         .code_o  (fix_code[l*CodeK +: CodeK]),
@@ -105,7 +111,10 @@ module match_ecc_ram #(
         .double_o(fix_double[l])
       );
       if (Hold) begin : g_hold
-        prim_secded_dec #(.K(LaneK), .R(LaneR)) u_dec_held (
+        prim_secded_dec #(
+          .K(LaneK),
+          .R(LaneR)
+        ) u_dec_held (
           .code_i  (held_code_q[l*CodeK +: CodeK]),
           .data_o  (held_data[l*LaneK +: LaneK]),
           .code_o  (held_fix[l*CodeK +: CodeK]),
@@ -120,12 +129,12 @@ module match_ecc_ram #(
       end
     end
 
-    logic             scrub, wb, pwe;
+    logic scrub, wb, pwe;
     logic [AddrW-1:0] scrub_addr_q, scrub_addr_d, praddr, pwaddr;
     logic [CodeW-1:0] pwdata;
-    logic             user_q, hit_q, any_q, held_bad_q;
+    logic user_q, hit_q, any_q, held_bad_q;
     logic [AddrW-1:0] rd_addr_q;
-    logic             any_single, any_double, checked;
+    logic any_single, any_double, checked;
 
     assign scrub  = ~re_i;
     assign praddr = re_i ? raddr_i : scrub_addr_q;
@@ -166,8 +175,14 @@ module match_ecc_ram #(
     logic held_corr, held_uncorr, held_mm;
     if (Hold) begin : g_out_hold
       // Set while the held word is known bad, so it is counted once.
-      prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_held_bad_reg (
-        .clk_i, .rst_ni, .d_i(~user_q & (|held_double)), .q_o(held_bad_q),
+      prim_tmr_reg #(
+        .Width(1),
+        .Tmr(Tmr)
+      ) u_held_bad_reg (
+        .clk_i,
+        .rst_ni,
+        .d_i(~user_q & (|held_double)),
+        .q_o(held_bad_q),
         .mismatch_o(held_mm)
       );
 

@@ -34,7 +34,9 @@
 // prim_tmr_reg, its next state computed from the voted value; the row
 // reduction register row_best_q and the distance adder trees are datapath
 // and stay single (REQ-HARD-2).
-module match_engine import match_pkg::*; #(
+module match_engine
+  import match_pkg::*;
+#(
   parameter int unsigned LimitMax = 4096,
   parameter int unsigned P = 1,
   parameter int unsigned StageLevels = 3,
@@ -100,14 +102,14 @@ module match_engine import match_pkg::*; #(
     StWait
   } state_e;
 
-  state_e           state_q, state_d;
+  state_e state_q, state_d;
   logic [SlotW-1:0] slot_q, slot_d;
-  logic [RowW-1:0]  row_q, row_d;            // next row to read
-  logic [RowW-1:0]  last_row_q, last_row_d;
-  logic [RowW-1:0]  mrow_q, mrow_d;          // next row to merge
-  best_t            best_q, best_d;
-  logic             final_q, final_d;        // best_q holds the whole bank
-  logic             accept;
+  logic [RowW-1:0] row_q, row_d;  // next row to read
+  logic [RowW-1:0] last_row_q, last_row_d;
+  logic [RowW-1:0] mrow_q, mrow_d;  // next row to merge
+  best_t best_q, best_d;
+  logic final_q, final_d;  // best_q holds the whole bank
+  logic accept;
 
   assign q_ready_o = (state_q == StIdle);
   assign accept    = q_valid_i & q_ready_o;
@@ -166,7 +168,7 @@ module match_engine import match_pkg::*; #(
   // of consecutive ways; left operands always hold the lower slots.
   for (genvar l = 0; l <= TreeLevels; l++) begin : g_tree
     localparam int unsigned N = P >> l;
-    best_t node [N];
+    best_t node[N];
     for (genvar k = 0; k < N; k++) begin : g_node
       if (l == 0) begin : g_leaf
         logic ok;
@@ -197,15 +199,15 @@ module match_engine import match_pkg::*; #(
   end
 
   // REQ-MATCH-6/7 on the final best.
-  logic                   is_match;
-  logic [DistW+8-1:0]     d1_x256, d2_xq;
+  logic is_match;
+  logic [DistW+8-1:0] d1_x256, d2_xq;
   assign d1_x256 = {best_q.d1, 8'd0};
   assign d2_xq   = best_q.d2 * ratio_q8_i;
   assign is_match = (best_q.d1 <= DistW'(match_threshold_i)) &
                     (~ratio_enable_i | (best_q.d2 == DistInf) | (d1_x256 < d2_xq));
 
-  logic             res_valid_d, res_match_d;
-  match_t           res_data_d;
+  logic res_valid_d, res_match_d;
+  match_t res_data_d;
   logic [DistW-1:0] res_d1_d, res_d2_d;
   logic [SlotW-1:0] res_j1_d;
 
@@ -392,6 +394,7 @@ module match_engine import match_pkg::*; #(
   // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
   // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
   // only the bound FSM checkers decide a crash (REQ-FI-4).
+  // verilog_format: off  (the formatter splits labelled concurrent assertions)
 `ifndef SYNTHESIS
 `ifndef SIFTQUAL_FI
   // Checked from the first clock after reset: sampling the asynchronous
@@ -417,5 +420,6 @@ module match_engine import match_pkg::*; #(
     else $error("match_engine: illegal state %0d", state_q);
 `endif
 `endif
+// verilog_format: on
 
 endmodule

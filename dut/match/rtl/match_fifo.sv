@@ -44,7 +44,7 @@ module match_fifo #(
   logic [PtrW-1:0] wr_ptr_q, rd_ptr_q;
   logic [CntW-1:0] ram_cnt_q;  // words in the RAM, not yet in the output register
   logic            out_valid_q;
-  logic            push, pop, load;
+  logic push, pop, load;
 
   assign count_o = ram_cnt_q + CntW'(out_valid_q);
   assign full_o  = (count_o == CntW'(Depth));
@@ -138,6 +138,7 @@ module match_fifo #(
   // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
   // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
   // only the bound FSM checkers decide a crash (REQ-FI-4).
+  // verilog_format: off  (the formatter splits labelled concurrent assertions)
 `ifndef SYNTHESIS
 `ifndef SIFTQUAL_FI
   // Checked from the first clock after reset: sampling the asynchronous
@@ -164,5 +165,6 @@ module match_fifo #(
                 ram_cnt_q);
 `endif
 `endif
+// verilog_format: on
 
 endmodule

@@ -27,7 +27,9 @@
 // Tmr = 1 (REQ-HARD-1): every flop but the 1800-bit input register data_q
 // (datapath, REQ-HARD-2) is a prim_tmr_reg: the FSM, the frame counters,
 // the bank state, the frame metadata and the suppression history.
-module match_kp_filter import match_pkg::*; #(
+module match_kp_filter
+  import match_pkg::*;
+#(
   parameter int unsigned LimitMax = 4096,
   parameter bit          Tmr = 1'b0,
   localparam int unsigned CntW = $clog2(LimitMax + 1),
@@ -79,19 +81,19 @@ module match_kp_filter import match_pkg::*; #(
     StClose    // wait for the frame's packets; a SOF waits here too
   } state_e;
 
-  state_e          state_q, state_d;
-  kind_e           kind_q, kind_d;
-  record_t         data_q;
-  logic            open_q, open_d;
-  frame_meta_t     meta_q, meta_d;
+  state_e state_q, state_d;
+  kind_e kind_q, kind_d;
+  record_t data_q;
+  logic open_q, open_d;
+  frame_meta_t meta_q, meta_d;
   logic [CntW-1:0] stored_q, stored_d;
-  logic [31:0]     kp_in_q, kp_sup_q, kp_over_q, kp_in_d, kp_sup_d, kp_over_d;
-  logic            cur_bank_q, prev_valid_q, cur_bank_d, prev_valid_d;
+  logic [31:0] kp_in_q, kp_sup_q, kp_over_q, kp_in_d, kp_sup_d, kp_over_d;
+  logic cur_bank_q, prev_valid_q, cur_bank_d, prev_valid_d;
   logic [CntW-1:0] prev_count_q, prev_count_d;
-  logic            stream_err_d;
+  logic stream_err_d;
 
   // Suppression history, entry 0 the most recent stored keypoint.
-  logic [SuppDepth-1:0]             hist_v_q, hist_v_d;
+  logic [SuppDepth-1:0] hist_v_q, hist_v_d;
   logic [SuppDepth-1:0][CoordW-1:0] hist_x_q, hist_y_q, hist_x_d, hist_y_d;
 
   // Only the limit and the radius matter here.
@@ -108,7 +110,7 @@ module match_kp_filter import match_pkg::*; #(
   logic [SuppDepth-1:0] near;
   for (genvar i = 0; i < SuppDepth; i++) begin : g_supp
     logic [CoordW-1:0] adx, ady;
-    logic [7:0]        dx2, dy2;
+    logic [7:0] dx2, dy2;
     assign adx = (x > hist_x_q[i]) ? x - hist_x_q[i] : hist_x_q[i] - x;
     assign ady = (y > hist_y_q[i]) ? y - hist_y_q[i] : hist_y_q[i] - y;
     assign dx2 = adx[3:0] * adx[3:0];
@@ -371,6 +373,7 @@ module match_kp_filter import match_pkg::*; #(
   // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
   // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
   // only the bound FSM checkers decide a crash (REQ-FI-4).
+  // verilog_format: off  (the formatter splits labelled concurrent assertions)
 `ifndef SYNTHESIS
 `ifndef SIFTQUAL_FI
   // Checked from the first clock after reset: sampling the asynchronous
@@ -399,5 +402,6 @@ module match_kp_filter import match_pkg::*; #(
     else $error("match_kp_filter: %0d stored keypoints exceed LimitMax", stored_q);
 `endif
 `endif
+// verilog_format: on
 
 endmodule

@@ -6,13 +6,13 @@ package match_pkg;
 
   // Keypoint record, REQ-REC-1 (bit 0 = LSB).
   localparam int unsigned RecordW = 1800;
-  localparam int unsigned DescN   = 136;
-  localparam int unsigned DescW   = 13;
-  localparam int unsigned CoordW  = 11;
-  localparam int unsigned XLsb    = 1768;
-  localparam int unsigned YLsb    = 1779;
+  localparam int unsigned DescN = 136;
+  localparam int unsigned DescW = 13;
+  localparam int unsigned CoordW = 11;
+  localparam int unsigned XLsb = 1768;
+  localparam int unsigned YLsb = 1779;
   // L1 distance of two descriptors: at most 136 * 8191 < 2^21.
-  localparam int unsigned DistW   = 21;
+  localparam int unsigned DistW = 21;
   localparam int unsigned SuppDepth = 16;  // REQ-MATCH-2
 
   typedef logic [RecordW-1:0] record_t;
@@ -72,11 +72,11 @@ package match_pkg;
   // A record is passed whole; only its coordinate bits are read.
   /* verilator lint_off UNUSEDSIGNAL */
   function automatic logic [CoordW-1:0] rec_x(record_t r);
-    return r[XLsb +: CoordW];
+    return r[XLsb+:CoordW];
   endfunction
 
   function automatic logic [CoordW-1:0] rec_y(record_t r);
-    return r[YLsb +: CoordW];
+    return r[YLsb+:CoordW];
   endfunction
   /* verilator lint_on UNUSEDSIGNAL */
 

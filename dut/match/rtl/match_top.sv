@@ -30,7 +30,9 @@
 // (80, 72) lanes and every FIFO entry as 2 (72, 64) lanes with correction
 // on read, write-back and a scrubber in idle port cycles (match_ecc_ram).
 // Neither changes a cycle of the behaviour above.
-module match_top import match_pkg::*; #(
+module match_top
+  import match_pkg::*;
+#(
   parameter int unsigned LimitMax = 4096,
   parameter int unsigned P = 1,
   parameter bit          Tmr = 1'b0,
@@ -57,10 +59,10 @@ module match_top import match_pkg::*; #(
   output logic [31:0]        reg_rdata_o
 );
 
-  localparam int unsigned Rows  = LimitMax / P;
-  localparam int unsigned RowW  = (Rows > 1) ? $clog2(Rows) : 1;
+  localparam int unsigned Rows = LimitMax / P;
+  localparam int unsigned RowW = (Rows > 1) ? $clog2(Rows) : 1;
   localparam int unsigned WaySh = $clog2(P);
-  localparam int unsigned WayW  = (P > 1) ? WaySh : 1;
+  localparam int unsigned WayW = (P > 1) ? WaySh : 1;
   localparam int unsigned AddrW = RowW + 1;
 
   // ---- Configuration and status -----------------------------------------
@@ -71,11 +73,11 @@ module match_top import match_pkg::*; #(
   logic [11:0] pkt_bytes;
 
   frame_meta_t     meta;
-  logic [31:0]     f_kp_in, f_kp_sup, f_kp_over;
+  logic [31:0] f_kp_in, f_kp_sup, f_kp_over;
   logic [CntW-1:0] f_stored, prev_count, fifo_count, n_matches_q;
 
   logic [7:0] ecc_corr_n, ecc_uncorr_n;
-  logic       tmr_err_any, scrub_sweep;
+  logic tmr_err_any, scrub_sweep;
 
   match_regs #(
     .LimitMax(LimitMax),
@@ -113,12 +115,12 @@ module match_top import match_pkg::*; #(
   logic             wr_en;
   logic [SlotW-1:0] wr_slot;
   record_t          wr_data;
-  logic             q_valid, q_ready;
+  logic q_valid, q_ready;
   record_t          q_record;
   logic [SlotW-1:0] q_slot;
-  logic             res_valid, res_match;
-  match_t           res_data;
-  logic             cur_bank, close_done;
+  logic res_valid, res_match;
+  match_t res_data;
+  logic cur_bank, close_done;
 
   logic filter_tmr_err, engine_tmr_err, fifo_tmr_err, tx_tmr_err, top_tmr_err;
 
@@ -161,11 +163,11 @@ module match_top import match_pkg::*; #(
 
   logic                  eng_rd_en;
   logic [RowW-1:0]       eng_rd_row;
-  logic                  rec_req, rec_valid_q;
+  logic rec_req, rec_valid_q;
   logic [SlotW-1:0]      rec_slot;
   record_t [P-1:0]       rd_data;
-  logic [AddrW-1:0]      raddr, waddr;
-  logic [WayW-1:0]       rec_way_q;
+  logic [AddrW-1:0] raddr, waddr;
+  logic [WayW-1:0] rec_way_q;
 
   // The row of a slot (its way is the low WaySh bits); with P = 1 every slot
   // is its own row in way 0.
@@ -257,10 +259,10 @@ module match_top import match_pkg::*; #(
   );
 
   // At most one match per stored keypoint: LimitMax entries never overflow.
-  logic   m_valid, m_pop;
+  logic m_valid, m_pop;
   match_t m_data;
-  logic   unused_fifo, unused_empty;
-  logic   fifo_corr, fifo_uncorr;
+  logic unused_fifo, unused_empty;
+  logic fifo_corr, fifo_uncorr;
 
   match_fifo #(
     .Width($bits(match_t)),
@@ -291,9 +293,9 @@ module match_top import match_pkg::*; #(
     TxBusy
   } tx_state_e;
 
-  tx_state_e  tx_state_q, tx_state_d;
+  tx_state_e tx_state_q, tx_state_d;
   logic [CntW-1:0] n_matches_d;
-  logic       tx_start, tx_busy, tx_done;
+  logic tx_start, tx_busy, tx_done;
   frame_end_t fend;
 
   function automatic logic [15:0] sat16(logic [31:0] v);
@@ -411,8 +413,8 @@ module match_top import match_pkg::*; #(
                        top_tmr_err | (|way_tmr_err);
 
   logic unused_top;
-  assign unused_top = ^{unused_d1, unused_d2, unused_j1, unused_fifo, unused_empty, tx_busy, rec_way_q,
-                        way_sweep};
+  assign unused_top = ^{unused_d1, unused_d2, unused_j1, unused_fifo, unused_empty, tx_busy,
+                        rec_way_q, way_sweep};
 
   // ---- Checks ---------------------------------------------------------------
 
@@ -427,6 +429,7 @@ module match_top import match_pkg::*; #(
   // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
   // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
   // only the bound FSM checkers decide a crash (REQ-FI-4).
+  // verilog_format: off  (the formatter splits labelled concurrent assertions)
 `ifndef SYNTHESIS
 `ifndef SIFTQUAL_FI
   // Checked from the first clock after reset: sampling the asynchronous
@@ -451,5 +454,6 @@ module match_top import match_pkg::*; #(
     else $error("match_top: illegal transmit state %0d", tx_state_q);
 `endif
 `endif
+// verilog_format: on
 
 endmodule

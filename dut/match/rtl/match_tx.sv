@@ -14,7 +14,9 @@
 // Tmr = 1 (REQ-HARD-1): every flop but the two 1800-bit record buffers
 // front_q and back_q (datapath, REQ-HARD-2) is a prim_tmr_reg, here and in
 // eth_udp_tx.
-module match_tx import match_pkg::*; #(
+module match_tx
+  import match_pkg::*;
+#(
   parameter int unsigned LimitMax = 4096,
   parameter bit          Tmr = 1'b0,
   localparam int unsigned CntW  = $clog2(LimitMax + 1),
@@ -29,7 +31,8 @@ module match_tx import match_pkg::*; #(
   input  logic [CntW-1:0] n_records_i,  // stored keypoints of the frame: slots 0..n-1
   input  logic [CntW-1:0] n_matches_i,  // matches of the frame waiting in the match FIFO
   input  frame_end_t  frame_end_i,
-  output logic        busy_o,       // from start_i until the FRAME_END packet's last byte is accepted
+  // busy_o: from start_i until the FRAME_END packet's last byte is accepted
+  output logic        busy_o,
   output logic        done_o,       // one-cycle pulse when that byte is accepted
   // stored-record read port of the current bank; one request outstanding at a time,
   // rec_valid_i comes any number of cycles after rec_req_o (the bank has a fixed latency,
@@ -53,12 +56,12 @@ module match_tx import match_pkg::*; #(
   output logic        tmr_err_o
 );
 
-  localparam int unsigned RecBytes   = RecordW / 8;  // 225, REQ-REC-2
-  localparam int unsigned SqHdrBytes = 16;           // REQ-TX-5
-  localparam int unsigned ItemBytes  = 16;           // match and FRAME_END records
-  localparam int unsigned MaxKpPer   = (2047 - SqHdrBytes) / RecBytes;  // 9
-  localparam int unsigned PerW       = 7;            // up to (2047 - 16) / 16 = 126
-  localparam int unsigned PayW       = 11;           // payload bytes, at most 2041
+  localparam int unsigned RecBytes = RecordW / 8;  // 225, REQ-REC-2
+  localparam int unsigned SqHdrBytes = 16;  // REQ-TX-5
+  localparam int unsigned ItemBytes = 16;  // match and FRAME_END records
+  localparam int unsigned MaxKpPer = (2047 - SqHdrBytes) / RecBytes;  // 9
+  localparam int unsigned PerW = 7;  // up to (2047 - 16) / 16 = 126
+  localparam int unsigned PayW = 11;  // payload bytes, at most 2041
 
   typedef enum logic [1:0] {
     PktKeypoints = 2'd1,
@@ -81,9 +84,9 @@ module match_tx import match_pkg::*; #(
   frame_meta_t     meta_q;
   frame_end_t      fend_q;
   logic [CntW-1:0] n_rec_q, n_match_q;
-  logic [47:0]     src_mac_q, dst_mac_q;
-  logic [31:0]     src_ip_q, dst_ip_q;
-  logic [15:0]     src_port_q, dst_port_q;
+  logic [47:0] src_mac_q, dst_mac_q;
+  logic [31:0] src_ip_q, dst_ip_q;
+  logic [15:0] src_port_q, dst_port_q;
   logic [10:0]     max_payload_q;
 
   logic start;
@@ -106,11 +109,11 @@ module match_tx import match_pkg::*; #(
 
   // ---- Packet plan --------------------------------------------------------
 
-  pkt_e            ptype_q, plan_type;
+  pkt_e ptype_q, plan_type;
   logic [CntW-1:0] first_q, plan_first;
   logic [PerW-1:0] count_q, plan_count;
   logic [PayW-1:0] pay_last_q, plan_pay_last;
-  logic [15:0]     seq_q, ident_q;
+  logic [15:0] seq_q, ident_q;
 
   // The next packet after (ptype_q, first_q, count_q); a job starts from
   // an empty KEYPOINTS packet at 0, so the first plan is the same step.
@@ -120,11 +123,11 @@ module match_tx import match_pkg::*; #(
     m_next  = (ptype_q == PktMatches) ? kp_next : '0;
     kp_left = (CntW+1)'(n_rec_q) - kp_next;
     m_left  = (CntW+1)'(n_match_q) - m_next;
-    if (ptype_q == PktKeypoints && kp_next < (CntW+1)'(n_rec_q)) begin
+    if (ptype_q == PktKeypoints && kp_next < (CntW + 1)'(n_rec_q)) begin
       plan_type  = PktKeypoints;
       plan_first = CntW'(kp_next);
       plan_count = (kp_left < (CntW+1)'(kp_per)) ? PerW'(kp_left) : kp_per;
-    end else if (ptype_q != PktFrameEnd && m_next < (CntW+1)'(n_match_q)) begin
+    end else if (ptype_q != PktFrameEnd && m_next < (CntW + 1)'(n_match_q)) begin
       plan_type  = PktMatches;
       plan_first = CntW'(m_next);
       plan_count = (m_left < (CntW+1)'(match_per)) ? PerW'(m_left) : match_per;
@@ -144,19 +147,30 @@ module match_tx import match_pkg::*; #(
 
   logic [PayW-1:0] pay_idx_q;
   logic [7:0]      pay_data;
-  logic            pay_valid, pay_ready, pay_last, pay_fire, body;
+  logic pay_valid, pay_ready, pay_last, pay_fire, body;
   logic [3:0]      item_byte;
 
   logic [SqHdrBytes*8-1:0] sq_hdr;
-  assign sq_hdr = {16'h5351, 8'd1, 6'd0, ptype_q, meta_q.frame_count, meta_q.block_id,
-                   seq_q, 9'd0, count_q, 16'(first_q), meta_q.flags};
+  assign sq_hdr = {
+    16'h5351,
+    8'd1,
+    6'd0,
+    ptype_q,
+    meta_q.frame_count,
+    meta_q.block_id,
+    seq_q,
+    9'd0,
+    count_q,
+    16'(first_q),
+    meta_q.flags
+  };
 
   logic [ItemBytes*8-1:0] fend_bytes;
   assign fend_bytes = {fend_q, 32'd0};  // REQ-TX-8: reserved u32 = 0
 
   // Record front buffer (being sent, MSB byte first) and back buffer.
-  record_t    front_q, back_q;
-  logic       front_valid_q, back_valid_q;
+  record_t front_q, back_q;
+  logic front_valid_q, back_valid_q;
   logic [7:0] front_cnt_q;
 
   assign body      = (pay_idx_q >= PayW'(SqHdrBytes));
@@ -395,7 +409,7 @@ module match_tx import match_pkg::*; #(
 
   // ---- Status ------------------------------------------------------------
 
-  logic        done_q, pkt_sent_q;
+  logic done_q, pkt_sent_q;
   logic [11:0] pkt_bytes_q, byte_cnt_q;
 
   logic            done_d;
@@ -460,8 +474,8 @@ module match_tx import match_pkg::*; #(
   localparam ctrl_t CtrlReset = '{ptype: PktKeypoints, state: StIdle, default: '0};
 
   tx_cfg_t cfg_d, cfg_q;
-  ctrl_t   ctrl_d, ctrl_q;
-  logic    cfg_mm, ctrl_mm;
+  ctrl_t ctrl_d, ctrl_q;
+  logic cfg_mm, ctrl_mm;
 
   assign cfg_d.src_mac     = src_mac_d;
   assign cfg_d.dst_mac     = dst_mac_d;
@@ -566,6 +580,7 @@ module match_tx import match_pkg::*; #(
   // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
   // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
   // only the bound FSM checkers decide a crash (REQ-FI-4).
+  // verilog_format: off  (the formatter splits labelled concurrent assertions)
 `ifndef SYNTHESIS
 `ifndef SIFTQUAL_FI
   // Checked from the first clock after reset: sampling the asynchronous
@@ -593,5 +608,6 @@ module match_tx import match_pkg::*; #(
     else $error("match_tx: start while busy");
 `endif
 `endif
+// verilog_format: on
 
 endmodule

@@ -6,7 +6,9 @@
 //             and code_o are code_i unchanged
 // code_o is the corrected codeword (for write-back); with a single error in
 // a check bit, data_o = data bits of code_i and only code_o differs.
-module prim_secded_dec import prim_secded_pkg::*; #(
+module prim_secded_dec
+  import prim_secded_pkg::*;
+#(
   parameter int unsigned K = 72,
   parameter int unsigned R = 8
 ) (

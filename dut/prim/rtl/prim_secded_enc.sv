@@ -1,7 +1,9 @@
 // SECDED encoder of the Hsiao (K + R, K) code of prim_secded_pkg
 // (REQ-HARD-3): code_o = {check, data_i}, check[b] the parity of the data
 // bits whose column has bit b set.  Purely combinational.
-module prim_secded_enc import prim_secded_pkg::*; #(
+module prim_secded_enc
+  import prim_secded_pkg::*;
+#(
   parameter int unsigned K = 72,
   parameter int unsigned R = 8
 ) (
