@@ -21,7 +21,7 @@ module match_bank_ram #(
   output logic [Width-1:0] rdata_o
 );
 
-  logic [Width-1:0] mem [Depth];
+  logic [Width-1:0] mem[Depth];
 
   always_ff @(posedge clk_i) begin
     if (we_i) begin
@@ -30,6 +30,10 @@ module match_bank_ram #(
     if (re_i) begin
       rdata_o <= mem[raddr_i];
     end
+  end
+
+  if (Width < 1 || Depth < 1) begin : g_bad_shape
+    $fatal(1, "match_bank_ram: Width %0d, Depth %0d (at least 1)", Width, Depth);
   end
 
 endmodule

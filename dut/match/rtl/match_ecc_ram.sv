@@ -93,11 +93,17 @@ module match_ecc_ram #(
     logic [Lanes-1:0] fix_single, fix_double, held_single, held_double;
 
     for (genvar l = 0; l < Lanes; l++) begin : g_lane
-      prim_secded_enc #(.K(LaneK), .R(LaneR)) u_enc (
+      prim_secded_enc #(
+        .K(LaneK),
+        .R(LaneR)
+      ) u_enc (
         .data_i(wdata_i[l*LaneK +: LaneK]),
         .code_o(wcode[l*CodeK +: CodeK])
       );
-      prim_secded_dec #(.K(LaneK), .R(LaneR)) u_dec (
+      prim_secded_dec #(
+        .K(LaneK),
+        .R(LaneR)
+      ) u_dec (
         .code_i  (raw[l*CodeK +: CodeK]),
         .data_o  (fix_data[l*LaneK +: LaneK]),
         .code_o  (fix_code[l*CodeK +: CodeK]),
@@ -105,7 +111,10 @@ module match_ecc_ram #(
         .double_o(fix_double[l])
       );
       if (Hold) begin : g_hold
-        prim_secded_dec #(.K(LaneK), .R(LaneR)) u_dec_held (
+        prim_secded_dec #(
+          .K(LaneK),
+          .R(LaneR)
+        ) u_dec_held (
           .code_i  (held_code_q[l*CodeK +: CodeK]),
           .data_o  (held_data[l*LaneK +: LaneK]),
           .code_o  (held_fix[l*CodeK +: CodeK]),
@@ -120,12 +129,12 @@ module match_ecc_ram #(
       end
     end
 
-    logic             scrub, wb, pwe;
+    logic scrub, wb, pwe;
     logic [AddrW-1:0] scrub_addr_q, scrub_addr_d, praddr, pwaddr;
     logic [CodeW-1:0] pwdata;
-    logic             user_q, hit_q, any_q, held_bad_q;
+    logic user_q, hit_q, any_q, held_bad_q;
     logic [AddrW-1:0] rd_addr_q;
-    logic             any_single, any_double, checked;
+    logic any_single, any_double, checked;
 
     assign scrub  = ~re_i;
     assign praddr = re_i ? raddr_i : scrub_addr_q;
@@ -166,8 +175,14 @@ module match_ecc_ram #(
     logic held_corr, held_uncorr, held_mm;
     if (Hold) begin : g_out_hold
       // Set while the held word is known bad, so it is counted once.
-      prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_held_bad_reg (
-        .clk_i, .rst_ni, .d_i(~user_q & (|held_double)), .q_o(held_bad_q),
+      prim_tmr_reg #(
+        .Width(1),
+        .Tmr(Tmr)
+      ) u_held_bad_reg (
+        .clk_i,
+        .rst_ni,
+        .d_i(~user_q & (|held_double)),
+        .q_o(held_bad_q),
         .mismatch_o(held_mm)
       );
 
@@ -198,32 +213,50 @@ module match_ecc_ram #(
 
     // ---- Control flops (TMR at Tmr = 1) -------------------------------------
 
-    logic       sweep_d;
-    logic [5:0] mm;
+    logic sweep_d;
     assign sweep_d = scrub & (scrub_addr_q == AddrW'(Depth - 1));
 
-    prim_tmr_reg #(.Width(AddrW), .Tmr(Tmr)) u_scrub_addr_reg (
-      .clk_i, .rst_ni, .d_i(scrub_addr_d), .q_o(scrub_addr_q), .mismatch_o(mm[0])
-    );
-    prim_tmr_reg #(.Width(AddrW), .Tmr(Tmr)) u_rd_addr_reg (
-      .clk_i, .rst_ni, .d_i(praddr), .q_o(rd_addr_q), .mismatch_o(mm[1])
-    );
-    prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_user_reg (
-      .clk_i, .rst_ni, .d_i(re_i), .q_o(user_q), .mismatch_o(mm[2])
-    );
-    prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_hit_reg (
-      .clk_i, .rst_ni, .d_i(pwe & (pwaddr == praddr)), .q_o(hit_q), .mismatch_o(mm[3])
-    );
-    // No word is checked in the cycle after reset (the read register may
-    // hold anything).
-    prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_any_reg (
-      .clk_i, .rst_ni, .d_i(1'b1), .q_o(any_q), .mismatch_o(mm[4])
-    );
-    prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_sweep_reg (
-      .clk_i, .rst_ni, .d_i(sweep_d), .q_o(sweep_o), .mismatch_o(mm[5])
+    // The scrubber and read tracking: one register.  No word is checked in
+    // the cycle after reset (any resets to 0; the read register may hold
+    // anything).
+    typedef struct packed {
+      logic             sweep;
+      logic             any;
+      logic             hit;
+      logic             user;
+      logic [AddrW-1:0] rd_addr;
+      logic [AddrW-1:0] scrub_addr;
+    } ctrl_t;
+
+    ctrl_t ctrl_d, ctrl_q;
+    logic ctrl_mm;
+
+    assign ctrl_d.sweep      = sweep_d;
+    assign ctrl_d.any        = 1'b1;
+    assign ctrl_d.hit        = pwe & (pwaddr == praddr);
+    assign ctrl_d.user       = re_i;
+    assign ctrl_d.rd_addr    = praddr;
+    assign ctrl_d.scrub_addr = scrub_addr_d;
+
+    prim_tmr_reg #(
+      .Width($bits(ctrl_t)),
+      .Tmr  (Tmr)
+    ) u_ctrl_reg (
+      .clk_i,
+      .rst_ni,
+      .d_i       (ctrl_d),
+      .q_o       (ctrl_q),
+      .mismatch_o(ctrl_mm)
     );
 
-    assign tmr_err_o = (|mm) | held_mm;
+    assign sweep_o      = ctrl_q.sweep;
+    assign any_q        = ctrl_q.any;
+    assign hit_q        = ctrl_q.hit;
+    assign user_q       = ctrl_q.user;
+    assign rd_addr_q    = ctrl_q.rd_addr;
+    assign scrub_addr_q = ctrl_q.scrub_addr;
+
+    assign tmr_err_o = ctrl_mm | held_mm;
   end
 
 endmodule

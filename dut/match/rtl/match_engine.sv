@@ -34,7 +34,9 @@
 // prim_tmr_reg, its next state computed from the voted value; the row
 // reduction register row_best_q and the distance adder trees are datapath
 // and stay single (REQ-HARD-2).
-module match_engine import match_pkg::*; #(
+module match_engine
+  import match_pkg::*;
+#(
   parameter int unsigned LimitMax = 4096,
   parameter int unsigned P = 1,
   parameter int unsigned StageLevels = 3,
@@ -100,14 +102,14 @@ module match_engine import match_pkg::*; #(
     StWait
   } state_e;
 
-  state_e           state_q, state_d;
+  state_e state_q, state_d;
   logic [SlotW-1:0] slot_q, slot_d;
-  logic [RowW-1:0]  row_q, row_d;            // next row to read
-  logic [RowW-1:0]  last_row_q, last_row_d;
-  logic [RowW-1:0]  mrow_q, mrow_d;          // next row to merge
-  best_t            best_q, best_d;
-  logic             final_q, final_d;        // best_q holds the whole bank
-  logic             accept;
+  logic [RowW-1:0] row_q, row_d;  // next row to read
+  logic [RowW-1:0] last_row_q, last_row_d;
+  logic [RowW-1:0] mrow_q, mrow_d;  // next row to merge
+  best_t best_q, best_d;
+  logic final_q, final_d;  // best_q holds the whole bank
+  logic accept;
 
   assign q_ready_o = (state_q == StIdle);
   assign accept    = q_valid_i & q_ready_o;
@@ -166,7 +168,7 @@ module match_engine import match_pkg::*; #(
   // of consecutive ways; left operands always hold the lower slots.
   for (genvar l = 0; l <= TreeLevels; l++) begin : g_tree
     localparam int unsigned N = P >> l;
-    best_t node [N];
+    best_t node[N];
     for (genvar k = 0; k < N; k++) begin : g_node
       if (l == 0) begin : g_leaf
         logic ok;
@@ -197,15 +199,15 @@ module match_engine import match_pkg::*; #(
   end
 
   // REQ-MATCH-6/7 on the final best.
-  logic                   is_match;
-  logic [DistW+8-1:0]     d1_x256, d2_xq;
+  logic is_match;
+  logic [DistW+8-1:0] d1_x256, d2_xq;
   assign d1_x256 = {best_q.d1, 8'd0};
   assign d2_xq   = best_q.d2 * ratio_q8_i;
   assign is_match = (best_q.d1 <= DistW'(match_threshold_i)) &
                     (~ratio_enable_i | (best_q.d2 == DistInf) | (d1_x256 < d2_xq));
 
-  logic             res_valid_d, res_match_d;
-  match_t           res_data_d;
+  logic res_valid_d, res_match_d;
+  match_t res_data_d;
   logic [DistW-1:0] res_d1_d, res_d2_d;
   logic [SlotW-1:0] res_j1_d;
 
@@ -280,61 +282,144 @@ module match_engine import match_pkg::*; #(
     end
   end
 
-  // ---- Control flops (TMR at Tmr = 1) ---------------------------------------
+  // ---- Flops (TMR at Tmr = 1) ----------------------------------------------
+  //
+  // One prim_tmr_reg per fault-site class (fault_injection/sites.py): the
+  // control state (the FSM at the low end, so its bits are the register's
+  // bit 0 up, the result's valid and match flags) and the descriptor-class
+  // running best and result values.
 
-  logic [15:0] mm;
-  logic [$bits(state_e)-1:0] state_raw;
-  assign state_q = state_e'(state_raw);
+  typedef struct packed {
+    logic             res_match;
+    logic             res_valid;
+    logic             row_valid;
+    logic [P-1:0]     iss_ok;
+    logic             iss_valid;
+    logic             fin;  // final_q ("final" is a keyword)
+    logic [RowW-1:0]  mrow;
+    logic [RowW-1:0]  last_row;
+    logic [RowW-1:0]  row;
+    logic [SlotW-1:0] slot;
+    state_e           state;
+  } ctrl_t;
 
-  prim_tmr_reg #(.Width($bits(state_e)), .ResetValue(StIdle), .Tmr(Tmr)) u_state_reg (
-    .clk_i, .rst_ni, .d_i(state_d), .q_o(state_raw), .mismatch_o(mm[0])
-  );
-  prim_tmr_reg #(.Width(SlotW), .Tmr(Tmr)) u_slot_reg (
-    .clk_i, .rst_ni, .d_i(slot_d), .q_o(slot_q), .mismatch_o(mm[1])
-  );
-  prim_tmr_reg #(.Width(RowW), .Tmr(Tmr)) u_row_reg (
-    .clk_i, .rst_ni, .d_i(row_d), .q_o(row_q), .mismatch_o(mm[2])
-  );
-  prim_tmr_reg #(.Width(RowW), .Tmr(Tmr)) u_last_row_reg (
-    .clk_i, .rst_ni, .d_i(last_row_d), .q_o(last_row_q), .mismatch_o(mm[3])
-  );
-  prim_tmr_reg #(.Width(RowW), .Tmr(Tmr)) u_mrow_reg (
-    .clk_i, .rst_ni, .d_i(mrow_d), .q_o(mrow_q), .mismatch_o(mm[4])
-  );
-  prim_tmr_reg #(.Width($bits(best_t)), .Tmr(Tmr)) u_best_reg (
-    .clk_i, .rst_ni, .d_i(best_d), .q_o(best_q), .mismatch_o(mm[5])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_final_reg (
-    .clk_i, .rst_ni, .d_i(final_d), .q_o(final_q), .mismatch_o(mm[6])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_iss_valid_reg (
-    .clk_i, .rst_ni, .d_i(rd_en_o), .q_o(iss_valid_q), .mismatch_o(mm[7])
-  );
-  prim_tmr_reg #(.Width(P), .Tmr(Tmr)) u_iss_ok_reg (
-    .clk_i, .rst_ni, .d_i(iss_ok), .q_o(iss_ok_q), .mismatch_o(mm[8])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_row_valid_reg (
-    .clk_i, .rst_ni, .d_i(&l1_valid), .q_o(row_valid_q), .mismatch_o(mm[9])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_res_valid_reg (
-    .clk_i, .rst_ni, .d_i(res_valid_d), .q_o(res_valid_o), .mismatch_o(mm[10])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_res_match_reg (
-    .clk_i, .rst_ni, .d_i(res_match_d), .q_o(res_match_o), .mismatch_o(mm[11])
-  );
-  prim_tmr_reg #(.Width($bits(match_t)), .Tmr(Tmr)) u_res_data_reg (
-    .clk_i, .rst_ni, .d_i(res_data_d), .q_o(res_data_o), .mismatch_o(mm[12])
-  );
-  prim_tmr_reg #(.Width(DistW), .Tmr(Tmr)) u_res_d1_reg (
-    .clk_i, .rst_ni, .d_i(res_d1_d), .q_o(res_d1_o), .mismatch_o(mm[13])
-  );
-  prim_tmr_reg #(.Width(SlotW), .Tmr(Tmr)) u_res_j1_reg (
-    .clk_i, .rst_ni, .d_i(res_j1_d), .q_o(res_j1_o), .mismatch_o(mm[14])
-  );
-  prim_tmr_reg #(.Width(DistW), .Tmr(Tmr)) u_res_d2_reg (
-    .clk_i, .rst_ni, .d_i(res_d2_d), .q_o(res_d2_o), .mismatch_o(mm[15])
+  ctrl_t ctrl_d, ctrl_q;
+  logic ctrl_mm;
+
+  assign ctrl_d.res_match = res_match_d;
+  assign ctrl_d.res_valid = res_valid_d;
+  assign ctrl_d.row_valid = &l1_valid;
+  assign ctrl_d.iss_ok    = iss_ok;
+  assign ctrl_d.iss_valid = rd_en_o;
+  assign ctrl_d.fin       = final_d;
+  assign ctrl_d.mrow      = mrow_d;
+  assign ctrl_d.last_row  = last_row_d;
+  assign ctrl_d.row       = row_d;
+  assign ctrl_d.slot      = slot_d;
+  assign ctrl_d.state     = state_d;
+
+  prim_tmr_reg #(
+    .Width($bits(ctrl_t)),
+    .Tmr  (Tmr)
+  ) u_ctrl_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (ctrl_d),
+    .q_o       (ctrl_q),
+    .mismatch_o(ctrl_mm)
   );
 
-  assign tmr_err_o = (|mm) | (|l1_tmr_err);
+  assign res_match_o = ctrl_q.res_match;
+  assign res_valid_o = ctrl_q.res_valid;
+  assign row_valid_q = ctrl_q.row_valid;
+  assign iss_ok_q    = ctrl_q.iss_ok;
+  assign iss_valid_q = ctrl_q.iss_valid;
+  assign final_q     = ctrl_q.fin;
+  assign mrow_q      = ctrl_q.mrow;
+  assign last_row_q  = ctrl_q.last_row;
+  assign row_q       = ctrl_q.row;
+  assign slot_q      = ctrl_q.slot;
+  assign state_q     = ctrl_q.state;
+
+  typedef struct packed {
+    logic [DistW-1:0] res_d2;
+    logic [SlotW-1:0] res_j1;
+    logic [DistW-1:0] res_d1;
+    match_t           res_data;
+    best_t            best;
+  } desc_t;
+
+  desc_t desc_d, desc_q;
+  logic desc_mm;
+
+  assign desc_d.res_d2   = res_d2_d;
+  assign desc_d.res_j1   = res_j1_d;
+  assign desc_d.res_d1   = res_d1_d;
+  assign desc_d.res_data = res_data_d;
+  assign desc_d.best     = best_d;
+
+  prim_tmr_reg #(
+    .Width($bits(desc_t)),
+    .Tmr  (Tmr)
+  ) u_desc_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (desc_d),
+    .q_o       (desc_q),
+    .mismatch_o(desc_mm)
+  );
+
+  assign res_d2_o   = desc_q.res_d2;
+  assign res_j1_o   = desc_q.res_j1;
+  assign res_d1_o   = desc_q.res_d1;
+  assign res_data_o = desc_q.res_data;
+  assign best_q     = desc_q.best;
+
+  assign tmr_err_o = ctrl_mm | desc_mm | (|l1_tmr_err);
+
+  // ---- Checks ---------------------------------------------------------------
+
+  // Parameters (siftqual/synth.py check_shape): P ways of a bank of LimitMax
+  // slots, both powers of two; at least one adder level per pipeline stage.
+  if (LimitMax < 2 || (LimitMax & (LimitMax - 1)) != 0) begin : g_bad_limit
+    $fatal(1, "match_engine: LimitMax %0d is not a power of two, at least 2", LimitMax);
+  end
+  if (P < 1 || (P & (P - 1)) != 0 || P > LimitMax) begin : g_bad_p
+    $fatal(1, "match_engine: P %0d is not a power of two dividing LimitMax %0d", P, LimitMax);
+  end
+  if (StageLevels < 1) begin : g_bad_stage
+    $fatal(1, "match_engine: StageLevels %0d, at least 1", StageLevels);
+  end
+
+  // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
+  // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
+  // only the bound FSM checkers decide a crash (REQ-FI-4).
+  // verilog_format: off  (the formatter splits labelled concurrent assertions)
+`ifndef SYNTHESIS
+`ifndef SIFTQUAL_FI
+  // Checked from the first clock after reset: sampling the asynchronous
+  // rst_ni itself would make it a synchronous net too (SYNCASYNCNET).
+  logic chk_on_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      chk_on_q <= 1'b0;
+    end else begin
+      chk_on_q <= 1'b1;
+    end
+  end
+
+  QHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      q_valid_i && !q_ready_o |=> q_valid_i && $stable({q_record_i, q_slot_i}))
+    else $error("match_engine: query dropped or changed while not accepted");
+  // The caller holds the record for the whole search (it is not latched).
+  RecHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      !q_ready_o |-> $stable(q_record_i))
+    else $error("match_engine: query record changed during the search");
+  State_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      state_q inside {StIdle, StRead, StWait})
+    else $error("match_engine: illegal state %0d", state_q);
+`endif
+`endif
+// verilog_format: on
 
 endmodule

@@ -44,7 +44,7 @@ module match_fifo #(
   logic [PtrW-1:0] wr_ptr_q, rd_ptr_q;
   logic [CntW-1:0] ram_cnt_q;  // words in the RAM, not yet in the output register
   logic            out_valid_q;
-  logic            push, pop, load;
+  logic push, pop, load;
 
   assign count_o = ram_cnt_q + CntW'(out_valid_q);
   assign full_o  = (count_o == CntW'(Depth));
@@ -67,21 +67,37 @@ module match_fifo #(
     out_valid_d = load | (out_valid_q & ~pop);
   end
 
-  // Control state: TMR'd at Tmr = 1 (REQ-HARD-1).
-  logic [3:0] mm;
+  // Control state: one register, TMR'd at Tmr = 1 (REQ-HARD-1).
+  typedef struct packed {
+    logic            out_valid;
+    logic [CntW-1:0] ram_cnt;
+    logic [PtrW-1:0] rd_ptr;
+    logic [PtrW-1:0] wr_ptr;
+  } ctrl_t;
 
-  prim_tmr_reg #(.Width(PtrW), .Tmr(Tmr)) u_wr_ptr_reg (
-    .clk_i, .rst_ni, .d_i(wr_ptr_d), .q_o(wr_ptr_q), .mismatch_o(mm[0])
+  ctrl_t ctrl_d, ctrl_q;
+  logic ctrl_mm;
+
+  assign ctrl_d.out_valid = out_valid_d;
+  assign ctrl_d.ram_cnt   = ram_cnt_d;
+  assign ctrl_d.rd_ptr    = rd_ptr_d;
+  assign ctrl_d.wr_ptr    = wr_ptr_d;
+
+  prim_tmr_reg #(
+    .Width($bits(ctrl_t)),
+    .Tmr  (Tmr)
+  ) u_ctrl_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (ctrl_d),
+    .q_o       (ctrl_q),
+    .mismatch_o(ctrl_mm)
   );
-  prim_tmr_reg #(.Width(PtrW), .Tmr(Tmr)) u_rd_ptr_reg (
-    .clk_i, .rst_ni, .d_i(rd_ptr_d), .q_o(rd_ptr_q), .mismatch_o(mm[1])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_ram_cnt_reg (
-    .clk_i, .rst_ni, .d_i(ram_cnt_d), .q_o(ram_cnt_q), .mismatch_o(mm[2])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_out_valid_reg (
-    .clk_i, .rst_ni, .d_i(out_valid_d), .q_o(out_valid_q), .mismatch_o(mm[3])
-  );
+
+  assign out_valid_q = ctrl_q.out_valid;
+  assign ram_cnt_q   = ctrl_q.ram_cnt;
+  assign rd_ptr_q    = ctrl_q.rd_ptr;
+  assign wr_ptr_q    = ctrl_q.wr_ptr;
 
   logic ram_tmr_err, unused_sweep;
 
@@ -108,9 +124,47 @@ module match_fifo #(
     .tmr_err_o(ram_tmr_err)
   );
 
-  assign tmr_err_o = (|mm) | ram_tmr_err;
+  assign tmr_err_o = ctrl_mm | ram_tmr_err;
 
   assign valid_o = out_valid_q;
   assign empty_o = ~out_valid_q;
+
+  // ---- Checks ---------------------------------------------------------------
+
+  if (Width < 1 || Depth < 2) begin : g_bad_shape
+    $fatal(1, "match_fifo: Width %0d, Depth %0d (at least 1 and 2)", Width, Depth);
+  end
+
+  // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
+  // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
+  // only the bound FSM checkers decide a crash (REQ-FI-4).
+  // verilog_format: off  (the formatter splits labelled concurrent assertions)
+`ifndef SYNTHESIS
+`ifndef SIFTQUAL_FI
+  // Checked from the first clock after reset: sampling the asynchronous
+  // rst_ni itself would make it a synchronous net too (SYNCASYNCNET).
+  logic chk_on_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      chk_on_q <= 1'b0;
+    end else begin
+      chk_on_q <= 1'b1;
+    end
+  end
+
+  // Never more words than the depth (no overflow), the RAM never read
+  // empty (no underflow), and the pointers ram_cnt_q apart.
+  Count_A: assert property (@(posedge clk_i) disable iff (!chk_on_q) 32'(count_o) <= Depth)
+    else $error("match_fifo: count %0d exceeds the depth", count_o);
+  Under_A: assert property (@(posedge clk_i) disable iff (!chk_on_q) load |-> ram_cnt_q != '0)
+    else $error("match_fifo: read of an empty RAM");
+  Ptr_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      32'(wr_ptr_q) < Depth && 32'(rd_ptr_q) < Depth &&
+      (32'(rd_ptr_q) + 32'(ram_cnt_q)) % Depth == 32'(wr_ptr_q))
+    else $error("match_fifo: pointers %0d, %0d and count %0d disagree", wr_ptr_q, rd_ptr_q,
+                ram_cnt_q);
+`endif
+`endif
+// verilog_format: on
 
 endmodule

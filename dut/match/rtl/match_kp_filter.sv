@@ -27,7 +27,9 @@
 // Tmr = 1 (REQ-HARD-1): every flop but the 1800-bit input register data_q
 // (datapath, REQ-HARD-2) is a prim_tmr_reg: the FSM, the frame counters,
 // the bank state, the frame metadata and the suppression history.
-module match_kp_filter import match_pkg::*; #(
+module match_kp_filter
+  import match_pkg::*;
+#(
   parameter int unsigned LimitMax = 4096,
   parameter bit          Tmr = 1'b0,
   localparam int unsigned CntW = $clog2(LimitMax + 1),
@@ -79,19 +81,19 @@ module match_kp_filter import match_pkg::*; #(
     StClose    // wait for the frame's packets; a SOF waits here too
   } state_e;
 
-  state_e          state_q, state_d;
-  kind_e           kind_q, kind_d;
-  record_t         data_q;
-  logic            open_q, open_d;
-  frame_meta_t     meta_q, meta_d;
+  state_e state_q, state_d;
+  kind_e kind_q, kind_d;
+  record_t data_q;
+  logic open_q, open_d;
+  frame_meta_t meta_q, meta_d;
   logic [CntW-1:0] stored_q, stored_d;
-  logic [31:0]     kp_in_q, kp_sup_q, kp_over_q, kp_in_d, kp_sup_d, kp_over_d;
-  logic            cur_bank_q, prev_valid_q, cur_bank_d, prev_valid_d;
+  logic [31:0] kp_in_q, kp_sup_q, kp_over_q, kp_in_d, kp_sup_d, kp_over_d;
+  logic cur_bank_q, prev_valid_q, cur_bank_d, prev_valid_d;
   logic [CntW-1:0] prev_count_q, prev_count_d;
-  logic            stream_err_d;
+  logic stream_err_d;
 
   // Suppression history, entry 0 the most recent stored keypoint.
-  logic [SuppDepth-1:0]             hist_v_q, hist_v_d;
+  logic [SuppDepth-1:0] hist_v_q, hist_v_d;
   logic [SuppDepth-1:0][CoordW-1:0] hist_x_q, hist_y_q, hist_x_d, hist_y_d;
 
   // Only the limit and the radius matter here.
@@ -108,7 +110,7 @@ module match_kp_filter import match_pkg::*; #(
   logic [SuppDepth-1:0] near;
   for (genvar i = 0; i < SuppDepth; i++) begin : g_supp
     logic [CoordW-1:0] adx, ady;
-    logic [7:0]        dx2, dy2;
+    logic [7:0] dx2, dy2;
     assign adx = (x > hist_x_q[i]) ? x - hist_x_q[i] : hist_x_q[i] - x;
     assign ady = (y > hist_y_q[i]) ? y - hist_y_q[i] : hist_y_q[i] - y;
     assign dx2 = adx[3:0] * adx[3:0];
@@ -246,61 +248,97 @@ module match_kp_filter import match_pkg::*; #(
     end
   end
 
-  // ---- Control flops (TMR at Tmr = 1) ---------------------------------------
+  // ---- Flops (TMR at Tmr = 1) ----------------------------------------------
+  //
+  // One prim_tmr_reg per fault-site class and structure
+  // (fault_injection/sites.py): the filter's control state (the FSM at the
+  // low end, so its bits are the register's bit 0 up) and the suppression
+  // history.
 
-  logic [14:0] mm;
-  logic [$bits(state_e)-1:0] state_raw;
-  logic [$bits(kind_e)-1:0]  kind_raw;
-  assign state_q = state_e'(state_raw);
-  assign kind_q  = kind_e'(kind_raw);
+  typedef struct packed {
+    logic            stream_err;
+    logic [CntW-1:0] prev_count;
+    logic            prev_valid;
+    logic            cur_bank;
+    logic [31:0]     kp_over;
+    logic [31:0]     kp_sup;
+    logic [31:0]     kp_in;
+    logic [CntW-1:0] stored;
+    frame_meta_t     meta;
+    logic            open;
+    kind_e           kind;
+    state_e          state;
+  } ctrl_t;
 
-  prim_tmr_reg #(.Width($bits(state_e)), .ResetValue(StIdle), .Tmr(Tmr)) u_state_reg (
-    .clk_i, .rst_ni, .d_i(state_d), .q_o(state_raw), .mismatch_o(mm[0])
-  );
-  prim_tmr_reg #(.Width($bits(kind_e)), .ResetValue(KindKp), .Tmr(Tmr)) u_kind_reg (
-    .clk_i, .rst_ni, .d_i(kind_d), .q_o(kind_raw), .mismatch_o(mm[1])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_open_reg (
-    .clk_i, .rst_ni, .d_i(open_d), .q_o(open_q), .mismatch_o(mm[2])
-  );
-  prim_tmr_reg #(.Width($bits(frame_meta_t)), .Tmr(Tmr)) u_meta_reg (
-    .clk_i, .rst_ni, .d_i(meta_d), .q_o(meta_q), .mismatch_o(mm[3])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_stored_reg (
-    .clk_i, .rst_ni, .d_i(stored_d), .q_o(stored_q), .mismatch_o(mm[4])
-  );
-  prim_tmr_reg #(.Width(32), .Tmr(Tmr)) u_kp_in_reg (
-    .clk_i, .rst_ni, .d_i(kp_in_d), .q_o(kp_in_q), .mismatch_o(mm[5])
-  );
-  prim_tmr_reg #(.Width(32), .Tmr(Tmr)) u_kp_sup_reg (
-    .clk_i, .rst_ni, .d_i(kp_sup_d), .q_o(kp_sup_q), .mismatch_o(mm[6])
-  );
-  prim_tmr_reg #(.Width(32), .Tmr(Tmr)) u_kp_over_reg (
-    .clk_i, .rst_ni, .d_i(kp_over_d), .q_o(kp_over_q), .mismatch_o(mm[7])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_cur_bank_reg (
-    .clk_i, .rst_ni, .d_i(cur_bank_d), .q_o(cur_bank_q), .mismatch_o(mm[8])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_prev_valid_reg (
-    .clk_i, .rst_ni, .d_i(prev_valid_d), .q_o(prev_valid_q), .mismatch_o(mm[9])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_prev_count_reg (
-    .clk_i, .rst_ni, .d_i(prev_count_d), .q_o(prev_count_q), .mismatch_o(mm[10])
-  );
-  prim_tmr_reg #(.Width(SuppDepth), .Tmr(Tmr)) u_hist_v_reg (
-    .clk_i, .rst_ni, .d_i(hist_v_d), .q_o(hist_v_q), .mismatch_o(mm[11])
-  );
-  prim_tmr_reg #(.Width(SuppDepth * CoordW), .Tmr(Tmr)) u_hist_x_reg (
-    .clk_i, .rst_ni, .d_i(hist_x_d), .q_o(hist_x_q), .mismatch_o(mm[12])
-  );
-  prim_tmr_reg #(.Width(SuppDepth * CoordW), .Tmr(Tmr)) u_hist_y_reg (
-    .clk_i, .rst_ni, .d_i(hist_y_d), .q_o(hist_y_q), .mismatch_o(mm[13])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_stream_err_reg (
-    .clk_i, .rst_ni, .d_i(stream_err_d), .q_o(stream_err_o), .mismatch_o(mm[14])
+  ctrl_t ctrl_d, ctrl_q;
+  logic ctrl_mm;
+
+  assign ctrl_d.stream_err = stream_err_d;
+  assign ctrl_d.prev_count = prev_count_d;
+  assign ctrl_d.prev_valid = prev_valid_d;
+  assign ctrl_d.cur_bank   = cur_bank_d;
+  assign ctrl_d.kp_over    = kp_over_d;
+  assign ctrl_d.kp_sup     = kp_sup_d;
+  assign ctrl_d.kp_in      = kp_in_d;
+  assign ctrl_d.stored     = stored_d;
+  assign ctrl_d.meta       = meta_d;
+  assign ctrl_d.open       = open_d;
+  assign ctrl_d.kind       = kind_d;
+  assign ctrl_d.state      = state_d;
+
+  prim_tmr_reg #(
+    .Width($bits(ctrl_t)),
+    .Tmr  (Tmr)
+  ) u_ctrl_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (ctrl_d),
+    .q_o       (ctrl_q),
+    .mismatch_o(ctrl_mm)
   );
 
-  assign tmr_err_o = |mm;
+  assign stream_err_o = ctrl_q.stream_err;
+  assign prev_count_q = ctrl_q.prev_count;
+  assign prev_valid_q = ctrl_q.prev_valid;
+  assign cur_bank_q   = ctrl_q.cur_bank;
+  assign kp_over_q    = ctrl_q.kp_over;
+  assign kp_sup_q     = ctrl_q.kp_sup;
+  assign kp_in_q      = ctrl_q.kp_in;
+  assign stored_q     = ctrl_q.stored;
+  assign meta_q       = ctrl_q.meta;
+  assign open_q       = ctrl_q.open;
+  assign kind_q       = ctrl_q.kind;
+  assign state_q      = ctrl_q.state;
+
+  typedef struct packed {
+    logic [SuppDepth-1:0][CoordW-1:0] y;
+    logic [SuppDepth-1:0][CoordW-1:0] x;
+    logic [SuppDepth-1:0]             v;
+  } hist_t;
+
+  hist_t hist_d, hist_q;
+  logic hist_mm;
+
+  assign hist_d.y = hist_y_d;
+  assign hist_d.x = hist_x_d;
+  assign hist_d.v = hist_v_d;
+
+  prim_tmr_reg #(
+    .Width($bits(hist_t)),
+    .Tmr  (Tmr)
+  ) u_hist_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (hist_d),
+    .q_o       (hist_q),
+    .mismatch_o(hist_mm)
+  );
+
+  assign hist_y_q = hist_q.y;
+  assign hist_x_q = hist_q.x;
+  assign hist_v_q = hist_q.v;
+
+  assign tmr_err_o = ctrl_mm | hist_mm;
 
   assign kp_ready_o   = (state_q == StIdle);
   assign sof_o        = open_beat;
@@ -325,5 +363,45 @@ module match_kp_filter import match_pkg::*; #(
   assign kp_over_limit_o = kp_over_q;
   assign kp_stored_o     = stored_q;
   assign frame_open_o    = open_q;
+
+  // ---- Checks ---------------------------------------------------------------
+
+  if (LimitMax < 2 || (LimitMax & (LimitMax - 1)) != 0) begin : g_bad_limit
+    $fatal(1, "match_kp_filter: LimitMax %0d is not a power of two, at least 2", LimitMax);
+  end
+
+  // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
+  // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
+  // only the bound FSM checkers decide a crash (REQ-FI-4).
+  // verilog_format: off  (the formatter splits labelled concurrent assertions)
+`ifndef SYNTHESIS
+`ifndef SIFTQUAL_FI
+  // Checked from the first clock after reset: sampling the asynchronous
+  // rst_ni itself would make it a synchronous net too (SYNCASYNCNET).
+  logic chk_on_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      chk_on_q <= 1'b0;
+    end else begin
+      chk_on_q <= 1'b1;
+    end
+  end
+
+  KpHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      kp_valid_i && !kp_ready_o |=> kp_valid_i && $stable({kp_kind_i, kp_data_i}))
+    else $error("match_kp_filter: keypoint beat dropped or changed while not accepted");
+  QHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      q_valid_o && !q_ready_i |=> q_valid_o && $stable({q_record_o, q_slot_o}))
+    else $error("match_kp_filter: query dropped or changed while not accepted");
+  State_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      state_q inside {StIdle, StBeat, StQuery, StSearch, StClose})
+    else $error("match_kp_filter: illegal state %0d", state_q);
+  // Never more stored keypoints than slots.
+  Stored_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      32'(stored_q) <= LimitMax)
+    else $error("match_kp_filter: %0d stored keypoints exceed LimitMax", stored_q);
+`endif
+`endif
+// verilog_format: on
 
 endmodule

@@ -30,7 +30,9 @@
 // (80, 72) lanes and every FIFO entry as 2 (72, 64) lanes with correction
 // on read, write-back and a scrubber in idle port cycles (match_ecc_ram).
 // Neither changes a cycle of the behaviour above.
-module match_top import match_pkg::*; #(
+module match_top
+  import match_pkg::*;
+#(
   parameter int unsigned LimitMax = 4096,
   parameter int unsigned P = 1,
   parameter bit          Tmr = 1'b0,
@@ -57,10 +59,10 @@ module match_top import match_pkg::*; #(
   output logic [31:0]        reg_rdata_o
 );
 
-  localparam int unsigned Rows  = LimitMax / P;
-  localparam int unsigned RowW  = (Rows > 1) ? $clog2(Rows) : 1;
+  localparam int unsigned Rows = LimitMax / P;
+  localparam int unsigned RowW = (Rows > 1) ? $clog2(Rows) : 1;
   localparam int unsigned WaySh = $clog2(P);
-  localparam int unsigned WayW  = (P > 1) ? WaySh : 1;
+  localparam int unsigned WayW = (P > 1) ? WaySh : 1;
   localparam int unsigned AddrW = RowW + 1;
 
   // ---- Configuration and status -----------------------------------------
@@ -71,11 +73,11 @@ module match_top import match_pkg::*; #(
   logic [11:0] pkt_bytes;
 
   frame_meta_t     meta;
-  logic [31:0]     f_kp_in, f_kp_sup, f_kp_over;
+  logic [31:0] f_kp_in, f_kp_sup, f_kp_over;
   logic [CntW-1:0] f_stored, prev_count, fifo_count, n_matches_q;
 
   logic [7:0] ecc_corr_n, ecc_uncorr_n;
-  logic       tmr_err_any, scrub_sweep;
+  logic tmr_err_any, scrub_sweep;
 
   match_regs #(
     .LimitMax(LimitMax),
@@ -113,12 +115,12 @@ module match_top import match_pkg::*; #(
   logic             wr_en;
   logic [SlotW-1:0] wr_slot;
   record_t          wr_data;
-  logic             q_valid, q_ready;
+  logic q_valid, q_ready;
   record_t          q_record;
   logic [SlotW-1:0] q_slot;
-  logic             res_valid, res_match;
-  match_t           res_data;
-  logic             cur_bank, close_done;
+  logic res_valid, res_match;
+  match_t res_data;
+  logic cur_bank, close_done;
 
   logic filter_tmr_err, engine_tmr_err, fifo_tmr_err, tx_tmr_err, top_tmr_err;
 
@@ -161,11 +163,11 @@ module match_top import match_pkg::*; #(
 
   logic                  eng_rd_en;
   logic [RowW-1:0]       eng_rd_row;
-  logic                  rec_req, rec_valid_q;
+  logic rec_req, rec_valid_q;
   logic [SlotW-1:0]      rec_slot;
   record_t [P-1:0]       rd_data;
-  logic [AddrW-1:0]      raddr, waddr;
-  logic [WayW-1:0]       rec_way_q;
+  logic [AddrW-1:0] raddr, waddr;
+  logic [WayW-1:0] rec_way_q;
 
   // The row of a slot (its way is the low WaySh bits); with P = 1 every slot
   // is its own row in way 0.
@@ -222,14 +224,7 @@ module match_top import match_pkg::*; #(
   logic [WayW-1:0] rec_way_d;
   assign rec_way_d = rec_req ? WayW'(rec_slot) : rec_way_q;
 
-  logic [3:0] mm;
-
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_rec_valid_reg (
-    .clk_i, .rst_ni, .d_i(rec_req & ~eng_rd_en), .q_o(rec_valid_q), .mismatch_o(mm[0])
-  );
-  prim_tmr_reg #(.Width(WayW), .Tmr(Tmr)) u_rec_way_reg (
-    .clk_i, .rst_ni, .d_i(rec_way_d), .q_o(rec_way_q), .mismatch_o(mm[1])
-  );
+  // rec_valid_q and rec_way_q are flops of u_ctrl_reg (Transmission below).
 
   // ---- Search ---------------------------------------------------------------
 
@@ -264,10 +259,10 @@ module match_top import match_pkg::*; #(
   );
 
   // At most one match per stored keypoint: LimitMax entries never overflow.
-  logic   m_valid, m_pop;
+  logic m_valid, m_pop;
   match_t m_data;
-  logic   unused_fifo, unused_empty;
-  logic   fifo_corr, fifo_uncorr;
+  logic unused_fifo, unused_empty;
+  logic fifo_corr, fifo_uncorr;
 
   match_fifo #(
     .Width($bits(match_t)),
@@ -298,9 +293,9 @@ module match_top import match_pkg::*; #(
     TxBusy
   } tx_state_e;
 
-  tx_state_e  tx_state_q, tx_state_d;
+  tx_state_e tx_state_q, tx_state_d;
   logic [CntW-1:0] n_matches_d;
-  logic       tx_start, tx_busy, tx_done;
+  logic tx_start, tx_busy, tx_done;
   frame_end_t fend;
 
   function automatic logic [15:0] sat16(logic [31:0] v);
@@ -336,15 +331,38 @@ module match_top import match_pkg::*; #(
     endcase
   end
 
-  logic [$bits(tx_state_e)-1:0] tx_state_raw;
-  assign tx_state_q = tx_state_e'(tx_state_raw);
+  // The top's own control state: one register, TMR'd at Tmr = 1 (the
+  // transmit state at the low end, so its bits are the register's bit 0 up).
+  typedef struct packed {
+    logic [CntW-1:0] n_matches;
+    logic [WayW-1:0] rec_way;
+    logic            rec_valid;
+    tx_state_e       tx_state;
+  } ctrl_t;
 
-  prim_tmr_reg #(.Width($bits(tx_state_e)), .ResetValue(TxIdle), .Tmr(Tmr)) u_tx_state_reg (
-    .clk_i, .rst_ni, .d_i(tx_state_d), .q_o(tx_state_raw), .mismatch_o(mm[2])
+  ctrl_t ctrl_d, ctrl_q;
+  logic ctrl_mm;
+
+  assign ctrl_d.n_matches = n_matches_d;
+  assign ctrl_d.rec_way   = rec_way_d;
+  assign ctrl_d.rec_valid = rec_req & ~eng_rd_en;
+  assign ctrl_d.tx_state  = tx_state_d;
+
+  prim_tmr_reg #(
+    .Width($bits(ctrl_t)),
+    .Tmr  (Tmr)
+  ) u_ctrl_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (ctrl_d),
+    .q_o       (ctrl_q),
+    .mismatch_o(ctrl_mm)
   );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_n_matches_reg (
-    .clk_i, .rst_ni, .d_i(n_matches_d), .q_o(n_matches_q), .mismatch_o(mm[3])
-  );
+
+  assign n_matches_q = ctrl_q.n_matches;
+  assign rec_way_q   = ctrl_q.rec_way;
+  assign rec_valid_q = ctrl_q.rec_valid;
+  assign tx_state_q  = ctrl_q.tx_state;
 
   match_tx #(
     .LimitMax(LimitMax),
@@ -390,12 +408,52 @@ module match_top import match_pkg::*; #(
 
   // The ways read in lockstep, so their scrubbers do too: way 0's sweeps.
   assign scrub_sweep = way_sweep[0];
-  assign top_tmr_err = |mm;
+  assign top_tmr_err = ctrl_mm;
   assign tmr_err_any = filter_tmr_err | engine_tmr_err | fifo_tmr_err | tx_tmr_err |
                        top_tmr_err | (|way_tmr_err);
 
   logic unused_top;
-  assign unused_top = ^{unused_d1, unused_d2, unused_j1, unused_fifo, unused_empty, tx_busy, rec_way_q,
-                        way_sweep};
+  assign unused_top = ^{unused_d1, unused_d2, unused_j1, unused_fifo, unused_empty, tx_busy,
+                        rec_way_q, way_sweep};
+
+  // ---- Checks ---------------------------------------------------------------
+
+  // Parameters (siftqual/synth.py check_shape, dut/match/README.md).
+  if (LimitMax < 2 || (LimitMax & (LimitMax - 1)) != 0) begin : g_bad_limit
+    $fatal(1, "match_top: LimitMax %0d is not a power of two, at least 2", LimitMax);
+  end
+  if (P < 1 || (P & (P - 1)) != 0 || P > LimitMax) begin : g_bad_p
+    $fatal(1, "match_top: P %0d is not a power of two dividing LimitMax %0d", P, LimitMax);
+  end
+
+  // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
+  // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
+  // only the bound FSM checkers decide a crash (REQ-FI-4).
+  // verilog_format: off  (the formatter splits labelled concurrent assertions)
+`ifndef SYNTHESIS
+`ifndef SIFTQUAL_FI
+  // Checked from the first clock after reset: sampling the asynchronous
+  // rst_ni itself would make it a synchronous net too (SYNCASYNCNET).
+  logic chk_on_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      chk_on_q <= 1'b0;
+    end else begin
+      chk_on_q <= 1'b1;
+    end
+  end
+
+  KpHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      kp_valid_i && !kp_ready_o |=> kp_valid_i && $stable({kp_kind_i, kp_data_i}))
+    else $error("match_top: keypoint beat dropped or changed while not accepted");
+  EthHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      eth_tvalid_o && !eth_tready_i |=> eth_tvalid_o && $stable({eth_tdata_o, eth_tlast_o}))
+    else $error("match_top: Ethernet beat dropped or changed while not accepted");
+  TxState_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      tx_state_q inside {TxIdle, TxStart, TxBusy})
+    else $error("match_top: illegal transmit state %0d", tx_state_q);
+`endif
+`endif
+// verilog_format: on
 
 endmodule

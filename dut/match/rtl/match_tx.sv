@@ -14,7 +14,9 @@
 // Tmr = 1 (REQ-HARD-1): every flop but the two 1800-bit record buffers
 // front_q and back_q (datapath, REQ-HARD-2) is a prim_tmr_reg, here and in
 // eth_udp_tx.
-module match_tx import match_pkg::*; #(
+module match_tx
+  import match_pkg::*;
+#(
   parameter int unsigned LimitMax = 4096,
   parameter bit          Tmr = 1'b0,
   localparam int unsigned CntW  = $clog2(LimitMax + 1),
@@ -29,7 +31,8 @@ module match_tx import match_pkg::*; #(
   input  logic [CntW-1:0] n_records_i,  // stored keypoints of the frame: slots 0..n-1
   input  logic [CntW-1:0] n_matches_i,  // matches of the frame waiting in the match FIFO
   input  frame_end_t  frame_end_i,
-  output logic        busy_o,       // from start_i until the FRAME_END packet's last byte is accepted
+  // busy_o: from start_i until the FRAME_END packet's last byte is accepted
+  output logic        busy_o,
   output logic        done_o,       // one-cycle pulse when that byte is accepted
   // stored-record read port of the current bank; one request outstanding at a time,
   // rec_valid_i comes any number of cycles after rec_req_o (the bank has a fixed latency,
@@ -53,12 +56,12 @@ module match_tx import match_pkg::*; #(
   output logic        tmr_err_o
 );
 
-  localparam int unsigned RecBytes   = RecordW / 8;  // 225, REQ-REC-2
-  localparam int unsigned SqHdrBytes = 16;           // REQ-TX-5
-  localparam int unsigned ItemBytes  = 16;           // match and FRAME_END records
-  localparam int unsigned MaxKpPer   = (2047 - SqHdrBytes) / RecBytes;  // 9
-  localparam int unsigned PerW       = 7;            // up to (2047 - 16) / 16 = 126
-  localparam int unsigned PayW       = 11;           // payload bytes, at most 2041
+  localparam int unsigned RecBytes = RecordW / 8;  // 225, REQ-REC-2
+  localparam int unsigned SqHdrBytes = 16;  // REQ-TX-5
+  localparam int unsigned ItemBytes = 16;  // match and FRAME_END records
+  localparam int unsigned MaxKpPer = (2047 - SqHdrBytes) / RecBytes;  // 9
+  localparam int unsigned PerW = 7;  // up to (2047 - 16) / 16 = 126
+  localparam int unsigned PayW = 11;  // payload bytes, at most 2041
 
   typedef enum logic [1:0] {
     PktKeypoints = 2'd1,
@@ -81,9 +84,9 @@ module match_tx import match_pkg::*; #(
   frame_meta_t     meta_q;
   frame_end_t      fend_q;
   logic [CntW-1:0] n_rec_q, n_match_q;
-  logic [47:0]     src_mac_q, dst_mac_q;
-  logic [31:0]     src_ip_q, dst_ip_q;
-  logic [15:0]     src_port_q, dst_port_q;
+  logic [47:0] src_mac_q, dst_mac_q;
+  logic [31:0] src_ip_q, dst_ip_q;
+  logic [15:0] src_port_q, dst_port_q;
   logic [10:0]     max_payload_q;
 
   logic start;
@@ -106,11 +109,11 @@ module match_tx import match_pkg::*; #(
 
   // ---- Packet plan --------------------------------------------------------
 
-  pkt_e            ptype_q, plan_type;
+  pkt_e ptype_q, plan_type;
   logic [CntW-1:0] first_q, plan_first;
   logic [PerW-1:0] count_q, plan_count;
   logic [PayW-1:0] pay_last_q, plan_pay_last;
-  logic [15:0]     seq_q, ident_q;
+  logic [15:0] seq_q, ident_q;
 
   // The next packet after (ptype_q, first_q, count_q); a job starts from
   // an empty KEYPOINTS packet at 0, so the first plan is the same step.
@@ -120,11 +123,11 @@ module match_tx import match_pkg::*; #(
     m_next  = (ptype_q == PktMatches) ? kp_next : '0;
     kp_left = (CntW+1)'(n_rec_q) - kp_next;
     m_left  = (CntW+1)'(n_match_q) - m_next;
-    if (ptype_q == PktKeypoints && kp_next < (CntW+1)'(n_rec_q)) begin
+    if (ptype_q == PktKeypoints && kp_next < (CntW + 1)'(n_rec_q)) begin
       plan_type  = PktKeypoints;
       plan_first = CntW'(kp_next);
       plan_count = (kp_left < (CntW+1)'(kp_per)) ? PerW'(kp_left) : kp_per;
-    end else if (ptype_q != PktFrameEnd && m_next < (CntW+1)'(n_match_q)) begin
+    end else if (ptype_q != PktFrameEnd && m_next < (CntW + 1)'(n_match_q)) begin
       plan_type  = PktMatches;
       plan_first = CntW'(m_next);
       plan_count = (m_left < (CntW+1)'(match_per)) ? PerW'(m_left) : match_per;
@@ -144,19 +147,30 @@ module match_tx import match_pkg::*; #(
 
   logic [PayW-1:0] pay_idx_q;
   logic [7:0]      pay_data;
-  logic            pay_valid, pay_ready, pay_last, pay_fire, body;
+  logic pay_valid, pay_ready, pay_last, pay_fire, body;
   logic [3:0]      item_byte;
 
   logic [SqHdrBytes*8-1:0] sq_hdr;
-  assign sq_hdr = {16'h5351, 8'd1, 6'd0, ptype_q, meta_q.frame_count, meta_q.block_id,
-                   seq_q, 9'd0, count_q, 16'(first_q), meta_q.flags};
+  assign sq_hdr = {
+    16'h5351,
+    8'd1,
+    6'd0,
+    ptype_q,
+    meta_q.frame_count,
+    meta_q.block_id,
+    seq_q,
+    9'd0,
+    count_q,
+    16'(first_q),
+    meta_q.flags
+  };
 
   logic [ItemBytes*8-1:0] fend_bytes;
   assign fend_bytes = {fend_q, 32'd0};  // REQ-TX-8: reserved u32 = 0
 
   // Record front buffer (being sent, MSB byte first) and back buffer.
-  record_t    front_q, back_q;
-  logic       front_valid_q, back_valid_q;
+  record_t front_q, back_q;
+  logic front_valid_q, back_valid_q;
   logic [7:0] front_cnt_q;
 
   assign body      = (pay_idx_q >= PayW'(SqHdrBytes));
@@ -395,7 +409,7 @@ module match_tx import match_pkg::*; #(
 
   // ---- Status ------------------------------------------------------------
 
-  logic        done_q, pkt_sent_q;
+  logic done_q, pkt_sent_q;
   logic [11:0] pkt_bytes_q, byte_cnt_q;
 
   logic            done_d;
@@ -417,100 +431,135 @@ module match_tx import match_pkg::*; #(
     end
   end
 
-  // ---- Control flops (TMR at Tmr = 1) ---------------------------------------
+  // ---- Flops (TMR at Tmr = 1) --------------------------------------------
+  //
+  // One prim_tmr_reg per fault-site class (fault_injection/sites.py): the
+  // frame's header fields are configuration, the rest is control.  The
+  // state is the low end of ctrl_t, so its bits are the register's bit 0 up.
 
-  logic [27:0] mm;
-  logic [$bits(state_e)-1:0] state_raw;
-  logic [1:0] ptype_raw;
-  assign state_q = state_e'(state_raw);
-  assign ptype_q = pkt_e'(ptype_raw);
+  typedef struct packed {
+    logic [47:0] src_mac;
+    logic [47:0] dst_mac;
+    logic [31:0] src_ip;
+    logic [31:0] dst_ip;
+    logic [15:0] src_port;
+    logic [15:0] dst_port;
+    logic [10:0] max_payload;
+  } tx_cfg_t;
 
-  prim_tmr_reg #(.Width($bits(state_e)), .ResetValue(StIdle), .Tmr(Tmr)) u_state_reg (
-    .clk_i, .rst_ni, .d_i(state_d), .q_o(state_raw), .mismatch_o(mm[0])
-  );
-  prim_tmr_reg #(.Width($bits(frame_meta_t)), .Tmr(Tmr)) u_meta_reg (
-    .clk_i, .rst_ni, .d_i(meta_d), .q_o(meta_q), .mismatch_o(mm[1])
-  );
-  prim_tmr_reg #(.Width($bits(frame_end_t)), .Tmr(Tmr)) u_fend_reg (
-    .clk_i, .rst_ni, .d_i(fend_d), .q_o(fend_q), .mismatch_o(mm[2])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_n_rec_reg (
-    .clk_i, .rst_ni, .d_i(n_rec_d), .q_o(n_rec_q), .mismatch_o(mm[3])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_n_match_reg (
-    .clk_i, .rst_ni, .d_i(n_match_d), .q_o(n_match_q), .mismatch_o(mm[4])
-  );
-  prim_tmr_reg #(.Width(48), .Tmr(Tmr)) u_src_mac_reg (
-    .clk_i, .rst_ni, .d_i(src_mac_d), .q_o(src_mac_q), .mismatch_o(mm[5])
-  );
-  prim_tmr_reg #(.Width(48), .Tmr(Tmr)) u_dst_mac_reg (
-    .clk_i, .rst_ni, .d_i(dst_mac_d), .q_o(dst_mac_q), .mismatch_o(mm[6])
-  );
-  prim_tmr_reg #(.Width(32), .Tmr(Tmr)) u_src_ip_reg (
-    .clk_i, .rst_ni, .d_i(src_ip_d), .q_o(src_ip_q), .mismatch_o(mm[7])
-  );
-  prim_tmr_reg #(.Width(32), .Tmr(Tmr)) u_dst_ip_reg (
-    .clk_i, .rst_ni, .d_i(dst_ip_d), .q_o(dst_ip_q), .mismatch_o(mm[8])
-  );
-  prim_tmr_reg #(.Width(16), .Tmr(Tmr)) u_src_port_reg (
-    .clk_i, .rst_ni, .d_i(src_port_d), .q_o(src_port_q), .mismatch_o(mm[9])
-  );
-  prim_tmr_reg #(.Width(16), .Tmr(Tmr)) u_dst_port_reg (
-    .clk_i, .rst_ni, .d_i(dst_port_d), .q_o(dst_port_q), .mismatch_o(mm[10])
-  );
-  prim_tmr_reg #(.Width(11), .Tmr(Tmr)) u_max_payload_reg (
-    .clk_i, .rst_ni, .d_i(max_payload_d), .q_o(max_payload_q), .mismatch_o(mm[11])
-  );
-  prim_tmr_reg #(.Width(2), .ResetValue(PktKeypoints), .Tmr(Tmr)) u_ptype_reg (
-    .clk_i, .rst_ni, .d_i(ptype_d), .q_o(ptype_raw), .mismatch_o(mm[12])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_first_reg (
-    .clk_i, .rst_ni, .d_i(first_d), .q_o(first_q), .mismatch_o(mm[13])
-  );
-  prim_tmr_reg #(.Width(PerW), .Tmr(Tmr)) u_count_reg (
-    .clk_i, .rst_ni, .d_i(count_d), .q_o(count_q), .mismatch_o(mm[14])
-  );
-  prim_tmr_reg #(.Width(PayW), .Tmr(Tmr)) u_pay_last_reg (
-    .clk_i, .rst_ni, .d_i(pay_last_d), .q_o(pay_last_q), .mismatch_o(mm[15])
-  );
-  prim_tmr_reg #(.Width(PayW), .Tmr(Tmr)) u_pay_idx_reg (
-    .clk_i, .rst_ni, .d_i(pay_idx_d), .q_o(pay_idx_q), .mismatch_o(mm[16])
-  );
-  prim_tmr_reg #(.Width(16), .Tmr(Tmr)) u_seq_reg (
-    .clk_i, .rst_ni, .d_i(seq_d), .q_o(seq_q), .mismatch_o(mm[17])
-  );
-  prim_tmr_reg #(.Width(16), .Tmr(Tmr)) u_ident_reg (
-    .clk_i, .rst_ni, .d_i(ident_d), .q_o(ident_q), .mismatch_o(mm[18])
-  );
-  prim_tmr_reg #(.Width(CntW), .Tmr(Tmr)) u_rd_slot_reg (
-    .clk_i, .rst_ni, .d_i(rd_slot_d), .q_o(rd_slot_q), .mismatch_o(mm[19])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_req_pend_reg (
-    .clk_i, .rst_ni, .d_i(req_pend_d), .q_o(req_pend_q), .mismatch_o(mm[20])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_back_valid_reg (
-    .clk_i, .rst_ni, .d_i(back_valid_d), .q_o(back_valid_q), .mismatch_o(mm[21])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_front_valid_reg (
-    .clk_i, .rst_ni, .d_i(front_valid_d), .q_o(front_valid_q), .mismatch_o(mm[22])
-  );
-  prim_tmr_reg #(.Width(8), .Tmr(Tmr)) u_front_cnt_reg (
-    .clk_i, .rst_ni, .d_i(front_cnt_d), .q_o(front_cnt_q), .mismatch_o(mm[23])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_done_reg (
-    .clk_i, .rst_ni, .d_i(done_d), .q_o(done_q), .mismatch_o(mm[24])
-  );
-  prim_tmr_reg #(.Width(1), .Tmr(Tmr)) u_pkt_sent_reg (
-    .clk_i, .rst_ni, .d_i(pkt_sent_d), .q_o(pkt_sent_q), .mismatch_o(mm[25])
-  );
-  prim_tmr_reg #(.Width(12), .Tmr(Tmr)) u_pkt_bytes_reg (
-    .clk_i, .rst_ni, .d_i(pkt_bytes_d), .q_o(pkt_bytes_q), .mismatch_o(mm[26])
-  );
-  prim_tmr_reg #(.Width(12), .Tmr(Tmr)) u_byte_cnt_reg (
-    .clk_i, .rst_ni, .d_i(byte_cnt_d), .q_o(byte_cnt_q), .mismatch_o(mm[27])
+  typedef struct packed {
+    logic [11:0]     byte_cnt;
+    logic [11:0]     pkt_bytes;
+    logic            pkt_sent;
+    logic            done;
+    logic [7:0]      front_cnt;
+    logic            front_valid;
+    logic            back_valid;
+    logic            req_pend;
+    logic [CntW-1:0] rd_slot;
+    logic [15:0]     ident;
+    logic [15:0]     seq;
+    logic [PayW-1:0] pay_idx;
+    logic [PayW-1:0] pay_last;
+    logic [PerW-1:0] count;
+    logic [CntW-1:0] first;
+    pkt_e            ptype;
+    logic [CntW-1:0] n_match;
+    logic [CntW-1:0] n_rec;
+    frame_end_t      fend;
+    frame_meta_t     meta;
+    state_e          state;
+  } ctrl_t;
+
+  localparam ctrl_t CtrlReset = '{ptype: PktKeypoints, state: StIdle, default: '0};
+
+  tx_cfg_t cfg_d, cfg_q;
+  ctrl_t ctrl_d, ctrl_q;
+  logic cfg_mm, ctrl_mm;
+
+  assign cfg_d.src_mac     = src_mac_d;
+  assign cfg_d.dst_mac     = dst_mac_d;
+  assign cfg_d.src_ip      = src_ip_d;
+  assign cfg_d.dst_ip      = dst_ip_d;
+  assign cfg_d.src_port    = src_port_d;
+  assign cfg_d.dst_port    = dst_port_d;
+  assign cfg_d.max_payload = max_payload_d;
+  assign ctrl_d.byte_cnt    = byte_cnt_d;
+  assign ctrl_d.pkt_bytes   = pkt_bytes_d;
+  assign ctrl_d.pkt_sent    = pkt_sent_d;
+  assign ctrl_d.done        = done_d;
+  assign ctrl_d.front_cnt   = front_cnt_d;
+  assign ctrl_d.front_valid = front_valid_d;
+  assign ctrl_d.back_valid  = back_valid_d;
+  assign ctrl_d.req_pend    = req_pend_d;
+  assign ctrl_d.rd_slot     = rd_slot_d;
+  assign ctrl_d.ident       = ident_d;
+  assign ctrl_d.seq         = seq_d;
+  assign ctrl_d.pay_idx     = pay_idx_d;
+  assign ctrl_d.pay_last    = pay_last_d;
+  assign ctrl_d.count       = count_d;
+  assign ctrl_d.first       = first_d;
+  assign ctrl_d.ptype       = ptype_d;
+  assign ctrl_d.n_match     = n_match_d;
+  assign ctrl_d.n_rec       = n_rec_d;
+  assign ctrl_d.fend        = fend_d;
+  assign ctrl_d.meta        = meta_d;
+  assign ctrl_d.state       = state_d;
+
+  prim_tmr_reg #(
+    .Width($bits(tx_cfg_t)),
+    .Tmr  (Tmr)
+  ) u_cfg_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (cfg_d),
+    .q_o       (cfg_q),
+    .mismatch_o(cfg_mm)
   );
 
-  assign tmr_err_o = (|mm) | eth_tmr_err;
+  prim_tmr_reg #(
+    .Width     ($bits(ctrl_t)),
+    .ResetValue(CtrlReset),
+    .Tmr       (Tmr)
+  ) u_ctrl_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i       (ctrl_d),
+    .q_o       (ctrl_q),
+    .mismatch_o(ctrl_mm)
+  );
+
+  assign src_mac_q     = cfg_q.src_mac;
+  assign dst_mac_q     = cfg_q.dst_mac;
+  assign src_ip_q      = cfg_q.src_ip;
+  assign dst_ip_q      = cfg_q.dst_ip;
+  assign src_port_q    = cfg_q.src_port;
+  assign dst_port_q    = cfg_q.dst_port;
+  assign max_payload_q = cfg_q.max_payload;
+
+  assign byte_cnt_q    = ctrl_q.byte_cnt;
+  assign pkt_bytes_q   = ctrl_q.pkt_bytes;
+  assign pkt_sent_q    = ctrl_q.pkt_sent;
+  assign done_q        = ctrl_q.done;
+  assign front_cnt_q   = ctrl_q.front_cnt;
+  assign front_valid_q = ctrl_q.front_valid;
+  assign back_valid_q  = ctrl_q.back_valid;
+  assign req_pend_q    = ctrl_q.req_pend;
+  assign rd_slot_q     = ctrl_q.rd_slot;
+  assign ident_q       = ctrl_q.ident;
+  assign seq_q         = ctrl_q.seq;
+  assign pay_idx_q     = ctrl_q.pay_idx;
+  assign pay_last_q    = ctrl_q.pay_last;
+  assign count_q       = ctrl_q.count;
+  assign first_q       = ctrl_q.first;
+  assign ptype_q       = ctrl_q.ptype;
+  assign n_match_q     = ctrl_q.n_match;
+  assign n_rec_q       = ctrl_q.n_rec;
+  assign fend_q        = ctrl_q.fend;
+  assign meta_q        = ctrl_q.meta;
+  assign state_q       = ctrl_q.state;
+
+  assign tmr_err_o = cfg_mm | ctrl_mm | eth_tmr_err;
 
   assign busy_o      = (state_q != StIdle);
   assign done_o      = done_q;
@@ -520,5 +569,45 @@ module match_tx import match_pkg::*; #(
   logic unused_cfg;
   assign unused_cfg = ^{cfg_i.ratio_enable, cfg_i.match_threshold, cfg_i.feature_limit,
                         cfg_i.suppress_radius, cfg_i.ratio_q8};
+
+  // ---- Checks ---------------------------------------------------------------
+
+  // Parameters: the slot counters and the SQ header's 16-bit first field.
+  if (LimitMax < 2 || (LimitMax & (LimitMax - 1)) != 0 || LimitMax > 65536) begin : g_bad_limit
+    $fatal(1, "match_tx: LimitMax %0d is not a power of two in 2..65536", LimitMax);
+  end
+
+  // Simulation checks (Verilator --assert).  Not in synthesis, and not in the
+  // fault-injection build (SIFTQUAL_FI): an upset may break them, and there
+  // only the bound FSM checkers decide a crash (REQ-FI-4).
+  // verilog_format: off  (the formatter splits labelled concurrent assertions)
+`ifndef SYNTHESIS
+`ifndef SIFTQUAL_FI
+  // Checked from the first clock after reset: sampling the asynchronous
+  // rst_ni itself would make it a synchronous net too (SYNCASYNCNET).
+  logic chk_on_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      chk_on_q <= 1'b0;
+    end else begin
+      chk_on_q <= 1'b1;
+    end
+  end
+
+  State_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      state_q inside {StIdle, StPlan, StDesc, StPayload, StWaitEnd})
+    else $error("match_tx: illegal state %0d", state_q);
+  // One record request outstanding at a time, answered into an empty buffer.
+  OneReq_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      rec_req_o |-> !req_pend_q && !back_valid_q)
+    else $error("match_tx: record request while one is pending");
+  // The match FIFO is popped only when it has a match.
+  PopValid_A: assert property (@(posedge clk_i) disable iff (!chk_on_q) m_pop_o |-> m_valid_i)
+    else $error("match_tx: pop of an empty match FIFO");
+  StartIdle_A: assert property (@(posedge clk_i) disable iff (!chk_on_q) start_i |-> !busy_o)
+    else $error("match_tx: start while busy");
+`endif
+`endif
+// verilog_format: on
 
 endmodule
