@@ -43,11 +43,16 @@ bench: $(STAMP)
 regs: $(STAMP)
 	$(BIN)/python -m siftqual.ground.rdl_gen --write
 
+# The RTL verible lints and formats: all but the generated register packages
+# (dut/regs: their generator is checked by a drift test) and match_l1_dist.sv,
+# whose unpacked-array function arguments verible's parser does not take.
+HDL_LINTED := $(filter-out %_reg_pkg.sv %/match_l1_dist.sv,$(wildcard dut/*/rtl/*.sv))
+
 lint: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
-	$(BIN)/verible-verilog-lint --rules_config=.rules.verible_lint --waiver_files=.verible_lint.waiver $(filter-out %/match_regs.sv %/match_l1_dist.sv,$(wildcard dut/*/rtl/*.sv)) coverage/sva/match_cover.sv
-	$(BIN)/verible-verilog-format --flagfile=.verible_format.flags --verify --inplace $(filter-out %/match_regs.sv %/match_l1_dist.sv,$(wildcard dut/*/rtl/*.sv))
+	$(BIN)/verible-verilog-lint --rules_config=.rules.verible_lint --waiver_files=.verible_lint.waiver $(HDL_LINTED) coverage/sva/match_cover.sv
+	$(BIN)/verible-verilog-format --flagfile=.verible_format.flags --verify --inplace $(HDL_LINTED)
 	$(BIN)/clang-format --style=file --dry-run --Werror $(wildcard dut/*/dv/harness/*.cpp dut/*/dv/harness/*.h fault_injection/harness/*.cpp uvm_env/fastpath/c/*.cpp)
 
 clean:

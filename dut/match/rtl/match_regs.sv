@@ -30,7 +30,9 @@
 // The map itself (addresses, ranges, reset values, the decode, the
 // saturating write and the read mux) is match_reg_pkg, generated from
 // dut/regs/match.rdl; this module holds the flops and wires the events.
-module match_regs import match_reg_pkg::*; #(
+module match_regs
+  import match_reg_pkg::*;
+#(
   parameter int unsigned LimitMax = 4096,
   parameter bit          Tmr = 1'b0,
   parameter bit          Ecc = 1'b0,
@@ -76,8 +78,8 @@ module match_regs import match_reg_pkg::*; #(
   } cfg_regs_t;
 
   cfg_regs_t cfg_q, cfg_d;
-  ctrl_t     ctrl_q, ctrl_d;
-  corr_t     corr_q, corr_d;
+  ctrl_t ctrl_q, ctrl_d;
+  corr_t corr_q, corr_d;
   hw2reg_t   hw;
   cfg_t      written;
   logic      clamp;
@@ -137,18 +139,45 @@ module match_regs import match_reg_pkg::*; #(
   logic [3:0] mm;
 
   prim_tmr_reg #(
-    .Width($bits(cfg_regs_t)), .ResetValue({CfgReset, CfgReset}), .Tmr(Tmr)
+    .Width($bits(cfg_regs_t)),
+    .ResetValue({CfgReset, CfgReset}),
+    .Tmr(Tmr)
   ) u_cfg_reg (
-    .clk_i, .rst_ni, .d_i(cfg_d), .q_o(cfg_q), .mismatch_o(mm[0])
+    .clk_i,
+    .rst_ni,
+    .d_i(cfg_d),
+    .q_o(cfg_q),
+    .mismatch_o(mm[0])
   );
-  prim_tmr_reg #(.Width($bits(ctrl_t)), .Tmr(Tmr)) u_ctrl_reg (
-    .clk_i, .rst_ni, .d_i(ctrl_d), .q_o(ctrl_q), .mismatch_o(mm[1])
+  prim_tmr_reg #(
+    .Width($bits(ctrl_t)),
+    .Tmr(Tmr)
+  ) u_ctrl_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i(ctrl_d),
+    .q_o(ctrl_q),
+    .mismatch_o(mm[1])
   );
-  prim_tmr_reg #(.Width($bits(corr_t)), .Tmr(Tmr)) u_corr_reg (
-    .clk_i, .rst_ni, .d_i(corr_d), .q_o(corr_q), .mismatch_o(mm[2])
+  prim_tmr_reg #(
+    .Width($bits(corr_t)),
+    .Tmr(Tmr)
+  ) u_corr_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i(corr_d),
+    .q_o(corr_q),
+    .mismatch_o(mm[2])
   );
-  prim_tmr_reg #(.Width(32), .Tmr(Tmr)) u_rdata_reg (
-    .clk_i, .rst_ni, .d_i(rdata), .q_o(reg_rdata_o), .mismatch_o(mm[3])
+  prim_tmr_reg #(
+    .Width(32),
+    .Tmr(Tmr)
+  ) u_rdata_reg (
+    .clk_i,
+    .rst_ni,
+    .d_i(rdata),
+    .q_o(reg_rdata_o),
+    .mismatch_o(mm[3])
   );
 
   // This module's own copies; tmr_err_i brings every other module's.
