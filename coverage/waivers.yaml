@@ -21,11 +21,11 @@
 waivers:
   # ---- line and branch holes ---------------------------------------------------------
   - what:
-      - "code:match_kp_filter:line:dut/match/rtl/match_kp_filter.sv:225:case"
-      - "code:match_engine:line:dut/match/rtl/match_engine.sv:258:case"
-      - "code:match_tx:line:dut/match/rtl/match_tx.sv:267:case"
-      - "code:eth_udp_tx:line:dut/eth/rtl/eth_udp_tx.sv:187:case"
-      - "code:match_top:line:dut/match/rtl/match_top.sv:335:case"
+      - "code:match_kp_filter:line:dut/match/rtl/match_kp_filter.sv:227:case"
+      - "code:match_engine:line:dut/match/rtl/match_engine.sv:260:case"
+      - "code:match_tx:line:dut/match/rtl/match_tx.sv:281:case"
+      - "code:eth_udp_tx:line:dut/eth/rtl/eth_udp_tx.sv:199:case"
+      - "code:match_top:line:dut/match/rtl/match_top.sv:330:case"
     rationale: >-
       The `default` arm of a `unique case` over an FSM state register.  Every state
       transition produces a named state, so only an upset can reach the arm (it
@@ -45,7 +45,7 @@ waivers:
       Verilator instruments their lines, but nothing calls them at run time.
     approved_by: verification lead
   - what:
-      - "code:match_kp_filter:branch:dut/match/rtl/match_kp_filter.sv:136:cond_then"
+      - "code:match_kp_filter:branch:dut/match/rtl/match_kp_filter.sv:138:cond_then"
     rationale: >-
       sat_inc() at 2^32 - 1: a frame of 4.3e9 keypoints (34 s of stream at 125 MHz,
       hours of simulation).  Frames within REQ-SYS-1 sizes hold far fewer.  The same
@@ -53,7 +53,7 @@ waivers:
       which make qualify runs.
     approved_by: verification lead
   - what:
-      - "code:match_tx:branch:dut/match/rtl/match_tx.sv:260:else"
+      - "code:match_tx:branch:dut/match/rtl/match_tx.sv:274:else"
     rationale: >-
       StDesc waiting for eth_udp_tx: match_tx enters StDesc two cycles after the last
       payload byte of the previous packet was accepted.  By then eth_udp_tx is back in

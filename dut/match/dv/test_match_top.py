@@ -562,8 +562,8 @@ async def defaults_modest(dut) -> None:  # noqa: ANN001
 # ---- hardened variant: upsets ----------------------------------------------------
 
 #: Fewer prim_tmr_reg instances with Tmr = 1 than this means the hierarchy walk is
-#: broken (one per fault-site class of each module: the P 4 builds have 32 to 38).
-MIN_TMR_REGS = 25
+#: broken (one per fault-site class of each module: the P 4 builds have 18 to 24).
+MIN_TMR_REGS = 15
 
 
 def tmr_registers(dut: Any) -> list[tuple[str, Any]]:
