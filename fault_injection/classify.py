@@ -27,7 +27,7 @@ cycles, which a fault may shift without any output being wrong.
 
 from __future__ import annotations
 
-from siftqual.fault_injection.outcomes import Outcome
+from siftqual.ground.outcomes import Outcome
 from siftqual.fault_injection.simulator import RawResult
 from siftqual.ground.regmap import REG
 

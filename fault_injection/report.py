@@ -17,7 +17,7 @@ from typing import Any
 
 from siftqual.fault_injection import stats
 from siftqual.fault_injection.orbits import ORBITS
-from siftqual.fault_injection.outcomes import FAILURES, Outcome
+from siftqual.ground.outcomes import FAILURES, Outcome
 from siftqual.fault_injection.sites import design_hash, enumerate_sites
 from siftqual.fault_injection.store import Store
 from siftqual.ground.errors import SiftqualError

@@ -3,7 +3,7 @@
 A campaign is a list of rows, one per injection, each a mapping (or an
 object with these attributes) with at least ``site``, ``site_class``,
 ``structure``, ``bits``, ``cycle`` and ``outcome`` (an ``Outcome`` of
-``outcomes.py`` or its string value).  Only ``site_class``, ``structure`` and ``outcome`` enter
+siftqual/ground/outcomes.py or its string value).  Only ``site_class``, ``structure`` and ``outcome`` enter
 the statistics; ``bits`` and ``cycle`` of a row (what was flipped, when)
 are the fault list's business.
 
@@ -42,7 +42,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy import stats as sps
 
-from siftqual.fault_injection.outcomes import FAILURES, Outcome, parse_outcome
+from siftqual.ground.outcomes import FAILURES, Outcome, parse_outcome
 from siftqual.ground.errors import SiftqualError
 
 FIT_HOURS = 1e9

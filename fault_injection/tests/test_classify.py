@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from siftqual.fault_injection.classify import classify, hang_bound
-from siftqual.fault_injection.outcomes import Outcome
+from siftqual.ground.outcomes import Outcome
 from siftqual.fault_injection.simulator import RawResult
 from siftqual.ground.regmap import REG
 

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from siftqual.fault_injection.classify import classify
-from siftqual.fault_injection.outcomes import Outcome
+from siftqual.ground.outcomes import Outcome
 from siftqual.fault_injection.simulator import FaultLine
 
 from .conftest import LIMIT_MAX, Built

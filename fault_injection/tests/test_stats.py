@@ -18,7 +18,7 @@ from siftqual.fault_injection.orbits import (
     ORBITS,
     orbit,
 )
-from siftqual.fault_injection.outcomes import FAILURES, Outcome, parse_outcome
+from siftqual.ground.outcomes import FAILURES, Outcome, parse_outcome
 from siftqual.fault_injection.stats import (
     OVERALL,
     Rate,

@@ -1,365 +1,37 @@
-"""Functional coverage of the matching core with cocotb-coverage.
+"""Functional coverage, the reading side: merge run databases, summarise, sample campaigns.
 
-Covergroups (``siftqual.<group>`` in cocotb-coverage's ``coverage_db``), each
-citing the requirements of dut/SPEC.md it measures:
+The covergroups themselves and what a test samples into them (the groups,
+bins, :class:`~siftqual.dut.dv.fcov.FunctionalCoverage`, ``export_run``) are
+the DV library's (dut/dv/fcov.py): the cocotb and pyuvm tests sample there,
+below fault_injection, while this module reads campaign databases
+(fault_injection/store.py) and so sits above both.
 
-* ``features``   keypoints per frame: 0, 1, between, limit-1, limit, over the limit (REQ-MATCH-3)
-* ``suppression`` frames with no, one, several suppressed keypoints (REQ-MATCH-2)
-* ``threshold``  best distance d1 against match_threshold: below, at-1, at, at+1,
-  above (REQ-MATCH-6)
-* ``ties``       d2 == d1 (a tie) or not, per searched keypoint (REQ-MATCH-5)
-* ``banks``      which bank a frame is written to, and the swap after the first (REQ-MATCH-1)
-* ``transport``  output backpressure and input waits seen or not (REQ-TX-1)
-* ``config``     match_threshold, feature_limit, suppress_radius, ratio on/off
-  (REQ-REG-1, REQ-SYS-3)
-* ``hardened``   HW_VARIANT and the REQ-HARD-7 counters, sampled on hardened builds only
-* ``campaign``   fault site class x outcome of SEU campaigns (REQ-FI-4)
-
-Every group is defined in every run, so a merged database always has all of
-them; a group no run sampled shows as holes.  Bin names are
-``<coverpoint>.<label>`` (crosses: ``<cross>.<a>/<b>``); the testplan names
-them ``<group>.<coverpoint>.<label>``, or a whole ``<group>.<coverpoint>`` or
-``<group>``.
-
-A run writes its database with :meth:`FunctionalCoverage.export` (cocotb-coverage
-XML) into ``$SIFTQUAL_COVERAGE_DIR``; :func:`merge` adds the hits of many runs
-with cocotb-coverage's ``merge_coverage`` and :func:`summary` gives the
-``functional.json`` of ``siftqual coverage merge``.
+:func:`merge` adds the hits of many runs with cocotb-coverage's
+``merge_coverage`` and :func:`summary` gives the ``functional.json`` of
+``siftqual coverage merge``.
 """
 
 from __future__ import annotations
 
 import ast
 import json
-import os
-import re
 import xml.etree.ElementTree as ET
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import cocotb_coverage
 from cocotb_coverage import coverage as cc
 
-from siftqual.fault_injection.outcomes import Outcome
+from siftqual.dut.dv.fcov import (
+    GROUPS,
+    OUTCOMES,
+    ROOT,
+    SITE_CLASSES,
+    TOOL,
+    FunctionalCoverage,
+    group_entry,
+)
 from siftqual.ground.errors import SiftqualError
-
-#: Root of every siftqual coverage item in cocotb-coverage's coverage_db.
-ROOT = "siftqual"
-#: Environment variable: the folder a run writes its coverage database into.
-COVERAGE_DIR_ENV = "SIFTQUAL_COVERAGE_DIR"
-TOOL = f"cocotb-coverage {cocotb_coverage.__version__}"
-
-#: Site classes of fault_injection/sites.py CLASSES (kept here because sites.py pulls in
-#: the Yosys front end; a test checks the two agree) and the outcomes of outcomes.py.
-SITE_CLASSES = ("memory", "descriptor", "configuration", "control")
-OUTCOMES = tuple(o.value for o in Outcome)
-
-#: Group -> (requirements, {coverpoint: bin labels}); crosses are listed in CROSSES.
-GROUPS: dict[str, tuple[tuple[str, ...], dict[str, tuple[str, ...]]]] = {
-    "features": (
-        ("REQ-MATCH-3",),
-        {"count": ("zero", "one", "between", "limit_minus_1", "limit", "over_limit")},
-    ),
-    "suppression": (("REQ-MATCH-2",), {"frame": ("none", "one", "several")}),
-    "threshold": (
-        ("REQ-MATCH-6",),
-        {"d1": ("below", "at_minus_1", "at", "at_plus_1", "above")},
-    ),
-    "ties": (("REQ-MATCH-5",), {"d2": ("tie", "no_tie")}),
-    "banks": (("REQ-MATCH-1",), {"write": ("first_frame", "bank_0", "bank_1")}),
-    "transport": (
-        ("REQ-TX-1",),
-        {"eth_stall": ("none", "some"), "kp_wait": ("none", "some")},
-    ),
-    "config": (
-        ("REQ-REG-1", "REQ-SYS-3"),
-        {
-            "match_threshold": ("zero", "low", "default", "high", "max"),
-            "feature_limit": ("one", "small", "limit_max"),
-            "suppress_radius": ("zero", "default", "other", "max"),
-            "ratio": ("off", "on"),
-        },
-    ),
-    "hardened": (
-        ("REQ-HARD-7",),
-        {
-            "variant": ("tmr", "ecc", "tmr_ecc"),
-            "ecc_corrected": ("zero", "nonzero"),
-            "tmr_mismatch": ("zero", "nonzero"),
-            "scrub_passes": ("zero", "nonzero"),
-        },
-    ),
-    "campaign": (("REQ-FI-4",), {"site_class": SITE_CLASSES, "outcome": OUTCOMES}),
-}
-#: Group -> {cross name: (coverpoint, coverpoint)}.
-CROSSES: dict[str, dict[str, tuple[str, str]]] = {
-    "config": {"threshold_x_ratio": ("match_threshold", "ratio")},
-    "campaign": {"class_x_outcome": ("site_class", "outcome")},
-}
-#: Reset values of suppress_radius and match_threshold (REQ-SYS-3).
-DEFAULT_SUPPRESS_RADIUS = 3
-DEFAULT_MATCH_THRESHOLD = 14000
-#: Largest values the registers hold (REQ-SYS-3: 18-bit match_threshold, radius 0..15).
-MATCH_THRESHOLD_MAX = (1 << 18) - 1
-SUPPRESS_RADIUS_MAX = 15
-
-
-def requirements_of(group: str) -> list[str]:
-    """The REQ IDs a covergroup measures."""
-    return list(GROUPS[group][0])
-
-
-# ---- classification of one sample: value -> bin label ---------------------------------------
-
-
-def features_bin(n: int, limit: int) -> str:
-    """REQ-MATCH-3: keypoints presented in a frame against the frame's feature_limit."""
-    if n == 0:
-        return "zero"
-    if n > limit:
-        return "over_limit"
-    if n == limit:
-        return "limit"
-    if n == limit - 1:
-        return "limit_minus_1"
-    if n == 1:
-        return "one"
-    return "between"
-
-
-def suppression_bin(count: int) -> str:
-    """REQ-MATCH-2: suppressed keypoints of one frame."""
-    return "none" if count == 0 else "one" if count == 1 else "several"
-
-
-def threshold_bin(d1: int, threshold: int) -> str:
-    """REQ-MATCH-6: a searched keypoint's best distance against match_threshold."""
-    delta = d1 - threshold
-    return {-1: "at_minus_1", 0: "at", 1: "at_plus_1"}.get(delta, "below" if delta < 0 else "above")
-
-
-def match_threshold_bin(v: int) -> str:
-    """REQ-REG-1/REQ-SYS-3: the match_threshold a frame ran with (18 bits, reset 14000)."""
-    if v == 0:
-        return "zero"
-    if v >= MATCH_THRESHOLD_MAX:
-        return "max"
-    if v == DEFAULT_MATCH_THRESHOLD:
-        return "default"
-    return "low" if v < DEFAULT_MATCH_THRESHOLD else "high"
-
-
-def feature_limit_bin(v: int, limit_max: int) -> str:
-    """REQ-REG-1: the feature_limit a frame ran with, against the build's LimitMax."""
-    if v >= limit_max:
-        return "limit_max"
-    return "one" if v <= 1 else "small"
-
-
-def radius_bin(v: int) -> str:
-    """REQ-SYS-3: suppress_radius 0 (off), its reset value 3, its largest 15, or another."""
-    if v >= SUPPRESS_RADIUS_MAX:
-        return "max"
-    return "zero" if v == 0 else "default" if v == DEFAULT_SUPPRESS_RADIUS else "other"
-
-
-def variant_bin(hw_variant: int) -> str | None:
-    """REQ-HARD-7: HW_VARIANT bit 0 Tmr, bit 1 Ecc; None for the base build."""
-    return {1: "tmr", 2: "ecc", 3: "tmr_ecc"}.get(hw_variant & 3)
-
-
-def _nz(v: int) -> str:
-    return "nonzero" if v else "zero"
-
-
-# ---- the covergroups --------------------------------------------------------------------------
-
-
-def _check_name(name: str) -> None:
-    # cocotb-coverage's XML merge takes every element whose tag contains "bin" for a bin.
-    if "bin" in name or not re.fullmatch(r"[a-z][a-z0-9_]*", name):
-        raise ValueError(f"coverage item name {name!r} unusable in cocotb-coverage XML")
-
-
-def reset_db() -> None:
-    """Forget every siftqual item of cocotb-coverage's (process-wide) coverage_db."""
-    for key in [k for k in cc.coverage_db if k == ROOT or k.startswith(ROOT + ".")]:
-        del cc.coverage_db[key]
-
-
-def _define() -> dict[str, Callable[..., None]]:
-    """Create every coverpoint and cross; one sampling function per group.
-
-    A group's sampler takes one label per coverpoint, in the order of GROUPS
-    (``None`` for a coverpoint not sampled this time).
-    """
-    samplers: dict[str, Callable[..., None]] = {}
-    for group, (_, points) in GROUPS.items():
-        _check_name(group)
-        names = list(points)
-
-        def sample(*labels: str | None) -> None:
-            del labels
-
-        points_ = []
-        for i, (cp, labels) in enumerate(points.items()):
-            _check_name(cp)
-            points_.append(
-                cc.CoverPoint(f"{ROOT}.{group}.{cp}", xf=lambda *a, i=i: a[i], bins=list(labels))
-            )
-        # A cross wraps innermost: a wrapper runs before the function it wraps, and
-        # the cross reads the hits its coverpoints made in this same call.
-        for cross, items in CROSSES.get(group, {}).items():
-            _check_name(cross)
-            assert all(it in names for it in items)
-            sample = cc.CoverCross(
-                f"{ROOT}.{group}.{cross}", items=[f"{ROOT}.{group}.{it}" for it in items]
-            )(sample)
-        for point in points_:
-            sample = point(sample)
-        samplers[group] = sample
-    return samplers
-
-
-class FunctionalCoverage:
-    """The covergroups of one run (the process-wide coverage_db is reset first).
-
-    Sampling calls take plain values; the env's subscriber
-    (uvm_env/env/coverage.py) feeds them from the predictor's frames, the
-    transports and the register monitor.
-    """
-
-    def __init__(self) -> None:
-        reset_db()
-        self._s = _define()
-
-    def _sample(self, group: str, **labels: str | None) -> None:
-        order = list(GROUPS[group][1])
-        unknown = set(labels) - set(order)
-        if unknown:
-            raise ValueError(f"{group}: no coverpoint {sorted(unknown)}")
-        points = GROUPS[group][1]
-        for cp, label in labels.items():
-            if label is not None and label not in points[cp]:
-                raise ValueError(f"{group}.{cp}: no bin {label!r}")
-        self._s[group](*(labels.get(cp) for cp in order))
-
-    def sample_frame(
-        self,
-        frame_index: int,
-        kp_in: int,
-        suppressed: int,
-        d1: Iterable[int],
-        d2: Iterable[int],
-        *,
-        feature_limit: int,
-        match_threshold: int,
-        suppress_radius: int,
-        ratio_enable: bool,
-        limit_max: int,
-    ) -> None:
-        """One closed frame: its keypoint count, suppressions, searches and configuration.
-
-        ``d1``/``d2`` are the best and second-best distances of the keypoints
-        that were searched (REQ-MATCH-5/6); ``frame_index`` counts frames since reset
-        (REQ-MATCH-1: frame n goes to bank n mod 2, and searches bank (n-1) mod 2).
-        """
-        self._sample("features", count=features_bin(int(kp_in), int(feature_limit)))
-        self._sample("suppression", frame=suppression_bin(int(suppressed)))
-        bank = "first_frame" if frame_index == 0 else f"bank_{frame_index % 2}"
-        self._sample("banks", write=bank)
-        for a, b in zip(d1, d2, strict=True):
-            self._sample("threshold", d1=threshold_bin(int(a), int(match_threshold)))
-            self._sample("ties", d2="tie" if int(a) == int(b) else "no_tie")
-        self._sample(
-            "config",
-            match_threshold=match_threshold_bin(int(match_threshold)),
-            feature_limit=feature_limit_bin(int(feature_limit), int(limit_max)),
-            suppress_radius=radius_bin(int(suppress_radius)),
-            ratio="on" if ratio_enable else "off",
-        )
-
-    def sample_transport(self, eth_stall_cycles: int, kp_wait_cycles: int) -> None:
-        """REQ-TX-1: whether the output saw backpressure and the input waited, this run."""
-        self._sample(
-            "transport",
-            eth_stall="some" if eth_stall_cycles else "none",
-            kp_wait="some" if kp_wait_cycles else "none",
-        )
-
-    def sample_hardened(
-        self,
-        hw_variant: int,
-        ecc_corrected: int | None,
-        tmr_mismatch: int | None,
-        scrub_passes: int | None,
-    ) -> bool:
-        """REQ-HARD-7 registers as last read (None: never read, not sampled); nothing is
-        sampled on the base build (HW_VARIANT 0)."""
-        v = variant_bin(int(hw_variant))
-        if v is None:
-            return False
-
-        def nz(x: int | None) -> str | None:
-            return None if x is None else _nz(int(x))
-
-        self._sample(
-            "hardened",
-            variant=v,
-            ecc_corrected=nz(ecc_corrected),
-            tmr_mismatch=nz(tmr_mismatch),
-            scrub_passes=nz(scrub_passes),
-        )
-        return True
-
-    def sample_campaign(self, rows: Iterable[dict[str, Any]]) -> int:
-        """REQ-FI-4: one sample per injection (site_class, outcome); the rows sampled."""
-        n = 0
-        for r in rows:
-            self._sample("campaign", site_class=str(r["site_class"]), outcome=str(r["outcome"]))
-            n += 1
-        return n
-
-    def hits(self) -> dict[str, dict[str, int]]:
-        """Group -> bin name -> hits, of this run so far."""
-        return {g: {b["name"]: b["hits"] for b in cg["bins"]} for g, cg in _groups_from_db()}
-
-    def export(self, path: Path) -> Path:
-        """Write this run's database (cocotb-coverage XML)."""
-        path.parent.mkdir(parents=True, exist_ok=True)
-        cc.coverage_db.export_to_xml(str(path))
-        return path
-
-
-def run_file_name(env: dict[str, str] | None = None) -> str:
-    """A file name unique to one cocotb job: testcase, parameters, seed, process."""
-    e = os.environ if env is None else env
-    test = e.get("COCOTB_TEST_FILTER", "") or e.get("TESTCASE", "") or "run"
-    test = re.sub(r"[^A-Za-z0-9_]+", "", test.rsplit(".", 1)[-1]) or "run"
-    params = json.loads(e.get("MATCH_DV_PARAMS", "{}") or "{}")
-    shape = "_".join(f"{k}{v}" for k, v in sorted(params.items())) or "default"
-    seed = e.get("COCOTB_RANDOM_SEED") or e.get("RANDOM_SEED") or "0"
-    return f"{test}.{shape}.s{seed}.{os.getpid()}.xml"
-
-
-def export_run(cov: FunctionalCoverage, name: str | None = None) -> Path | None:
-    """Write the run's database into $SIFTQUAL_COVERAGE_DIR; None when it is not set.
-
-    Never overwrites: a second export of one process under the same name (the
-    testcases of one cocotb run share filter, parameters, seed and pid) gets
-    ``<name>.2.xml``, ``<name>.3.xml``, ...
-    """
-    folder = os.environ.get(COVERAGE_DIR_ENV)
-    if not folder:
-        return None
-    path = Path(folder) / (name or run_file_name())
-    stem, n = path.name.removesuffix(".xml"), 2
-    while path.exists():
-        path = path.with_name(f"{stem}.{n}.xml")
-        n += 1
-    return cov.export(path)
-
 
 # ---- reading databases ------------------------------------------------------------------------
 
@@ -373,37 +45,6 @@ def _label(text: str) -> str:
             return text
         return "/".join(str(p) for p in parts)
     return text
-
-
-def _group_entry(group: str, bins: list[dict[str, Any]]) -> dict[str, Any]:
-    covered = sum(b["covered"] for b in bins)
-    return {
-        "name": group,
-        "requirements": requirements_of(group) if group in GROUPS else [],
-        "coverage": round(covered / len(bins), 4) if bins else 0.0,
-        "bins": bins,
-        "holes": [b["name"] for b in bins if not b["covered"]],
-    }
-
-
-def _groups_from_db() -> list[tuple[str, dict[str, Any]]]:
-    out = []
-    for group in GROUPS:
-        bins = []
-        for item in [*GROUPS[group][1], *CROSSES.get(group, {})]:
-            obj = cc.coverage_db[f"{ROOT}.{group}.{item}"]
-            for key, hits in obj.detailed_coverage.items():
-                label = "/".join(key) if isinstance(key, tuple) else str(key)
-                bins.append(
-                    {
-                        "name": f"{item}.{label}",
-                        "hits": int(hits),
-                        "at_least": int(obj.at_least),
-                        "covered": int(hits) >= int(obj.at_least),
-                    }
-                )
-        out.append((group, _group_entry(group, bins)))
-    return out
 
 
 def read_xml(path: Path) -> list[dict[str, Any]]:
@@ -434,7 +75,7 @@ def read_xml(path: Path) -> list[dict[str, Any]]:
                         "covered": hits >= at_least,
                     }
                 )
-        groups.append(_group_entry(parts[2], bins))
+        groups.append(group_entry(parts[2], bins))
     order = {g: i for i, g in enumerate(GROUPS)}
     groups.sort(key=lambda g: (order.get(g["name"], len(order)), g["name"]))
     return groups

@@ -68,14 +68,20 @@ def build_and_test(
     seed: int | None = None,
     extra_env: Mapping[str, str] | None = None,
     results_name: str = "results.xml",
+    build_dir: Path | None = None,
 ) -> tuple[int, int]:
-    """Build (cached) and run ``test_module``'s cocotb tests; (tests run, failed)."""
+    """Build (cached) and run ``test_module``'s cocotb tests; (tests run, failed).
+
+    ``build_dir`` replaces the cache folder of ``toplevel`` and ``parameters``
+    for a build from other sources than the tree's (a deliberately broken
+    copy must never share the real build's cache).
+    """
     from cocotb_tools.check_results import get_results
     from cocotb_tools.runner import get_runner
 
     params = dict(parameters or {})
     os.environ.update(verilator_env())
-    build_dir = build_dir_for(toplevel, params)
+    build_dir = build_dir or build_dir_for(toplevel, params)
     runner = get_runner("verilator")
     with build_lock(build_dir):
         runner.build(

@@ -1,4 +1,4 @@
-"""Coverage subscriber: the cocotb-coverage covergroups of siftqual.coverage.functional.
+"""Coverage subscriber: the cocotb-coverage covergroups of the DV library (dut/dv/fcov.py).
 
 Per closed frame (the predictor's CoreFrame): keypoints per frame against the
 feature limit (REQ-MATCH-3), suppressed keypoints (REQ-MATCH-2), every search's
@@ -19,7 +19,7 @@ from pathlib import Path
 
 from pyuvm import ConfigDB, uvm_subscriber
 
-from siftqual.coverage.functional import FunctionalCoverage, export_run
+from siftqual.dut.dv.fcov import FunctionalCoverage, export_run
 from siftqual.uvm_env.agents.items import RegItem
 from siftqual.uvm_env.model.match_core import CoreFrame
 from siftqual.uvm_env.model.matcher import OVER_LIMIT, SUPPRESSED

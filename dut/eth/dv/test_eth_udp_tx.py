@@ -13,21 +13,19 @@ will sample.
 from __future__ import annotations
 
 import dataclasses
-import os
 import random
 from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
 
-import cocotb
 import dpkt
 import pytest
-from cocotb.clock import Clock
-from cocotb.triggers import ClockCycles, FallingEdge, RisingEdge
+from cocotb.triggers import FallingEdge, RisingEdge
 
+from siftqual.dut.dv import build, clock, watchdog
+from siftqual.dut.dv.axis import AxisSink, AxisSource
 from siftqual.ground import sources as manifest
 from siftqual.ground import toolchain
-from siftqual.ground.cocotb_build import build_and_test
 from siftqual.uvm_env.net.checksum import ones_complement_sum
 from siftqual.uvm_env.net.packets import build_udp_frame
 
@@ -35,9 +33,9 @@ DV = Path(__file__).resolve().parent
 ROOT = DV.parents[2]
 SOURCES = manifest.sources("siftqual:eth:udp_tx")
 TOP = "eth_udp_tx"
-#: The build's parameters, handed to the simulator process by the wrapper.
-TTL = int(os.environ.get("ETH_UDP_TX_TTL", "64"))
-MIN_FRAME = int(os.environ.get("ETH_UDP_TX_MIN_FRAME", "60"))
+#: The build's parameters (the SPEC's when the build does not set them).
+TTL = int(build.params().get("Ttl", 64))
+MIN_FRAME = int(build.params().get("MinFrameBytes", 60))
 
 
 @dataclass
@@ -125,20 +123,29 @@ class Bench:
     ) -> None:
         self.dut = dut
         self.rng = rng
-        self.p_ready = p_ready
-        self.p_valid = p_valid
         self.p_hdr = p_hdr
         self.hdrs: deque[Hdr] = deque()
         #: payload beats (data, last), all frames in order
-        self.beats: deque[tuple[int, int]] = deque()
-        self.frames: list[bytes] = []
-        self.cur = bytearray()
+        self.payload = AxisSource(dut, "s", rng, p_valid)
+        # Now and then a long stall, when the sink stalls at all.
+        long_stall = (0.01, (20, 200)) if p_ready < 1 else None
+        self.sink = AxisSink(dut, "m", rng, p_ready, long_stall)
+        self.frames = self.sink.frames
         self.errors = 0
         self.hdr_on = False
-        self.pay_on = False
-        self.held: tuple[int, int] | None = None
-        self.stall_until = 0
         self.cycle = 0
+
+    @property
+    def cur(self) -> bytearray:
+        """The bytes of the frame in progress."""
+        return self.sink.cur
+
+    def cycles(self) -> float:
+        """Cycles the queued frames are expected to take at the drivers' and sink's rates."""
+        n = sum(max(MIN_FRAME, 42 + len(h.payload)) for h in self.hdrs)
+        rate = min(self.sink.p_ready, self.payload.p_valid, 1.0)
+        stalls = n * 0.01 * 200 if self.sink.long_stall else 0.0
+        return n / max(rate, 0.05) + stalls + len(self.hdrs) * (10 / self.p_hdr)
 
     def push(self, h: Hdr, beats: list[tuple[int, int]] | None = None) -> None:
         """Queue a frame; ``beats`` overrides the payload beats (tlast tests)."""
@@ -146,7 +153,7 @@ class Bench:
         if beats is None:
             n = len(h.payload)
             beats = [(b, int(i == n - 1)) for i, b in enumerate(h.payload)]
-        self.beats.extend(beats)
+        self.payload.push(beats)
 
     def _drive(self) -> None:
         d, rng = self.dut, self.rng
@@ -163,57 +170,32 @@ class Bench:
             self.hdr_on = True
         d.s_hdr_valid_i.value = int(self.hdr_on)
         # A valid beat stays valid with the same data until taken (AXI4-Stream).
-        if not self.pay_on and self.beats and rng.random() < self.p_valid:
-            data, last = self.beats[0]
-            d.s_tdata_i.value = data
-            d.s_tlast_i.value = last
-            self.pay_on = True
-        d.s_tvalid_i.value = int(self.pay_on)
-        if self.cycle >= self.stall_until and rng.random() < 0.01 * (self.p_ready < 1):
-            self.stall_until = self.cycle + rng.randrange(20, 200)  # a long stall
-        ready = self.cycle >= self.stall_until and rng.random() < self.p_ready
-        d.m_tready_i.value = int(ready)
+        self.payload.drive()
+        self.sink.drive(self.cycle)
 
     def _sample(self) -> None:
         d = self.dut
         if self.hdr_on and d.s_hdr_ready_o.value:
             self.hdrs.popleft()
             self.hdr_on = False
-        if self.pay_on and d.s_tready_o.value:
-            self.beats.popleft()
-            self.pay_on = False
+        self.payload.sample()
         self.errors += int(d.err_payload_o.value)
-        valid, ready = int(d.m_tvalid_o.value), int(d.m_tready_i.value)
-        data, last = int(d.m_tdata_o.value), int(d.m_tlast_o.value)
-        if self.held is not None:
-            assert valid, "m_tvalid fell before m_tready"
-            assert (data, last) == self.held, "m_tdata/m_tlast changed while stalled"
-        self.held = (data, last) if valid and not ready else None
-        if valid and ready:
-            self.cur.append(data)
-            if last:
-                self.frames.append(bytes(self.cur))
-                self.cur = bytearray()
+        self.sink.sample()  # the AXI4-Stream hold rule on m_*
 
-    async def run(self, n_frames: int, max_cycles: int = 200_000) -> None:
+    async def run(self, n_frames: int) -> None:
         """Clock until ``n_frames`` frames have left and the block is idle."""
+        watchdog.expect(watchdog.bound(self.cycles()), f"{n_frames} frames")
         while len(self.frames) < n_frames or self.dut.busy_o.value:
             await RisingEdge(self.dut.clk_i)
             self._drive()
             await FallingEdge(self.dut.clk_i)
             self._sample()
             self.cycle += 1
-            assert self.cycle < max_cycles, "timeout"
 
 
 async def setup(dut: object) -> None:
-    cocotb.start_soon(Clock(dut.clk_i, 10, unit="ns").start())
-    for name in ("s_hdr_valid_i", "s_tvalid_i", "s_tlast_i", "m_tready_i", "s_tdata_i"):
-        getattr(dut, name).value = 0
-    dut.rst_ni.value = 0
-    await ClockCycles(dut.clk_i, 3)
-    dut.rst_ni.value = 1
-    await ClockCycles(dut.clk_i, 2)
+    inputs = ("s_hdr_valid_i", "s_tvalid_i", "s_tlast_i", "m_tready_i", "s_tdata_i")
+    await clock.start(dut, clock.SYNC3_SETTLE2, inputs)
 
 
 def check_frames(bench: Bench, hdrs: list[Hdr]) -> None:
@@ -224,7 +206,7 @@ def check_frames(bench: Bench, hdrs: list[Hdr]) -> None:
         check_with_dpkt(got, h)
 
 
-@cocotb.test()
+@watchdog.test()
 async def frames_full_rate(dut: object) -> None:
     """REQ-TX-2, REQ-TX-3, REQ-TX-4: frames back to back, no stalls; lengths 0, 1, pad edge."""
     await setup(dut)
@@ -242,7 +224,7 @@ async def frames_full_rate(dut: object) -> None:
     assert bench.errors == 0
 
 
-@cocotb.test()
+@watchdog.test()
 async def frames_random_stalls(dut: object) -> None:
     """REQ-TX-2, REQ-TX-3, REQ-TX-4, REQ-TX-9: random headers and lengths, random
     tready (with long stalls), gaps in payload and descriptor valid; AXI stability."""
@@ -260,7 +242,7 @@ async def frames_random_stalls(dut: object) -> None:
     assert bench.errors == 0
 
 
-@cocotb.test()
+@watchdog.test()
 async def payload_tlast_mismatch(dut: object) -> None:
     """REQ-TX-9: an early tlast zero-fills, a missing one drops the excess; the length
     announced in the headers holds, the next frame is intact and err_payload_o counts both."""
@@ -280,7 +262,7 @@ async def payload_tlast_mismatch(dut: object) -> None:
     assert bench.errors == 2
 
 
-@cocotb.test()
+@watchdog.test()
 async def reset_mid_frame(dut: object) -> None:
     """REQ-KPS-3: reset in the middle of a frame leaves it unfinished; the next is intact."""
     await setup(dut)
@@ -288,18 +270,16 @@ async def reset_mid_frame(dut: object) -> None:
     cut, good = Hdr.random(rng, 200), Hdr.random(rng, 50)
     bench = Bench(dut, rng, p_ready=0.9)
     bench.push(cut)
+    watchdog.expect(watchdog.bound(120), "120 cycles into a frame")
     for _ in range(120):
         await RisingEdge(dut.clk_i)
         bench._drive()
         await FallingEdge(dut.clk_i)
         bench._sample()
     assert not bench.frames and len(bench.cur) > 42
-    dut.rst_ni.value = 0
-    dut.s_hdr_valid_i.value = 0
-    dut.s_tvalid_i.value = 0
-    await ClockCycles(dut.clk_i, 2)
+    # Two clocks in reset; read before any edge after the release.
+    await clock.reset(dut, clock.ResetShape(hold_rises=2), ("s_hdr_valid_i", "s_tvalid_i"))
     assert not dut.m_tvalid_o.value and not dut.busy_o.value
-    dut.rst_ni.value = 1
     bench = Bench(dut, rng, p_ready=0.9)
     bench.push(good)
     await bench.run(1)
@@ -321,15 +301,7 @@ def test_eth_udp_tx_sim(ttl: int, min_frame: int, tmr: int) -> None:
     params = {"Ttl": ttl, "MinFrameBytes": min_frame}
     if tmr:
         params["Tmr"] = 1
-    tests, failed = build_and_test(
-        TOP,
-        SOURCES,
-        Path(__file__).stem,
-        DV,
-        parameters=params,
-        extra_env={"ETH_UDP_TX_TTL": str(ttl), "ETH_UDP_TX_MIN_FRAME": str(min_frame)},
-    )
-    assert tests == 4 and failed == 0, f"{failed} of {tests} cocotb tests failed"
+    build.run(TOP, SOURCES, Path(__file__).stem, DV, params, n_tests=4)
 
 
 def test_lint() -> None:

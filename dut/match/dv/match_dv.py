@@ -1,42 +1,37 @@
-"""Shared plumbing of the dut/match cocotb tests: build, run, lint.
+"""Stimulus and helpers of the dut/match block tests, on the DV library (dut/dv).
 
-Each ``test_<module>.py`` holds its cocotb tests and a pytest wrapper that
-calls :func:`run`; the wrapper imports this file by path (the dv folder is
-not a package), the cocotb side finds it on ``sys.path`` (the runner puts
-the test folder there).
+The clock and reset, the streams, the watchdog, the register port and the
+builder are the library's (``siftqual.dut.dv.*``); here are what only the
+matching core's tests share: its sources, its records and keypoint beats,
+the packed configuration word and the build's hardening variant.  Imported
+as ``siftqual.dut.match.dv.match_dv`` on both sides (pytest and cocotb).
 """
 
 from __future__ import annotations
 
-import json
-import os
 import random
 from pathlib import Path
 from typing import Any
 
-import cocotb
 import numpy as np
-from cocotb.clock import Clock
-from cocotb.triggers import FallingEdge, Timer
-from cocotb.utils import get_sim_time
+from cocotb.simtime import get_sim_time
+from cocotb.triggers import FallingEdge
 
+from siftqual.dut.dv import build
 from siftqual.ground import sources as manifest
-from siftqual.ground.cocotb_build import build_and_test, build_dir_for
-from siftqual.ground.cocotb_build import lint as _lint
+from siftqual.ground.cocotb_build import build_dir_for
 from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, config_writes
 
 # re-exported for the block tests
 __all__ = ["COUNTER_REGS", "HARDENED_REGS", "REG", "config_writes"]
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.constants import DESC_BITS, DESC_LEN
-from siftqual.uvm_env.model.match_core import Beat, beat_data
+from siftqual.uvm_env.model.match_core import Beat, Kind, beat_data
 from siftqual.uvm_env.model.record import pack
 
 DV = Path(__file__).resolve().parent
 RTL = DV.parent / "rtl"
 REPO = DV.parents[2]
-#: Environment variable carrying the build parameters to the cocotb side.
-PARAMS_ENV = "MATCH_DV_PARAMS"
 
 
 def sources() -> list[Path]:
@@ -45,67 +40,10 @@ def sources() -> list[Path]:
     return manifest.sources(manifest.MATCH_TOP)
 
 
-def run(
-    toplevel: str,
-    srcs: list[Path],
-    test_module: str,
-    parameters: dict[str, int] | None = None,
-    testcase: str | list[str] | None = None,
-    seed: int = 1,
-    internals: bool = False,
-) -> None:
-    """Build ``toplevel`` with ``parameters`` and run ``test_module``'s cocotb tests.
-
-    Fails (AssertionError) when any cocotb test failed or none ran.
-    """
-    params = dict(parameters or {})
-    tc = [testcase] if isinstance(testcase, str) else testcase
-    name = "all" if tc is None else "-".join(tc)
-    if internals:  # TMR copies and RAM arrays open to VPI, for upset injection
-        srcs = [internals_vlt(toplevel, params), *srcs]
-    n_tests, n_failed = build_and_test(
-        toplevel,
-        srcs,
-        test_module,
-        DV,
-        parameters=params,
-        testcase=tc,
-        seed=seed,
-        extra_env={PARAMS_ENV: json.dumps(params)},
-        results_name=f"results-{test_module}-{name}.xml",
-    )
-    assert n_tests > 0, f"no cocotb test ran for {toplevel}"
-    assert n_failed == 0, f"{n_failed} of {n_tests} cocotb tests failed for {toplevel} {params}"
-
-
 def internals_vlt(toplevel: str, parameters: dict[str, int]) -> Path:
-    """A Verilator control file opening the TMR copies and the RAM arrays to VPI.
-
-    Only the tests that inject upsets ask for it (``run(..., internals=True)``),
-    on tops and parameter sets no other test builds, so every other build keeps
-    its optimisation (the build folder is per top and parameters).  The
-    primitive tests (dut/prim/dv/prim_dv.py) use it for every build.
-    """
-    d = build_dir_for(toplevel, parameters)
-    d.mkdir(parents=True, exist_ok=True)
-    text = "`verilator_config\n"
-    text += 'public_flat_rw -module "prim_tmr_reg" -var "q*_q"\n'
-    text += 'public_flat_rw -module "match_bank_ram" -var "mem"\n'
-    path = d / "internals.vlt"
-    if not path.exists() or path.read_text() != text:
-        path.write_text(text)
-    return path
-
-
-def params() -> dict[str, int]:
-    """The build parameters, as seen from inside a cocotb test."""
-    return json.loads(os.environ.get(PARAMS_ENV, "{}"))
-
-
-def lint(toplevel: str, srcs: list[Path], parameters: dict[str, int] | None = None) -> None:
-    """Verilator ``--lint-only -Wall`` of ``toplevel``; fails on any message."""
-    messages = _lint(toplevel, srcs, parameters)
-    assert not messages, f"lint of {toplevel} {parameters}:\n{messages}"
+    """The library's control file opening the TMR copies and RAM arrays to VPI, in the
+    build folder of ``toplevel`` and ``parameters`` (build.internals_vlt)."""
+    return build.internals_vlt(toplevel, parameters, build_dir_for(toplevel, parameters))
 
 
 # ---- stimulus shared by the block tests ----------------------------------
@@ -150,15 +88,6 @@ def near_desc(rng: np.random.Generator, base: np.ndarray, spread: int) -> np.nda
     """Copies of ``base`` rows with bounded noise (so real matches exist)."""
     noise = rng.integers(-spread, spread + 1, base.shape)
     return np.clip(base + noise, 0, (1 << DESC_BITS) - 1)
-
-
-async def start(dut: Any, clk: str = "clk_i") -> None:
-    """10 ns clock and an asynchronous reset pulse; returns on a falling edge."""
-    cocotb.start_soon(Clock(getattr(dut, clk), 10, unit="ns").start())
-    dut.rst_ni.value = 0
-    await Timer(12, unit="ns")
-    dut.rst_ni.value = 1
-    await FallingEdge(getattr(dut, clk))
 
 
 #: cfg_t fields, most significant first, with their widths (match_pkg.sv).
@@ -232,34 +161,35 @@ async def drive_beats(
     dut.kp_valid_i.value = 0
 
 
-async def reg_write(dut: Any, addr: int, value: int) -> None:
-    """One register write; called and returning on a falling edge."""
-    dut.reg_we_i.value = 1
-    dut.reg_addr_i.value = addr
-    dut.reg_wdata_i.value = value & 0xFFFFFFFF
-    await FallingEdge(dut.clk_i)
-    dut.reg_we_i.value = 0
+#: Bytes on the wire per stored keypoint (its record), per match, per packet (headers).
+_REC_BYTES, _MATCH_BYTES, _PKT_BYTES = 225, 16, 74
 
 
-async def reg_read(dut: Any, addr: int) -> int:
-    """One register read (one cycle latency); called and returning on a falling edge."""
-    dut.reg_we_i.value = 0
-    dut.reg_addr_i.value = addr
-    await FallingEdge(dut.clk_i)
-    return int(dut.reg_rdata_o.value)
+def stream_cycles(
+    beats: list[Beat],
+    cfg: PipelineConfig,
+    limit_max: int,
+    ways: int,
+    p_ready: float = 1.0,
+    gap: float = 0.0,
+) -> float:
+    """Cycles match_top may take for ``beats`` from the stimulus alone (a watchdog bound).
+
+    Every keypoint is taken as stored, searched over a full previous bank
+    (ceil(limit / P) + 9 cycles, dut/match/README.md) and matched, and every
+    output byte waits for the sink's ``p_ready``; input gaps stretch the beats.
+    """
+    limit = max(1, min(int(cfg.feature_limit), limit_max))
+    n_kp = sum(1 for b in beats if b.kind == Kind.KP)
+    n_frames = sum(1 for b in beats if b.kind == Kind.SOF)
+    search = n_kp * (-(-limit // ways) + 9) + 2 * len(beats)
+    room = int(cfg.tx_max_payload) - 16
+    packets = n_kp / max(1, room // _REC_BYTES) + n_kp / max(1, room // _MATCH_BYTES)
+    out = n_kp * (_REC_BYTES + _MATCH_BYTES) + (packets + 2 * n_frames + 3) * _PKT_BYTES
+    return search / (1.0 - min(gap, 0.9)) + out / max(p_ready, 0.05)
 
 
 def hw_variant() -> int:
     """HW_VARIANT of the build under test (bit 0 Tmr, bit 1 Ecc), inside a cocotb test."""
-    p = params()
+    p = build.params()
     return int(p.get("Tmr", 0)) | int(p.get("Ecc", 0)) << 1
-
-
-async def read_hardened(dut: Any) -> dict[str, int]:
-    """The REQ-HARD-7 counters through the register port, MatchCore.hardened names."""
-    return {k: await reg_read(dut, REG[r]) for k, r in HARDENED_REGS.items()}
-
-
-async def read_counters(dut: Any) -> dict[str, int]:
-    """The REQ-STAT-1 counters through the register port, MatchCore names."""
-    return {k: await reg_read(dut, REG[r]) for k, r in COUNTER_REGS.items()}

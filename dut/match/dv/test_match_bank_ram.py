@@ -3,29 +3,30 @@
 from __future__ import annotations
 
 import random
-import sys
 from pathlib import Path
 
 import cocotb
-from cocotb.clock import Clock
 from cocotb.triggers import RisingEdge
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import match_dv
+from siftqual.dut.dv import build, clock, watchdog
+from siftqual.dut.match.dv import match_dv
 
+DV = Path(__file__).resolve().parent
 TOP = "match_bank_ram"
+CYCLES = 600
 SRCS = match_dv.sources()
 PARAMS = [{"Width": 1800, "Depth": 64}]
 
 
-@cocotb.test()
+@watchdog.test()
 async def random_traffic(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-1, REQ-REC-1: random writes and reads against a dict; registered read,
     read-first on a same-address write, rdata held while re is low."""
-    p = match_dv.params()
+    p = build.params()
     width, depth = p["Width"], p["Depth"]
+    watchdog.expect(watchdog.bound(depth + CYCLES), "fill and random traffic")
     rng = random.Random(7)
-    cocotb.start_soon(Clock(dut.clk_i, 10, unit="ns").start())
+    clock.start_clock(dut)
     mem: dict[int, int] = {}
     dut.we_i.value = 0
     dut.re_i.value = 0
@@ -41,7 +42,7 @@ async def random_traffic(dut) -> None:  # noqa: ANN001
     dut.we_i.value = 0
     expect: int | None = None
     held = None
-    for _ in range(600):
+    for _ in range(CYCLES):
         we, re = rng.random() < 0.5, rng.random() < 0.6
         wa, ra = rng.randrange(depth), rng.randrange(depth)
         if rng.random() < 0.2:
@@ -65,10 +66,10 @@ async def random_traffic(dut) -> None:  # noqa: ANN001
 def test_match_bank_ram() -> None:
     """REQ-MATCH-1, REQ-REC-1: the bank RAM at the record width (match_fifo uses a depth of 6)."""
     for p in PARAMS:
-        match_dv.run(TOP, SRCS, "test_match_bank_ram", p)
+        build.run(TOP, SRCS, "test_match_bank_ram", DV, p)
 
 
 def test_lint() -> None:
     """Verilator -Wall clean (REQ-MATCH-1 storage)."""
     for p in [*PARAMS, {"Width": 7, "Depth": 5}]:
-        match_dv.lint(TOP, SRCS, p)
+        build.lint(TOP, SRCS, p)

@@ -8,17 +8,15 @@ model (uvm_env/model/secded.py).
 from __future__ import annotations
 
 import random
-import sys
 from pathlib import Path
 
-import cocotb
 from cocotb.triggers import FallingEdge
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import match_dv
-
+from siftqual.dut.dv import build, clock, watchdog
+from siftqual.dut.match.dv import match_dv
 from siftqual.uvm_env.model import secded
 
+DV = Path(__file__).resolve().parent
 TOP = "match_ecc_ram"
 SRCS = match_dv.sources()
 #: The FIFO's shape (Hold) and the bank's (25 lanes, no Hold), small depths.
@@ -32,7 +30,7 @@ class Bench:
     """Drives the ports on falling edges; counts the status pulses."""
 
     def __init__(self, dut) -> None:  # noqa: ANN001
-        p = match_dv.params()
+        p = build.params()
         self.dut = dut
         self.width, self.depth, self.k = p["Width"], p["Depth"], p["LaneK"]
         self.lanes = self.width // self.k
@@ -47,7 +45,9 @@ class Bench:
         d.waddr_i.value = 0
         d.raddr_i.value = 0
         d.wdata_i.value = 0
-        await match_dv.start(d)
+        await clock.start(d)
+        # The longest test: 600 random cycles and a few sweeps over every word and lane.
+        watchdog.expect(watchdog.bound(600 + 10 * self.depth + 8 * self.lanes), "the test")
 
     async def cycle(
         self, we: int = 0, waddr: int = 0, wdata: int = 0, re: int = 0, raddr: int = 0
@@ -74,7 +74,7 @@ class Bench:
         return secded.encode_word(word, self.lanes, self.k, 8)
 
 
-@cocotb.test()
+@watchdog.test()
 async def fault_free(dut) -> None:  # noqa: ANN001
     """REQ-HARD-3, REQ-HARD-5: random writes and reads return the written words at the
     match_bank_ram timing; no correction is ever counted; the scrubber sweeps in the
@@ -104,7 +104,7 @@ async def fault_free(dut) -> None:  # noqa: ANN001
         assert b.stored(a) == b.code(w)
 
 
-@cocotb.test()
+@watchdog.test()
 async def single_error_corrected_and_written_back(dut) -> None:  # noqa: ANN001
     """REQ-HARD-3, REQ-HARD-4: a flipped stored bit in any lane reads corrected, counts one
     correction, and the free write port writes the corrected codeword back."""
@@ -130,7 +130,7 @@ async def single_error_corrected_and_written_back(dut) -> None:  # noqa: ANN001
     assert b.uncorr == 0
 
 
-@cocotb.test()
+@watchdog.test()
 async def scrubber_repairs_idle_words(dut) -> None:  # noqa: ANN001
     """REQ-HARD-5: upsets in words nobody reads are found and repaired by the scrubber
     within one sweep of idle cycles."""
@@ -152,7 +152,7 @@ async def scrubber_repairs_idle_words(dut) -> None:  # noqa: ANN001
     assert b.uncorr == 0
 
 
-@cocotb.test()
+@watchdog.test()
 async def double_error_flagged_never_written_back(dut) -> None:  # noqa: ANN001
     """REQ-HARD-3, REQ-HARD-6: two flipped bits in one lane are flagged uncorrectable on
     every read (user or scrub), the word goes out as stored (uncorrected) and is never
@@ -181,10 +181,10 @@ def test_match_ecc_ram() -> None:
     """REQ-HARD-3..6: the FIFO shape (2 x (72, 64), Hold, TMR) and the bank shape
     (25 x (80, 72)) with injected upsets."""
     for p in PARAMS:
-        match_dv.run(TOP, SRCS, "test_match_ecc_ram", p, internals=True)
+        build.run(TOP, SRCS, "test_match_ecc_ram", DV, p, internals=True)
 
 
 def test_lint() -> None:
     """REQ-HARD-3: Verilator -Wall clean, with and without ECC."""
     for p in [*PARAMS, {"Width": 128, "Depth": 8, "Ecc": 0}]:
-        match_dv.lint(TOP, SRCS, p)
+        build.lint(TOP, SRCS, p)

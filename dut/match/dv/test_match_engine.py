@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import random
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -12,13 +11,13 @@ import cocotb
 import numpy as np
 from cocotb.triggers import FallingEdge, Timer
 
+from siftqual.dut.dv import build, clock, watchdog
+from siftqual.dut.match.dv import match_dv
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.constants import DESC_LEN
 from siftqual.uvm_env.model.matcher import Matcher, search
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import match_dv
-
+DV = Path(__file__).resolve().parent
 TOP = "match_engine"
 SRCS = match_dv.sources()
 PARAMS = [{"LimitMax": 64, "P": 4}, {"LimitMax": 64, "P": 1}]
@@ -132,6 +131,7 @@ async def _check_group(
     assert (d1 == fm.d1).all()
     matched = {int(r[0]): tuple(int(v) for v in r) for r in fm.matches}
     rows = -(-n // bench.p)
+    watchdog.expect(watchdog.bound(m * (rows + L1_LATENCY + 6)), f"{what}: {m} searches")
     for k in range(m):
         slot = k % 64
         res = await bench.query(qrec[k], slot)
@@ -147,14 +147,14 @@ async def _check_group(
     return len(matched)
 
 
-@cocotb.test()
+@watchdog.test()
 async def random_banks(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-4, REQ-MATCH-5, REQ-MATCH-6, REQ-MATCH-7: random banks of every fill
     (1 slot: d2 none, partial last row, full bank) and near/far queries; d1, j1, d2 and
     the decision equal the model, latency ceil(prev_count / P) + 7."""
-    p = match_dv.params()
+    p = build.params()
     P, limit = p["P"], p["LimitMax"]
-    await match_dv.start(dut)
+    await clock.start(dut)
     bench = Bench(dut, P)
     rng = np.random.default_rng(5)
     sizes = sorted({1, 2, max(P - 1, 1), P, P + 1, limit - 1, limit, 37})
@@ -174,12 +174,12 @@ async def random_banks(dut) -> None:  # noqa: ANN001
     assert seen > 20
 
 
-@cocotb.test()
+@watchdog.test()
 async def ties(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-5: equal descriptors; the lowest slot wins, d2 = d1, across ways and rows."""
-    p = match_dv.params()
+    p = build.params()
     P, limit = p["P"], p["LimitMax"]
-    await match_dv.start(dut)
+    await clock.start(dut)
     bench = Bench(dut, P)
     rng = np.random.default_rng(6)
     a, b = match_dv.rand_desc(rng, 2)
@@ -207,12 +207,12 @@ def _unit(v: int) -> np.ndarray:
     return d
 
 
-@cocotb.test()
+@watchdog.test()
 async def threshold_and_ratio_corners(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-6, REQ-MATCH-7: d1 at threshold-1/threshold/threshold+1; d1*256 against
     d2*ratio_q8 at equality and one off; ratio with a one-slot bank (d2 none); ratio 0."""
-    p = match_dv.params()
-    await match_dv.start(dut)
+    p = build.params()
+    await clock.start(dut)
     bench = Bench(dut, p["P"])
     rng = np.random.default_rng(7)
     zero = _unit(0)[None, :]
@@ -235,13 +235,13 @@ async def threshold_and_ratio_corners(dut) -> None:  # noqa: ANN001
     await _check_group(bench, rng, top, zero, _cfg(match_threshold=(1 << 18) - 1), "max")
 
 
-@cocotb.test()
+@watchdog.test()
 async def empty_bank_and_reset(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-1, REQ-KPS-3: prev_count 0 answers "no match" at once; a reset in the middle
     of a search leaves the engine idle with no result, and the next search is exact."""
-    p = match_dv.params()
+    p = build.params()
     P, limit = p["P"], p["LimitMax"]
-    await match_dv.start(dut)
+    await clock.start(dut)
     bench = Bench(dut, P)
     rng = np.random.default_rng(8)
     q = match_dv.records(match_dv.rand_desc(rng, 1), [1], [2])[0]
@@ -258,11 +258,11 @@ async def empty_bank_and_reset(dut) -> None:  # noqa: ANN001
     dut.q_valid_i.value = 0
     for _ in range(limit // P // 2):
         await FallingEdge(dut.clk_i)
-    dut.rst_ni.value = 0
+    clock.hold_reset(dut)
     await Timer(3, unit="ns")
     assert int(dut.q_ready_o.value) == 1 and int(dut.rd_en_o.value) == 0
     await FallingEdge(dut.clk_i)
-    dut.rst_ni.value = 1
+    clock.release_reset(dut)
     for _ in range(30):
         await FallingEdge(dut.clk_i)
         assert int(dut.res_valid_o.value) == 0, "a search cut by reset produced a result"
@@ -272,7 +272,7 @@ async def empty_bank_and_reset(dut) -> None:  # noqa: ANN001
 def test_match_engine() -> None:
     """REQ-MATCH-4..7: P = 4 and P = 1 ways."""
     for p in PARAMS:
-        match_dv.run(TOP, SRCS, "test_match_engine", p)
+        build.run(TOP, SRCS, "test_match_engine", DV, p)
 
 
 def test_lint() -> None:
@@ -280,4 +280,4 @@ def test_lint() -> None:
     Tmr = 1 (REQ-HARD-1)."""
     tmr = [{"LimitMax": 64, "P": 4, "Tmr": 1}, {"Tmr": 1}]
     for p in [{}, *PARAMS, {"LimitMax": 64, "P": 2}, {"LimitMax": 64, "P": 8}, *tmr]:
-        match_dv.lint(TOP, SRCS, p)
+        build.lint(TOP, SRCS, p)

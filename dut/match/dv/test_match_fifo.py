@@ -3,34 +3,26 @@
 from __future__ import annotations
 
 import random
-import sys
 from collections import deque
 from pathlib import Path
 
-import cocotb
-from cocotb.clock import Clock
-from cocotb.triggers import ClockCycles, FallingEdge, RisingEdge, Timer
+from cocotb.triggers import ClockCycles, FallingEdge
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import match_dv
+from siftqual.dut.dv import build, clock, watchdog
+from siftqual.dut.match.dv import match_dv
 
+DV = Path(__file__).resolve().parent
 TOP = "match_fifo"
 SRCS = match_dv.sources()
 #: The core's FIFO shape, also hardened (REQ-HARD-1, REQ-HARD-3: same behaviour).
 PARAMS = [{"Width": 128, "Depth": 6}, {"Width": 128, "Depth": 6, "Tmr": 1, "Ecc": 1}]
 
 
-async def _reset(dut) -> None:  # noqa: ANN001
-    dut.push_i.value = 0
-    dut.pop_i.value = 0
-    dut.wdata_i.value = 0
-    dut.rst_ni.value = 0
-    await Timer(15, unit="ns")
-    dut.rst_ni.value = 1
-    await RisingEdge(dut.clk_i)
+INPUTS = ("push_i", "pop_i", "wdata_i")
+CYCLES = 3000
 
 
-@cocotb.test()
+@watchdog.test(cycles=watchdog.bound(CYCLES))
 async def random_push_pop(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-8, REQ-TX-9: order kept, nothing lost, FWFT head, full/empty/count exact.
 
@@ -38,14 +30,13 @@ async def random_push_pop(dut) -> None:  # noqa: ANN001
     cycle model: count counts a push from the next cycle, the head shows a word
     two cycles after it was pushed into an empty FIFO.
     """
-    p = match_dv.params()
+    p = build.params()
     width, depth = p["Width"], p["Depth"]
     rng = random.Random(11)
-    cocotb.start_soon(Clock(dut.clk_i, 10, unit="ns").start())
-    await _reset(dut)
+    await clock.start(dut, clock.PULSE_RISE, INPUTS)
     model: deque[int] = deque()
     sent = got = 0
-    for cyc in range(3000):
+    for cyc in range(CYCLES):
         await FallingEdge(dut.clk_i)
         count = int(dut.count_o.value)
         assert count == len(model), f"cycle {cyc}: count {count}, model {len(model)}"
@@ -71,11 +62,10 @@ async def random_push_pop(dut) -> None:  # noqa: ANN001
     assert sent > 100 and got > 100
 
 
-@cocotb.test()
+@watchdog.test(cycles=watchdog.bound(10))
 async def fall_through_latency(dut) -> None:  # noqa: ANN001
     """REQ-TX-9: a word pushed into an empty FIFO is at the head two cycles later."""
-    cocotb.start_soon(Clock(dut.clk_i, 10, unit="ns").start())
-    await _reset(dut)
+    await clock.start(dut, clock.PULSE_RISE, INPUTS)
     await FallingEdge(dut.clk_i)
     dut.push_i.value = 1
     dut.wdata_i.value = 5
@@ -96,10 +86,10 @@ def test_match_fifo() -> None:
     """REQ-MATCH-8, REQ-TX-9: a depth that is not a power of two (match_top tests the others);
     REQ-HARD-8: the hardened FIFO behaves the same, cycle for cycle."""
     for p in PARAMS:
-        match_dv.run(TOP, SRCS, "test_match_fifo", p)
+        build.run(TOP, SRCS, "test_match_fifo", DV, p)
 
 
 def test_lint() -> None:
     """Verilator -Wall clean (REQ-TX-9 storage)."""
     for p in [*PARAMS, {"Width": 9, "Depth": 8}]:
-        match_dv.lint(TOP, SRCS, p)
+        build.lint(TOP, SRCS, p)

@@ -9,7 +9,6 @@ The reference is MatchCore (framing and repair) and matcher.select inside it
 from __future__ import annotations
 
 import random
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -18,13 +17,13 @@ import cocotb
 import numpy as np
 from cocotb.triggers import FallingEdge, Timer
 
+from siftqual.dut.dv import build, clock, watchdog
+from siftqual.dut.match.dv import match_dv
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import Beat, Kind, MatchCore
 from siftqual.uvm_env.model.matcher import select
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import match_dv
-
+DV = Path(__file__).resolve().parent
 TOP = "match_kp_filter"
 SRCS = match_dv.sources()
 PARAMS = [{"LimitMax": 64}]
@@ -153,15 +152,17 @@ async def run_stream(
 ) -> None:
     """Reset, stream ``beats``, compare everything with the model."""
     dut = bench.dut
-    limit_max = match_dv.params()["LimitMax"]
+    limit_max = build.params()["LimitMax"]
     cfg, _ = cfg.clamped()
     cfg = cfg.replace(feature_limit=min(cfg.feature_limit, limit_max))
     dut.cfg_i.value = match_dv.cfg_int(cfg)
-    dut.rst_ni.value = 0
+    clock.hold_reset(dut)
     await Timer(3, unit="ns")
     bench.clear()
-    dut.rst_ni.value = 1
+    clock.release_reset(dut)
     await FallingEdge(dut.clk_i)
+    # A beat waits for the emulated engine (up to 6 cycles, ready 80 %) and the gaps.
+    watchdog.expect(watchdog.bound(len(beats) * 10 / (1 - gap) + 20), f"{len(beats)} beats")
     await match_dv.drive_beats(dut, beats, random.Random(seed), gap)
     for _ in range(20):
         await FallingEdge(dut.clk_i)
@@ -178,12 +179,12 @@ async def run_stream(
     assert int(dut.kp_ready_o.value) == 1 and int(dut.close_o.value) == 0
 
 
-@cocotb.test()
+@watchdog.test()
 async def suppression_and_limit(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-2, REQ-MATCH-3, REQ-MATCH-1: every radius 0..15 on clustered keypoints,
     limits below, at and above the count (and above LimitMax); fates, slots, bank
     writes and bank alternation equal matcher.select / MatchCore."""
-    await match_dv.start(dut)
+    await clock.start(dut)
     bench = Bench(dut, 1)
     rng = np.random.default_rng(1)
     for radius in range(16):
@@ -195,13 +196,13 @@ async def suppression_and_limit(dut) -> None:  # noqa: ANN001
         await run_stream(bench, match_dv.kp_beats(frames), cfg, seed=radius)
 
 
-@cocotb.test()
+@watchdog.test()
 async def select_corners(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-2, REQ-MATCH-3: distance exactly r and r+1 in x, y and diagonal (r^2
     boundary: (3,4) at r = 5 suppressed, (4,4) not); the history holds 16 stored
     keypoints, not suppressed ones; once full, the frozen history still suppresses;
     exactly the limit; everything suppressed."""
-    await match_dv.start(dut)
+    await clock.start(dut)
     bench = Bench(dut, 2)
     rng = np.random.default_rng(2)
     base = 1000
@@ -238,12 +239,12 @@ async def select_corners(dut) -> None:  # noqa: ANN001
     await run_stream(bench, match_dv.kp_beats([pile, pile]), cfg, seed=3)
 
 
-@cocotb.test()
+@watchdog.test()
 async def malformed_streams(dut) -> None:  # noqa: ANN001
     """REQ-KPS-1, REQ-KPS-2: KP/EOF before any SOF, KP/EOF after EOF, reserved beats
     (also inside a frame), SOF inside a frame (closes it, then opens the new one),
     empty frames; each repaired event counts once, nothing hangs."""
-    await match_dv.start(dut)
+    await clock.start(dut)
     bench = Bench(dut, 3)
     rng = np.random.default_rng(3)
     a, b, c = (frame_records(rng, k) for k in (7, 0, 9))
@@ -274,20 +275,21 @@ async def malformed_streams(dut) -> None:  # noqa: ANN001
     assert int(dut.frame_open_o.value) == 1
 
 
-@cocotb.test()
+@watchdog.test()
 async def reset_mid_frame(dut) -> None:  # noqa: ANN001
     """REQ-KPS-3: a reset in the middle of a frame (during a search) returns every state to
     its reset value: no frame open, prev_valid 0, bank 0; the next stream is exact."""
-    await match_dv.start(dut)
+    await clock.start(dut)
     rng = np.random.default_rng(4)
     frames = [frame_records(rng, 20, 2000) for _ in range(2)]
     cfg = PipelineConfig(width=256, height=192, suppress_radius=1, feature_limit=64)
     bench = Bench(dut, 5)
     dut.cfg_i.value = match_dv.cfg_int(cfg)
     beats = match_dv.kp_beats(frames)
+    watchdog.expect(watchdog.bound(len(beats) * 10), f"{len(beats) - 8} beats before the reset")
     await match_dv.drive_beats(dut, beats[: len(beats) - 8])
     assert int(dut.prev_valid_o.value) == 1 and int(dut.frame_open_o.value) == 1
-    dut.rst_ni.value = 0
+    clock.hold_reset(dut)
     await Timer(2, unit="ns")
     for sig in ("prev_valid_o", "frame_open_o", "cur_bank_o", "close_o", "prev_count_o"):
         assert int(getattr(dut, sig).value) == 0, f"{sig} not reset"
@@ -298,10 +300,10 @@ async def reset_mid_frame(dut) -> None:  # noqa: ANN001
 def test_match_kp_filter() -> None:
     """REQ-KPS-1..3, REQ-MATCH-1..3."""
     for p in PARAMS:
-        match_dv.run(TOP, SRCS, "test_match_kp_filter", p)
+        build.run(TOP, SRCS, "test_match_kp_filter", DV, p)
 
 
 def test_lint() -> None:
     """Verilator -Wall clean (REQ-KPS-1..3, REQ-MATCH-1..3), also with Tmr = 1 (REQ-HARD-1)."""
     for p in [{}, *PARAMS, {"LimitMax": 64, "Tmr": 1}]:
-        match_dv.lint(TOP, SRCS, p)
+        build.lint(TOP, SRCS, p)

@@ -3,21 +3,18 @@
 from __future__ import annotations
 
 import random
-import sys
 from collections import deque
 from pathlib import Path
 
-import cocotb
 import numpy as np
-from cocotb.clock import Clock
-from cocotb.triggers import FallingEdge, Timer
+from cocotb.triggers import FallingEdge
 
+from siftqual.dut.dv import build, clock, watchdog
+from siftqual.dut.match.dv import match_dv
 from siftqual.uvm_env.model.constants import DESC_BITS, DESC_LEN
 from siftqual.uvm_env.model.matcher import search
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import match_dv
-
+DV = Path(__file__).resolve().parent
 TOP = "match_l1_dist"
 SRCS = match_dv.sources()
 PARAMS = [{"StageLevels": 3, "SideW": 12}]
@@ -52,23 +49,18 @@ def pairs(rng: np.random.Generator, n: int) -> list[tuple[np.ndarray, np.ndarray
     return out
 
 
-@cocotb.test()
+@watchdog.test()
 async def distances(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-4: every distance equals matcher.search's d1 for a one-slot bank; the
     sideband and valid keep order through the pipeline; latency ceil(9 / StageLevels)."""
-    p = match_dv.params()
+    p = build.params()
     latency = -(-9 // p["StageLevels"])
     rng = np.random.default_rng(3)
     prng = random.Random(3)
-    cocotb.start_soon(Clock(dut.clk_i, 10, unit="ns").start())
-    dut.valid_i.value = 0
-    dut.a_i.value = 0
-    dut.b_i.value = 0
-    dut.side_i.value = 0
-    dut.rst_ni.value = 0
-    await Timer(15, unit="ns")
-    dut.rst_ni.value = 1
+    await clock.start(dut, clock.PULSE_NOW, ("valid_i", "a_i", "b_i", "side_i"))
     todo = pairs(rng, 200)
+    # 80 % of the cycles issue a pair; the last comes out ``latency`` cycles later.
+    watchdog.expect(watchdog.bound(len(todo) / 0.8 + latency), f"{len(todo)} pairs")
     expect: deque[tuple[int, int, int]] = deque()  # (distance, tag, cycle issued)
     cyc = 0
     k = 0
@@ -102,12 +94,12 @@ async def distances(dut) -> None:  # noqa: ANN001
 def test_match_l1_dist() -> None:
     """REQ-MATCH-4 at the depth the engine uses (every depth is elaborated by test_lint)."""
     for p in PARAMS:
-        match_dv.run(TOP, SRCS, "test_match_l1_dist", p)
+        build.run(TOP, SRCS, "test_match_l1_dist", DV, p)
 
 
 def test_lint() -> None:
     """Verilator -Wall clean (REQ-MATCH-4), every StageLevels from 1 to 9, and with
     Tmr = 1 (REQ-HARD-1)."""
     for s in range(1, 10):
-        match_dv.lint(TOP, SRCS, {"StageLevels": s, "SideW": 3})
-    match_dv.lint(TOP, SRCS, {"StageLevels": 3, "SideW": 23, "Tmr": 1})
+        build.lint(TOP, SRCS, {"StageLevels": s, "SideW": 3})
+    build.lint(TOP, SRCS, {"StageLevels": 3, "SideW": 23, "Tmr": 1})

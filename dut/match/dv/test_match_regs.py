@@ -4,20 +4,22 @@ REQ-STAT-1) against PipelineConfig.clamped() and MatchCore."""
 from __future__ import annotations
 
 import random
-import sys
 from pathlib import Path
 from typing import Any
 
-import cocotb
-from cocotb.triggers import FallingEdge, Timer
+from cocotb.triggers import FallingEdge
 
+from siftqual.dut.dv import build, clock, regs, watchdog
+from siftqual.dut.match.dv import match_dv
+from siftqual.ground.regmap import REG
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import MatchCore
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import match_dv
-from match_dv import REG, reg_read, reg_write
+reg_read, reg_write = regs.read, regs.write
 
+DV = Path(__file__).resolve().parent
+#: Register accesses of a configuration: its writes and a read-back of every RW register.
+CFG_ACCESSES = 2 * 14
 TOP = "match_regs"
 SRCS = match_dv.sources()
 PARAMS = [{"LimitMax": 64}]
@@ -49,7 +51,7 @@ def _idle(dut: Any) -> None:
 
 async def _start(dut: Any) -> None:
     _idle(dut)
-    await match_dv.start(dut)
+    await clock.start(dut)
 
 
 def _model(cfg: PipelineConfig, limit_max: int) -> tuple[PipelineConfig, int]:
@@ -72,11 +74,11 @@ def _cfg_regs(cfg: PipelineConfig) -> dict[str, int]:
     return out
 
 
-@cocotb.test()
+@watchdog.test(cycles=watchdog.bound((0x100 - 0x38) // 4 + CFG_ACCESSES))
 async def reset_values(dut) -> None:  # noqa: ANN001
     """REQ-REG-1, REQ-SYS-3, REQ-STAT-1: ID, reset values (feature_limit min(490, LimitMax)),
     counters 0, unmapped and unaligned addresses read 0, cfg_o the reset configuration."""
-    limit_max = match_dv.params()["LimitMax"]
+    limit_max = build.params()["LimitMax"]
     await _start(dut)
     want = BASE.replace(feature_limit=min(490, limit_max))
     assert await _read_cfg(dut) == _cfg_regs(want)
@@ -88,13 +90,13 @@ async def reset_values(dut) -> None:  # noqa: ANN001
     assert int(dut.cfg_o.value) == match_dv.cfg_int(want)
 
 
-@cocotb.test()
+@watchdog.test(cycles=watchdog.bound(23 * CFG_ACCESSES + 20))
 async def saturation(dut) -> None:  # noqa: ANN001
     """REQ-SYS-3, REQ-REG-1, REQ-STAT-1: each out-of-range write saturates like
     PipelineConfig.clamped() (feature_limit also to LimitMax) and counts once in
     CFG_CLAMPED; in-range writes and RO writes count nothing; CTRL and MAC HI take
     their field bits only."""
-    limit_max = match_dv.params()["LimitMax"]
+    limit_max = build.params()["LimitMax"]
     await _start(dut)
     cases: list[dict[str, Any]] = [
         {"match_threshold": (1 << 18) - 1},
@@ -143,10 +145,10 @@ async def saturation(dut) -> None:  # noqa: ANN001
     assert await reg_read(dut, REG["CFG_CLAMPED"]) == total
 
 
-@cocotb.test()
+@watchdog.test(cycles=watchdog.bound(4 * (CFG_ACCESSES + 10)))
 async def sampling(dut) -> None:  # noqa: ANN001
     """REQ-REG-2: writes change cfg_o only at sample_i (a SOF), all fields at once."""
-    limit_max = match_dv.params()["LimitMax"]
+    limit_max = build.params()["LimitMax"]
     await _start(dut)
     rng = random.Random(3)
     old = BASE.replace(feature_limit=min(490, limit_max))
@@ -183,7 +185,7 @@ async def _pulse(dut: Any, **signals: int) -> None:
         getattr(dut, k).value = 0
 
 
-@cocotb.test()
+@watchdog.test(cycles=watchdog.bound(30 * 4 + 2 + 8 + 30))
 async def counters(dut) -> None:  # noqa: ANN001
     """REQ-STAT-1, REQ-REG-1: frame totals at frame_done, tx per packet, stream errors per
     event, 32-bit saturation, STATUS bits, reset clears everything (REQ-KPS-3)."""
@@ -212,32 +214,30 @@ async def counters(dut) -> None:  # noqa: ANN001
         if rng.random() < 0.5:
             await _pulse(dut, stream_err_i=1)
             want["kp_stream_errors"] += 1
-    assert await match_dv.read_counters(dut) == want
+    assert await regs.read_counters(dut) == want
     # Saturation: two frames of 2^32 - 1 keypoints.
     for _ in range(2):
         await _pulse(dut, frame_done_i=1, f_kp_in_i=U32, f_kp_suppressed_i=U32 - 5)
-    got = await match_dv.read_counters(dut)
+    got = await regs.read_counters(dut)
     assert got["kp_in"] == U32 and got["kp_suppressed"] == U32
     for bits in range(8):
         dut.frame_open_i.value = bits & 1
         dut.prev_valid_i.value = bits >> 1 & 1
         dut.transmitting_i.value = bits >> 2 & 1
         assert await reg_read(dut, REG["STATUS"]) == bits
-    dut.rst_ni.value = 0
-    await Timer(2, unit="ns")
-    dut.rst_ni.value = 1
+    await clock.pulse_reset(dut, 2)
     _idle(dut)
     await FallingEdge(dut.clk_i)
-    assert await match_dv.read_counters(dut) == dict.fromkeys(match_dv.COUNTER_REGS, 0)
+    assert await regs.read_counters(dut) == dict.fromkeys(match_dv.COUNTER_REGS, 0)
 
 
 def test_match_regs() -> None:
     """REQ-REG-1, REQ-REG-2, REQ-SYS-3, REQ-STAT-1 at LimitMax 64 (4096: test_match_top)."""
     for p in PARAMS:
-        match_dv.run(TOP, SRCS, "test_match_regs", p)
+        build.run(TOP, SRCS, "test_match_regs", DV, p)
 
 
 def test_lint() -> None:
     """Verilator -Wall clean (REQ-REG-1), also with Tmr and Ecc (REQ-HARD-7)."""
     for p in [*PARAMS, {}, {"LimitMax": 64, "Tmr": 1, "Ecc": 1}]:
-        match_dv.lint(TOP, SRCS, p)
+        build.lint(TOP, SRCS, p)

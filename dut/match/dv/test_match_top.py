@@ -10,7 +10,6 @@ REQ-TX-1..9, REQ-STAT-1, REQ-REG-1, REQ-REG-2, REQ-SYS-3.
 from __future__ import annotations
 
 import random
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -20,12 +19,15 @@ import cv2
 import numpy as np
 import pytest
 from cocotb.handle import HierarchyArrayObject, HierarchyObject
-from cocotb.triggers import FallingEdge, Timer
-from cocotb.utils import get_sim_time
+from cocotb.triggers import FallingEdge
 from skimage import data
 
-from siftqual.coverage.functional import FunctionalCoverage, export_run
+from siftqual.dut.dv import build, clock, diff, regs, watchdog
+from siftqual.dut.dv.axis import AxisSink
+from siftqual.dut.dv.fcov import FunctionalCoverage, export_run
+from siftqual.dut.match.dv import match_dv
 from siftqual.ground import variants
+from siftqual.ground.regmap import COUNTER_REGS, REG
 from siftqual.uvm_env.camera.mosaic import mosaic_rggb
 from siftqual.uvm_env.model import secded
 from siftqual.uvm_env.model.config import PipelineConfig
@@ -33,13 +35,11 @@ from siftqual.uvm_env.model.constants import DESC_LEN
 from siftqual.uvm_env.model.match_core import Beat, Kind, MatchCore
 from siftqual.uvm_env.model.pipeline import FramePipeline
 from siftqual.uvm_env.model.tx import Transmitter
-from siftqual.uvm_env.model.tx_fields import describe_byte
 from siftqual.uvm_env.model.types import RxFrame
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import match_dv
-from match_dv import REG, reg_read, reg_write
+reg_read, reg_write = regs.read, regs.write
 
+DV = Path(__file__).resolve().parent
 TOP = "match_top"
 SRCS = match_dv.sources()
 #: Build configurations: the small ones run every test, the default build one.
@@ -57,52 +57,16 @@ SMALL = PipelineConfig(width=320, height=240)
 # ---- the bench ---------------------------------------------------------------
 
 
-class EthMonitor:
-    """Random tready; collects Ethernet frames; checks the AXI4-Stream hold rule."""
+class EthMonitor(AxisSink):
+    """Random tready; collects Ethernet frames; checks the AXI4-Stream hold rule.
+
+    The library's sink (siftqual.dut.dv.axis) on the ``eth_*`` ports, on its
+    own falling-edge loop, seeded; a reset cuts the frame in progress.
+    """
 
     def __init__(self, dut: Any, seed: int) -> None:
-        self.dut = dut
-        self.rng = random.Random(seed)
-        self.p_ready = 1.0
-        self.frames: list[bytes] = []
-        self.cur = bytearray()
-        self.held: tuple[int, int] | None = None
-        self.quiet = 0
-        self.ends: list[int] = []  #: cycle of each accepted tlast byte
-        dut.eth_tready_i.value = 1
-        cocotb.start_soon(self._loop())
-
-    def cut(self) -> None:
-        """A reset: the Ethernet frame in progress is left unfinished (REQ-KPS-3)."""
-        self.cur = bytearray()
-        self.held = None
-
-    async def _loop(self) -> None:
-        dut = self.dut
-        while True:
-            await FallingEdge(dut.clk_i)
-            ready = self.p_ready >= 1.0 or self.rng.random() < self.p_ready
-            dut.eth_tready_i.value = int(ready)
-            if not int(dut.rst_ni.value):
-                self.cut()
-                continue
-            if not int(dut.eth_tvalid_o.value):
-                assert self.held is None, "tvalid fell before tready (AXI4-Stream)"
-                self.quiet += 1
-                continue
-            self.quiet = 0
-            beat = (int(dut.eth_tdata_o.value), int(dut.eth_tlast_o.value))
-            if self.held is not None:
-                assert beat == self.held, "tdata/tlast changed while stalled (AXI4-Stream)"
-            if not ready:
-                self.held = beat
-                continue
-            self.held = None
-            self.cur.append(beat[0])
-            if beat[1]:
-                self.frames.append(bytes(self.cur))
-                self.cur = bytearray()
-                self.ends.append(int(get_sim_time(unit="ns")) // 10)
+        super().__init__(dut, "eth", random.Random(seed))
+        self.start()
 
 
 class Predictor:
@@ -135,29 +99,30 @@ class Step:
 
 
 def first_mismatch(got: list[bytes], pred: Predictor) -> str | None:
-    """The first output difference, named by image frame, packet and byte offset."""
+    """The first output difference, named by image frame, packet, byte offset and field."""
     exp = [
         (fi, pi, pkt) for fi, fr in enumerate(pred.core.frames) for pi, pkt in enumerate(fr.packets)
     ]
-    for k, (g, (fi, pi, e)) in enumerate(zip(got, exp, strict=False)):
-        if g != e:
-            n = min(len(g), len(e))
-            off = next((i for i in range(n) if g[i] != e[i]), n)
-            what = describe_byte(e, off) if off < len(e) else "beyond the expected frame"
-            gb = f"0x{g[off]:02x}" if off < len(g) else "end"
-            eb = f"0x{e[off]:02x}" if off < len(e) else "end"
-            return (
-                f"Ethernet frame {k} (image frame {fi}, packet {pi}): first difference at byte "
-                f"{off} ({what}): got {gb}, expected {eb} (lengths {len(g)}/{len(e)})"
-            )
-    if len(got) != len(exp):
-        return f"{len(got)} Ethernet frames, expected {len(exp)}"
-    return None
+
+    def where(k: int) -> str:
+        return f"Ethernet frame {k}: image frame {exp[k][0]}, packet {exp[k][1]}"
+
+    return diff.packets([pkt for _, _, pkt in exp], got, where)
+
+
+def expect_stream(
+    beats: list[Beat], cfg: PipelineConfig, p_ready: float = 1.0, gap: float = 0.0, what: str = ""
+) -> None:
+    """State the watchdog's bound for streaming ``beats`` and draining the output."""
+    p = build.params()
+    cycles = match_dv.stream_cycles(
+        beats, cfg, int(p.get("LimitMax", 4096)), int(p.get("P", 1)), p_ready, gap
+    )
+    watchdog.expect(watchdog.bound(cycles), what or f"{len(beats)} beats")
 
 
 async def program(dut: Any, cfg: PipelineConfig) -> None:
-    for addr, value in match_dv.config_writes(cfg):
-        await reg_write(dut, addr, value)
+    await regs.program(dut, cfg)
 
 
 async def wait_idle(dut: Any, mon: EthMonitor, limit: int = 400_000) -> None:
@@ -169,16 +134,14 @@ async def wait_idle(dut: Any, mon: EthMonitor, limit: int = 400_000) -> None:
     raise AssertionError("the core did not go idle")
 
 
+#: Reset in the middle of a run: low from just after a falling edge to the next one.
+MID_RUN = clock.ResetShape(hold_ns=3, hold_falls=1, settle_falls=1)
+
+
 async def reset(dut: Any, mon: EthMonitor | None = None) -> None:
-    dut.kp_valid_i.value = 0
-    dut.reg_we_i.value = 0
-    dut.rst_ni.value = 0
-    await Timer(3, unit="ns")
     if mon is not None:
         mon.cut()
-    await FallingEdge(dut.clk_i)
-    dut.rst_ni.value = 1
-    await FallingEdge(dut.clk_i)
+    await clock.reset(dut, MID_RUN, ("kp_valid_i", "reg_we_i"))
 
 
 async def run_case(
@@ -198,7 +161,7 @@ async def run_case(
     clear and, unless ``upsets`` were injected, the ECC/TMR counters at the
     model's 0.
     """
-    limit_max = match_dv.params().get("LimitMax", 4096)
+    limit_max = build.params().get("LimitMax", 4096)
     await reset(dut, mon)
     mon.frames = []
     mon.p_ready = p_ready
@@ -207,6 +170,7 @@ async def run_case(
     pred = Predictor(cfg, limit_max)
     rng = random.Random(seed)
     pending: PipelineConfig | None = None
+    expect_stream([b for st in steps for b in st.beats], cfg, p_ready, gap, what)
     for st in steps:
         await match_dv.drive_beats(dut, st.beats, rng, gap)
         for b in st.beats:
@@ -220,11 +184,11 @@ async def run_case(
     await wait_idle(dut, mon)
     diff = first_mismatch(mon.frames, pred)
     assert diff is None, f"{what}: {diff}"
-    got = await match_dv.read_counters(dut)
+    got = await regs.read_counters(dut)
     assert got == pred.core.counters, f"{what}: counters {got} != model {pred.core.counters}"
     assert await reg_read(dut, REG["HW_VARIANT"]) == match_dv.hw_variant()
     if not upsets:
-        hard = await match_dv.read_hardened(dut)
+        hard = await regs.read_hardened(dut)
         assert hard == pred.core.hardened, f"{what}: {hard} != model {pred.core.hardened}"
         assert await reg_read(dut, REG["STATUS"]) & 0x8 == 0, f"{what}: ECC fatal set"
     c = pred.core.counters
@@ -304,14 +268,14 @@ def recs(descs: list[np.ndarray], rng: np.random.Generator) -> np.ndarray:
 # ---- cocotb tests ------------------------------------------------------------
 
 
-@cocotb.test()
+@watchdog.test()
 async def real_images(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-1..8, REQ-TX-1..9, REQ-STAT-1: the model pipeline's keypoint streams of
     shifted real photographs (astronaut, chelsea), over the limit, with suppression and
     output backpressure; bytes and counters equal MatchCore."""
-    await match_dv.start(dut)
+    await clock.start(dut)
     mon = EthMonitor(dut, 1)
-    limit_max = match_dv.params().get("LimitMax", 4096)
+    limit_max = build.params().get("LimitMax", 4096)
     for name, radius, limit, p_ready in (("astronaut", 6, 48, 0.6), ("chelsea", 3, 64, 1.0)):
         cfg = SMALL.replace(
             suppress_radius=radius, feature_limit=min(limit, limit_max), ratio_enable=limit < 64
@@ -324,14 +288,14 @@ async def real_images(dut) -> None:  # noqa: ANN001
         assert pred.core.counters["matches_out"] > 20
 
 
-@cocotb.test()
+@watchdog.test()
 async def random_streams(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-1..8, REQ-TX-6, REQ-STAT-1: random descriptors, related frames; first
     frame, empty frames, exactly the limit, beyond it, everything suppressed; ratio test
     on and off; small tx_max_payload (one keypoint per packet) and the largest."""
-    await match_dv.start(dut)
+    await clock.start(dut)
     mon = EthMonitor(dut, 2)
-    limit_max = match_dv.params().get("LimitMax", 4096)
+    limit_max = build.params().get("LimitMax", 4096)
     rng = np.random.default_rng(2)
     lim = min(20, limit_max)
     counts = [lim, 0, lim + 5, lim, 3, 0, 0, 17]
@@ -358,12 +322,12 @@ async def random_streams(dut) -> None:  # noqa: ANN001
         )
 
 
-@cocotb.test()
+@watchdog.test()
 async def corners(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-5, REQ-MATCH-6, REQ-MATCH-7: distances at threshold-1/threshold/
     threshold+1, equal descriptors in the bank (ties to the lowest slot, d2 = d1 fails
     the ratio test), a one-keypoint bank (d2 none passes it)."""
-    await match_dv.start(dut)
+    await clock.start(dut)
     mon = EthMonitor(dut, 3)
     rng = np.random.default_rng(3)
     thr = 6000
@@ -381,12 +345,12 @@ async def corners(dut) -> None:  # noqa: ANN001
         await run_case(dut, mon, cfg, [Step(match_dv.kp_beats(frames))], what=f"thr {t}")
 
 
-@cocotb.test()
+@watchdog.test()
 async def long_run(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-1, REQ-TX-1, REQ-TX-3, REQ-TX-9: 22 frames in a row (banks swap, frame n
     overwrites n-2, prev_count follows), frame_count/block_id wrap, IPv4 identification
     continues, random backpressure and input gaps."""
-    await match_dv.start(dut)
+    await clock.start(dut)
     mon = EthMonitor(dut, 4)
     rng = np.random.default_rng(4)
     counts = [int(c) for c in rng.integers(0, 9, 22)]
@@ -398,12 +362,12 @@ async def long_run(dut) -> None:  # noqa: ANN001
     await run_case(dut, mon, cfg, [Step(beats)], p_ready=0.7, gap=0.3, what="22 frames")
 
 
-@cocotb.test()
+@watchdog.test()
 async def malformed(dut) -> None:  # noqa: ANN001
     """REQ-KPS-1, REQ-KPS-2: KP and EOF before any SOF, reserved beats in and out of a
     frame, SOF without EOF (the open frame is closed and sent, then the new one opens),
     KP after EOF; each counted once in KP_STREAM_ERRORS, bytes equal the model."""
-    await match_dv.start(dut)
+    await clock.start(dut)
     mon = EthMonitor(dut, 5)
     rng = np.random.default_rng(5)
     a, b, c = random_frames(rng, [6, 5, 7])
@@ -431,12 +395,12 @@ async def malformed(dut) -> None:  # noqa: ANN001
     assert pred.core.counters["kp_stream_errors"] == 8
 
 
-@cocotb.test()
+@watchdog.test()
 async def reset_mid_frame(dut) -> None:  # noqa: ANN001
     """REQ-KPS-3: reset in the middle of a frame (while searching) and in the middle of a
     packet: no further output of the cut frame, the cut Ethernet frame never ends, then a
     fresh stream is exact (identification from 0, prev_valid 0, counters 0)."""
-    await match_dv.start(dut)
+    await clock.start(dut)
     mon = EthMonitor(dut, 6)
     rng = np.random.default_rng(6)
     frames = random_frames(rng, [10, 10, 10])
@@ -446,6 +410,7 @@ async def reset_mid_frame(dut) -> None:  # noqa: ANN001
         await reset(dut, mon)
         mon.frames = []
         await program(dut, cfg)
+        expect_stream(beats, cfg, what=f"{cut_at}: the stream up to the cut")
         if cut_at == "search":
             await match_dv.drive_beats(dut, beats[:-4])  # frame 2 open, searching
         else:
@@ -459,18 +424,18 @@ async def reset_mid_frame(dut) -> None:  # noqa: ANN001
             await FallingEdge(dut.clk_i)
         assert len(mon.frames) == n_before and not mon.cur, "output after reset"
         assert await reg_read(dut, REG["STATUS"]) == 0
-        assert await match_dv.read_counters(dut) == dict.fromkeys(match_dv.COUNTER_REGS, 0)
+        assert await regs.read_counters(dut) == dict.fromkeys(COUNTER_REGS, 0)
         await run_case(dut, mon, cfg, [Step(beats)], p_ready=0.8, what=f"after {cut_at}")
 
 
-@cocotb.test()
+@watchdog.test()
 async def registers_at_sof(dut) -> None:  # noqa: ANN001
     """REQ-REG-2, REQ-REG-1, REQ-SYS-3: registers written during a frame act from the next
     SOF (threshold, limit, radius, ratio, addresses, ports, payload size); a write that
     saturates counts in CFG_CLAMPED; STATUS shows frame open / prev_valid."""
-    await match_dv.start(dut)
+    await clock.start(dut)
     mon = EthMonitor(dut, 7)
-    limit_max = match_dv.params().get("LimitMax", 4096)
+    limit_max = build.params().get("LimitMax", 4096)
     rng = np.random.default_rng(7)
     frames = random_frames(rng, [12, 12, 12, 12])
     beats = match_dv.kp_beats(frames)
@@ -497,13 +462,13 @@ async def registers_at_sof(dut) -> None:  # noqa: ANN001
     assert await reg_read(dut, REG["FEATURE_LIMIT"]) == 3
 
 
-@cocotb.test()
+@watchdog.test()
 async def stream_timing(dut) -> None:  # noqa: ANN001
     """REQ-KPS-1 (dut/match/README.md timing): a beat that needs no search takes 2 cycles;
     a stored keypoint with a previous bank ceil(prev_count / P) + 9; kp_ready_o stays low
     from EOF until the FRAME_END's last byte has left (then 2 cycles to the next beat)."""
-    P = match_dv.params().get("P", 1)
-    await match_dv.start(dut)
+    P = build.params().get("P", 1)
+    await clock.start(dut)
     mon = EthMonitor(dut, 9)
     rng = np.random.default_rng(9)
     f0, f1 = random_frames(rng, [13, 10])
@@ -514,6 +479,7 @@ async def stream_timing(dut) -> None:  # noqa: ANN001
     await program(dut, cfg)
     beats = match_dv.kp_beats([f0, f1])
     stamps: list[int] = []
+    expect_stream(beats, cfg)
     await match_dv.drive_beats(dut, beats, stamps=stamps)
     await wait_idle(dut, mon)
     pred = Predictor(cfg, 64)
@@ -532,28 +498,29 @@ async def stream_timing(dut) -> None:  # noqa: ANN001
     dut._log.info(f"searched keypoint: {search} cycles between beats (P {P}, prev_count {n0})")
 
 
-@cocotb.test()
+@watchdog.test()
 async def defaults_modest(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-1..8, REQ-TX-1..9, REQ-STAT-1, REQ-SYS-3: a modest real-image stream at the
     registers' reset values, which read back as REQ-SYS-3 says; a FEATURE_LIMIT write above
     LimitMax saturates and counts once.  Run on the default build (LimitMax 4096, P 1)."""
-    await match_dv.start(dut)
+    await clock.start(dut)
     mon = EthMonitor(dut, 8)
     cfg = PipelineConfig(width=256, height=192)
     beats, _ = image_stream("astronaut", [(0, 0), (6, 4), (13, -7)], cfg)
-    limit_max = match_dv.params().get("LimitMax", 4096)
+    limit_max = build.params().get("LimitMax", 4096)
     await reset(dut, mon)
     mon.frames = []
     pred = Predictor(cfg, limit_max)  # registers untouched: the core runs at reset values
+    expect_stream(beats, cfg, gap=0.1)
     await match_dv.drive_beats(dut, beats, random.Random(8), 0.1)
     pred.core.feed_all(beats)
     await wait_idle(dut, mon)
-    diff = first_mismatch(mon.frames, pred)
-    assert diff is None, diff
-    assert await match_dv.read_counters(dut) == pred.core.counters
+    mismatch = first_mismatch(mon.frames, pred)
+    assert mismatch is None, mismatch
+    assert await regs.read_counters(dut) == pred.core.counters
     # REQ-SYS-3 reset values, then one saturating write of FEATURE_LIMIT.
-    regs = {a: await reg_read(dut, a) for a, _ in match_dv.config_writes(cfg)}
-    assert regs == dict(match_dv.config_writes(cfg.replace(feature_limit=min(490, limit_max))))
+    values = {a: await reg_read(dut, a) for a, _ in match_dv.config_writes(cfg)}
+    assert values == dict(match_dv.config_writes(cfg.replace(feature_limit=min(490, limit_max))))
     await reg_write(dut, REG["FEATURE_LIMIT"], limit_max + 1)
     assert await reg_read(dut, REG["FEATURE_LIMIT"]) == limit_max
     assert await reg_read(dut, REG["CFG_CLAMPED"]) == 1
@@ -592,7 +559,7 @@ def tmr_registers(dut: Any) -> list[tuple[str, Any]]:
 
 def _has(name: str) -> bool:
     """Whether the build under test sets parameter ``name`` (Tmr, Ecc)."""
-    return bool(match_dv.params().get(name, 0))
+    return bool(build.params().get(name, 0))
 
 
 async def sample_hardened(dut: Any) -> FunctionalCoverage:
@@ -603,7 +570,7 @@ async def sample_hardened(dut: Any) -> FunctionalCoverage:
     when that is set.
     """
     variant = await reg_read(dut, REG["HW_VARIANT"])
-    hard = await match_dv.read_hardened(dut)
+    hard = await regs.read_hardened(dut)
     scrub = await reg_read(dut, REG["SCRUB_PASSES"])
     fc = FunctionalCoverage()
     fc.sample_hardened(variant, hard["ecc_corrected"], hard["tmr_mismatch"], scrub)
@@ -639,7 +606,7 @@ class Upsets:
         self.ram_strikes = 0
         self.hit: set[tuple[str, int]] = set()  #: RAM words struck (one bit each)
         self.struck: set[str] = set()  #: TMR registers struck (paths)
-        p = match_dv.params()
+        p = build.params()
         self.ways = p["P"]
         self.bank_depth = 2 * p["LimitMax"] // p["P"]
         self.fifo_depth = p["LimitMax"]
@@ -694,7 +661,7 @@ class Upsets:
                 self._ram_strike()
 
 
-@cocotb.test()
+@watchdog.test()
 async def upsets_repaired(dut) -> None:  # noqa: ANN001
     """REQ-HARD-1, REQ-HARD-3..5, REQ-HARD-7, REQ-HARD-8: with single upsets struck every
     20..60 cycles into TMR copies of the design's TMR registers (all of them found by a
@@ -709,7 +676,7 @@ async def upsets_repaired(dut) -> None:  # noqa: ANN001
     tmr, ecc = _has("Tmr"), _has("Ecc")
     if not (tmr or ecc):
         pytest.skip("upsets_repaired needs a hardened build (Tmr or Ecc)")
-    await match_dv.start(dut)
+    await clock.start(dut)
     mon = EthMonitor(dut, 11)
     cfg = SMALL.replace(suppress_radius=3, feature_limit=48)
     beats, _ = image_stream("astronaut", [(0, 0), (6, 4), (9, -3)], cfg)
@@ -723,7 +690,7 @@ async def upsets_repaired(dut) -> None:  # noqa: ANN001
     cocotb.start_soon(arm())
     await run_case(dut, mon, cfg, [Step(beats)], p_ready=0.7, what="upsets", upsets=True)
     up.on = False
-    hard = await match_dv.read_hardened(dut)
+    hard = await regs.read_hardened(dut)
     dut._log.info(f"{up.tmr_strikes} TMR strikes, {up.ram_strikes} RAM strikes: {hard}")
     if tmr:
         missed = sorted({r for r, _ in up.registers} - up.struck)
@@ -770,7 +737,7 @@ class EccRam:
     @staticmethod
     def all(dut: Any) -> list[EccRam]:
         """Every bank way RAM, then the match FIFO RAM."""
-        p = match_dv.params()
+        p = build.params()
         bank = [
             EccRam(
                 f"way {w}",
@@ -802,7 +769,7 @@ class EccRam:
         return secded.decode_word(int(self.mem[addr].value), self.lanes, *self.lane)[2]
 
 
-@cocotb.test()
+@watchdog.test()
 async def uncorrectable_flagged(dut) -> None:  # noqa: ANN001
     """REQ-HARD-6: two upsets in one lane of a stored word are never passed silently, in
     every bank way RAM and in the match FIFO RAM: ECC_UNCORRECTABLE counts, STATUS bit 3
@@ -813,10 +780,13 @@ async def uncorrectable_flagged(dut) -> None:  # noqa: ANN001
     cycle, all counted).  Needs Ecc: skipped on base and tmr."""
     if not _has("Ecc"):
         pytest.skip("uncorrectable_flagged needs ECC RAMs (Ecc = 1)")
-    await match_dv.start(dut)
+    await clock.start(dut)
     await reset(dut)
     rng = random.Random(13)
     rams = EccRam.all(dut)
+    # Two scrub sweeps of each RAM alone, then of the deepest with all struck, then idle.
+    sweeps = sum(2 * r.depth + 20 for r in rams) + 2 * max(r.depth for r in rams) + 200
+    watchdog.expect(watchdog.bound(sweeps), f"{len(rams) + 1} rounds of scrub sweeps")
     assert await reg_read(dut, REG["STATUS"]) & 0x8 == 0
 
     async def flagged(struck: list[tuple[EccRam, int]], base: int) -> int:
@@ -885,20 +855,21 @@ HARDENED_TESTS = [
 ]
 
 
-@pytest.mark.parametrize("build", list(BUILDS))
-def test_match_top(build: str) -> None:
+@pytest.mark.parametrize("shape", list(BUILDS))
+def test_match_top(shape: str) -> None:
     """REQ-KPS-1..3, REQ-MATCH-1..8, REQ-TX-1..9, REQ-STAT-1, REQ-REG-1, REQ-REG-2 on
     LimitMax 64 with P 4 and P 1 (every test), and the default build; REQ-HARD-1..8 on
     the hardened variant (P 4): the same bytes, counters and cycles, upsets repaired."""
     p1 = ["real_images", "corners", "long_run", "malformed", "stream_timing"]
     tests = {"p4": SMALL_TESTS, "p1": p1, "p4-hardened": HARDENED_TESTS}
-    match_dv.run(
+    build.run(
         TOP,
         SRCS,
         "test_match_top",
-        BUILDS[build],
-        testcase=tests.get(build, ["defaults_modest"]),
-        internals=build == "p4-hardened",
+        DV,
+        BUILDS[shape],
+        testcase=tests.get(shape, ["defaults_modest"]),
+        internals=shape == "p4-hardened",
     )
 
 
@@ -909,4 +880,4 @@ def test_lint() -> None:
     more += [{"LimitMax": 512, "P": 1, **variants.parameters(v)} for v in ("tmr", "ecc")]
     more += [{**variants.parameters("hardened")}]
     for p in [*BUILDS.values(), *more]:
-        match_dv.lint(TOP, SRCS, p)
+        build.lint(TOP, SRCS, p)

@@ -14,19 +14,14 @@ scrubber has swept in the ECC builds only.
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
+from siftqual.dut.match.dv import match_dv
 from siftqual.dut.match.dv import match_harness as harness
-from siftqual.dut.match.dv import variants
+from siftqual.ground import variants
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import MatchCore
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import match_dv
 
 LIMIT_MAX = 64
 #: Every build variant (siftqual/variants.py): the flight candidates base and hardened,

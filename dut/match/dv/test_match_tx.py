@@ -22,14 +22,13 @@ from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import cocotb
 import numpy as np
-from cocotb.clock import Clock
-from cocotb.triggers import ClockCycles, FallingEdge, RisingEdge
+from cocotb.triggers import FallingEdge, RisingEdge
 
+from siftqual.dut.dv import build, clock, diff, watchdog
+from siftqual.dut.dv.axis import AxisSink
 from siftqual.ground import sources as manifest
 from siftqual.ground import toolchain
-from siftqual.ground.cocotb_build import build_and_test
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.record import RECORD_BYTES
 from siftqual.uvm_env.model.tx import Transmitter, pack_matches, parse_output
@@ -154,6 +153,15 @@ class Knobs:
     trickle: float = 1.0  #: chance per cycle that one more match becomes visible
     gap: tuple[int, int] = (0, 0)  #: idle cycles between done and the next start
 
+    def cycles(self, jobs: list[Job], frame_bytes: int) -> float:
+        """Cycles the jobs are expected to take: every byte at the sink's rate, every
+        record after its read latency, the longest gaps, a long stall per 300 cycles."""
+        n_rec = sum(job.frame.kp_stored for job in jobs)
+        rate = frame_bytes / max(self.p_ready, 0.05) + n_rec * self.latency[1]
+        stalls = rate / 300 * 400 if self.long_stalls else 0.0
+        trickle = sum(job.frame.matches.shape[0] for job in jobs) / max(self.trickle, 0.01)
+        return rate + stalls + trickle + len(jobs) * (self.gap[1] + 50)
+
 
 @dataclass
 class Bench:
@@ -163,8 +171,6 @@ class Bench:
 
     def __post_init__(self) -> None:
         self.jobs: deque[Job] = deque()
-        self.frames: list[bytes] = []
-        self.cur = bytearray()
         self.cycle = 0
         self.records: np.ndarray = np.zeros((0, RECORD_BYTES), np.uint8)
         self.fifo: deque[int] = deque()  # visible entries
@@ -174,8 +180,8 @@ class Bench:
         self.started = False  # start_i driven in this cycle
         self.busy_seen = False
         self.wait_until = 0
-        self.held: tuple[int, int] | None = None
-        self.stall_until = 0
+        long_stall = (0.003, (50, 400)) if self.knobs.long_stalls else None
+        self.sink = AxisSink(self.dut, "eth", self.rng, self.knobs.p_ready, long_stall)
         self.pkt_count = 0
         self.pkt_bytes = 0
         self.last_len: int | None = None
@@ -227,11 +233,7 @@ class Bench:
         d.m_valid_i.value = int(bool(self.fifo))
         if self.fifo:
             d.m_data_i.value = self.fifo[0]
-        # Sink.
-        if k.long_stalls and self.cycle >= self.stall_until and rng.random() < 0.003:
-            self.stall_until = self.cycle + rng.randrange(50, 400)
-        ready = self.cycle >= self.stall_until and rng.random() < k.p_ready
-        d.eth_tready_i.value = int(ready)
+        self.sink.drive(self.cycle)
 
     # ... and read at the falling edge what the next rising edge samples.
     def _sample(self) -> None:
@@ -267,21 +269,22 @@ class Bench:
         if d.m_pop_o.value:
             assert self.fifo, "m_pop_o on an empty FIFO"
             self.fifo.popleft()
-        # Ethernet sink with AXI4-Stream rule checks.
-        valid, ready = int(d.eth_tvalid_o.value), int(d.eth_tready_i.value)
-        data, last = int(d.eth_tdata_o.value), int(d.eth_tlast_o.value)
-        if self.held is not None:
-            assert valid, "eth_tvalid_o fell before eth_tready_i"
-            assert (data, last) == self.held, "eth_tdata_o/eth_tlast_o changed while stalled"
-        self.held = (data, last) if valid and not ready else None
-        if valid and ready:
-            self.cur.append(data)
-            if last:
-                self.frames.append(bytes(self.cur))
-                self.last_len = len(self.cur)
-                self.cur = bytearray()
-                # The last byte of a FRAME_END packet (payload type 3).
-                self.end_pending = self.frames[-1][42 + 3] == 3
+        # Ethernet sink with the AXI4-Stream hold rule checked.
+        beat = self.sink.sample()
+        if beat is not None and beat[1]:
+            self.last_len = len(self.frames[-1])
+            # The last byte of a FRAME_END packet (payload type 3).
+            self.end_pending = self.frames[-1][42 + 3] == 3
+
+    @property
+    def frames(self) -> list[bytes]:
+        """The Ethernet frames received so far."""
+        return self.sink.frames
+
+    @property
+    def cur(self) -> bytearray:
+        """The bytes of the Ethernet frame in progress."""
+        return self.sink.cur
 
     async def step(self) -> None:
         await RisingEdge(self.dut.clk_i)
@@ -290,12 +293,18 @@ class Bench:
         self._sample()
         self.cycle += 1
 
-    async def run(self, max_cycles: int = 300_000) -> None:
-        """Clock until every queued job is done and the status pulses are out."""
+    async def run(self, frame_bytes: int) -> None:
+        """Clock until every queued job is done and the status pulses are out.
+
+        The watchdog bounds it by the model's ``frame_bytes`` for the jobs.
+        """
+        jobs = list(self.jobs)
+        watchdog.expect(
+            watchdog.bound(self.knobs.cycles(jobs, frame_bytes)), f"{len(jobs)} transmissions"
+        )
         target = self.done + len(self.jobs)
         while self.done < target or self.busy_seen:
             await self.step()
-            assert self.cycle < max_cycles, "timeout"
         await self.step()  # the last pkt_sent_o
         assert not self.hidden and not self.fifo, "matches left in the FIFO"
         assert self.pending is None and not self.cur
@@ -306,25 +315,22 @@ class Bench:
         self.hidden.clear()
         self.pending = None
         self.jobs.clear()
-        self.cur = bytearray()
-        self.held = None
+        self.sink.cut()
         self.busy_seen = False
         self.last_len = None
         self.end_pending = False
 
 
+#: Inputs idle in reset: no job, no record answer, FIFO empty, sink not ready.
+INPUTS = ("start_i", "rec_valid_i", "m_valid_i", "eth_tready_i")
+
+
 async def setup(dut: object) -> None:
-    cocotb.start_soon(Clock(dut.clk_i, 10, unit="ns").start())
-    await reset(dut)
+    await clock.start(dut, clock.SYNC3, INPUTS)
 
 
 async def reset(dut: object) -> None:
-    for name in ("start_i", "rec_valid_i", "m_valid_i", "eth_tready_i"):
-        getattr(dut, name).value = 0
-    dut.rst_ni.value = 0
-    await ClockCycles(dut.clk_i, 3)
-    dut.rst_ni.value = 1
-    await ClockCycles(dut.clk_i, 1)
+    await clock.reset(dut, clock.SYNC3, INPUTS)
 
 
 async def run_jobs(dut: object, rng: random.Random, jobs: list[Job], knobs: Knobs) -> Bench:
@@ -332,15 +338,10 @@ async def run_jobs(dut: object, rng: random.Random, jobs: list[Job], knobs: Knob
     bench = Bench(dut, rng, knobs)
     for job in jobs:
         bench.push(job)
-    await bench.run()
     exp, packets, sent = expected(jobs)
+    await bench.run(sum(len(f) for f in exp))
     assert len(bench.frames) == len(exp), (len(bench.frames), len(exp))
-    for k, (got, want) in enumerate(zip(bench.frames, exp, strict=True)):
-        assert got == want, f"Ethernet frame {k}: first difference at byte " + str(
-            next(
-                i for i in range(min(len(got), len(want)) + 1) if got[i : i + 1] != want[i : i + 1]
-            )
-        )
+    assert bench.frames == exp, diff.packets(exp, bench.frames)
     assert (bench.pkt_count, bench.pkt_bytes) == (packets, sent)
     assert bench.done == len(jobs)
     return bench
@@ -358,7 +359,7 @@ OTHER = PipelineConfig(
 )
 
 
-@cocotb.test()
+@watchdog.test()
 async def empty_frame(dut: object) -> None:
     """REQ-TX-1, REQ-TX-8: no records and no matches: one FRAME_END (count 1, first 0)."""
     await setup(dut)
@@ -369,7 +370,7 @@ async def empty_frame(dut: object) -> None:
     assert bench.frames[0][42 + 10 : 42 + 14] == bytes([0, 1, 0, 0])
 
 
-@cocotb.test()
+@watchdog.test()
 async def packet_boundaries(dut: object) -> None:
     """REQ-TX-1, REQ-TX-3, REQ-TX-5, REQ-TX-6, REQ-TX-7: 6 and 7 records, 91 and 92
     matches at the default payload; frames in a row keep identification and seq rules."""
@@ -383,7 +384,7 @@ async def packet_boundaries(dut: object) -> None:
     assert [p.packets for p in parsed] == [2, 3, 2, 3, 5, 3, 5]
 
 
-@cocotb.test()
+@watchdog.test()
 async def payload_and_addresses(dut: object) -> None:
     """REQ-TX-2, REQ-TX-3, REQ-TX-4, REQ-TX-6, REQ-REG-2: tx_max_payload 241 (one
     record, 14 matches a packet) and 2047 (9 and 126) with other addresses and ports;
@@ -400,7 +401,7 @@ async def payload_and_addresses(dut: object) -> None:
     await run_jobs(dut, rng, jobs, Knobs(latency=(1, 4), gap=(0, 5)))
 
 
-@cocotb.test()
+@watchdog.test()
 async def backpressure(dut: object) -> None:
     """REQ-TX-9, REQ-TX-1: random tready with long stalls, random record latency
     (up to longer than a record), matches trickling into the FIFO; nothing lost."""
@@ -417,7 +418,7 @@ async def backpressure(dut: object) -> None:
     await run_jobs(dut, rng, jobs, knobs)
 
 
-@cocotb.test()
+@watchdog.test()
 async def full_rate(dut: object) -> None:
     """REQ-TX-1, REQ-TX-9: no stalls and a short bank latency: about one byte a clock."""
     await setup(dut)
@@ -432,6 +433,7 @@ async def full_rate(dut: object) -> None:
 async def cut(dut: object, bench: Bench, after_bytes: int) -> bytes:
     """Run until ``after_bytes`` more bytes have left, then reset (REQ-KPS-3)."""
     sent = len(bench.cur) + sum(len(f) for f in bench.frames)
+    watchdog.expect(watchdog.bound(after_bytes / bench.knobs.p_ready), f"{after_bytes} bytes")
     while len(bench.cur) + sum(len(f) for f in bench.frames) < sent + after_bytes:
         await bench.step()
     partial = bytes(bench.cur)
@@ -441,7 +443,7 @@ async def cut(dut: object, bench: Bench, after_bytes: int) -> bytes:
     return partial
 
 
-@cocotb.test()
+@watchdog.test()
 async def reset_mid_packet(dut: object) -> None:
     """REQ-KPS-3, REQ-TX-3: reset inside a KEYPOINTS and inside a MATCHES packet leaves
     it unfinished; afterwards the identification restarts at 0 and a frame is clean."""
@@ -475,8 +477,7 @@ async def reset_mid_packet(dut: object) -> None:
 
 def test_match_tx_sim() -> None:
     """REQ-TX-1..9, REQ-KPS-3: the cocotb tests above on Verilator, bytes equal to the model."""
-    tests, failed = build_and_test(TOP, SOURCES, Path(__file__).stem, DV)
-    assert tests == N_COCOTB_TESTS and failed == 0, f"{failed} of {tests} cocotb tests failed"
+    build.run(TOP, SOURCES, Path(__file__).stem, DV, n_tests=N_COCOTB_TESTS)
 
 
 def test_lint() -> None:

@@ -9,30 +9,29 @@ of them and a sample of double-bit errors.
 from __future__ import annotations
 
 import random
-import sys
-from pathlib import Path
 
-import cocotb
 import pytest
 from cocotb.triggers import Timer
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import prim_dv
-
+from siftqual.dut.dv import build, clock, watchdog
+from siftqual.dut.prim.dv import prim_dv
 from siftqual.uvm_env.model import secded
 
 CODES = [secded.BANK_LANE, secded.FIFO_LANE]
 
 
-@cocotb.test()
+@watchdog.test()
 async def matches_model(dut) -> None:  # noqa: ANN001
     """REQ-HARD-3: encoder codewords, decoder corrections and flags equal the model."""
-    p = prim_dv.params()
+    p = build.params()
     k, r = p["K"], p["R"]
     rng = random.Random(k)
     enc = hasattr(dut, "data_i")
     if enc:
-        for v in [0, (1 << k) - 1, *(rng.getrandbits(k) for _ in range(500))]:
+        words = [0, (1 << k) - 1, *(rng.getrandbits(k) for _ in range(500))]
+        # Combinational: one word per ns, no clock.
+        watchdog.expect(watchdog.bound(len(words) / clock.PERIOD_NS), f"{len(words)} words")
+        for v in words:
             dut.data_i.value = v
             await Timer(1, unit="ns")
             assert int(dut.code_o.value) == secded.encode(v, k, r), hex(v)
@@ -47,6 +46,7 @@ async def matches_model(dut) -> None:  # noqa: ANN001
             a, b = rng.sample(range(n), 2)
             cases.append(code ^ (1 << a) ^ (1 << b))
     cases += [rng.getrandbits(n) for _ in range(300)]  # anything
+    watchdog.expect(watchdog.bound(len(cases) / clock.PERIOD_NS), f"{len(cases)} codewords")
     for c in cases:
         dut.code_i.value = c
         await Timer(1, unit="ns")
@@ -71,4 +71,4 @@ def test_lint() -> None:
     """REQ-HARD-3: Verilator -Wall clean at both lane codes."""
     for top in ("prim_secded_enc", "prim_secded_dec"):
         for k, r in CODES:
-            prim_dv.lint(top, prim_dv.sources(top), {"K": k, "R": r})
+            build.lint(top, prim_dv.sources(top), {"K": k, "R": r})

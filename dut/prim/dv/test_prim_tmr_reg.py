@@ -8,15 +8,11 @@ repair on the next clock through a holding feedback path (d_i = q_o).
 from __future__ import annotations
 
 import random
-import sys
-from pathlib import Path
 
-import cocotb
-from cocotb.clock import Clock
-from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge, Timer
+from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import prim_dv
+from siftqual.dut.dv import build, clock, watchdog
+from siftqual.dut.prim.dv import prim_dv
 
 TOP = "prim_tmr_reg"
 SRCS = prim_dv.sources(TOP)
@@ -25,19 +21,14 @@ RESET = 0xA5
 
 
 async def _start(dut) -> None:  # noqa: ANN001
-    cocotb.start_soon(Clock(dut.clk_i, 10, unit="ns").start())
-    dut.d_i.value = 0
-    dut.rst_ni.value = 0
-    await Timer(12, unit="ns")
-    dut.rst_ni.value = 1
-    await FallingEdge(dut.clk_i)
+    await clock.start(dut, clock.PULSE, ("d_i",))
 
 
 def _copies(dut) -> list:  # noqa: ANN001
     return [getattr(dut.g_tmr, f"q{i}_q") for i in range(3)]
 
 
-@cocotb.test()
+@watchdog.test(cycles=watchdog.bound(200))
 async def follows_d(dut) -> None:  # noqa: ANN001
     """REQ-HARD-1: reset value, then q_o is d_i one clock later, mismatch_o low (any Tmr)."""
     await _start(dut)
@@ -50,12 +41,12 @@ async def follows_d(dut) -> None:  # noqa: ANN001
         assert int(dut.q_o.value) == v and int(dut.mismatch_o.value) == 0
 
 
-@cocotb.test()
+@watchdog.test(cycles=watchdog.bound(60 * 3))
 async def struck_copy_outvoted_and_repaired(dut) -> None:  # noqa: ANN001
     """REQ-HARD-1: any upset of one copy (every bit pattern, every copy) is outvoted at
     once, mismatch_o is high in that cycle only, and the holding register (d_i = q_o)
     reloads the voted value into the struck copy on the next clock."""
-    if not prim_dv.params().get("Tmr"):
+    if not build.params().get("Tmr"):
         return
     await _start(dut)
     rng = random.Random(2)
@@ -78,11 +69,11 @@ async def struck_copy_outvoted_and_repaired(dut) -> None:  # noqa: ANN001
         await FallingEdge(dut.clk_i)
 
 
-@cocotb.test()
+@watchdog.test(cycles=watchdog.bound(2))
 async def two_copies_struck(dut) -> None:  # noqa: ANN001
     """REQ-HARD-1: upsets of two copies in different bits are still outvoted bit by bit;
     the same bit in two copies wins the vote (the limit of TMR), but is flagged."""
-    if not prim_dv.params().get("Tmr"):
+    if not build.params().get("Tmr"):
         return
     await _start(dut)
     good = 0x3C
@@ -111,4 +102,4 @@ def test_prim_tmr_reg() -> None:
 def test_lint() -> None:
     """REQ-HARD-1: Verilator -Wall clean, both ways, and a 1-bit register."""
     for p in ({"Width": 8, "Tmr": 1}, {"Width": 8, "Tmr": 0}, {"Width": 1, "Tmr": 1}):
-        prim_dv.lint(TOP, SRCS, p)
+        build.lint(TOP, SRCS, p)

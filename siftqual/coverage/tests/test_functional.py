@@ -1,5 +1,6 @@
-"""Functional coverage (siftqual.coverage.functional): covergroups hit the bins the SPEC
-corners name, the merge adds the hits of runs, and a real pyuvm run writes its database.
+"""Functional coverage (sampled in dut/dv/fcov.py, merged by siftqual.coverage.functional):
+covergroups hit the bins the SPEC corners name, the merge adds the hits of runs, and a
+real pyuvm run writes its database.
 
 REQ-MATCH-1, REQ-MATCH-2, REQ-MATCH-3, REQ-MATCH-5, REQ-MATCH-6, REQ-TX-1, REQ-REG-1,
 REQ-SYS-3, REQ-HARD-7, REQ-FI-4."""
@@ -16,6 +17,7 @@ import pytest
 
 from siftqual.cli import main
 from siftqual.coverage import functional as fc
+from siftqual.dut.dv import fcov
 from siftqual.fault_injection.faults import Fault
 from siftqual.fault_injection.store import ResultRow, Store
 from siftqual.ground.paths import REPO_ROOT
@@ -29,13 +31,13 @@ CFG = {
 }
 
 
-def frame(cov: fc.FunctionalCoverage, i: int, kp: int, sup: int = 0, d1=(), d2=(), **cfg):
+def frame(cov: fcov.FunctionalCoverage, i: int, kp: int, sup: int = 0, d1=(), d2=(), **cfg):
     cov.sample_frame(i, kp, sup, list(d1), list(d2), **{**CFG, **cfg})
 
 
 def test_features_per_frame_bins_around_the_limit() -> None:
     """REQ-MATCH-3: 0, 1, limit-1, limit and over the limit each land in their own bin."""
-    cov = fc.FunctionalCoverage()
+    cov = fcov.FunctionalCoverage()
     for i, n in enumerate([0, 1, 4, 7, 8, 9, 30]):
         frame(cov, i, n)
     assert cov.hits()["features"] == {
@@ -50,7 +52,7 @@ def test_features_per_frame_bins_around_the_limit() -> None:
 
 def test_search_distance_against_the_threshold_and_ties() -> None:
     """REQ-MATCH-6: below, at-1, at, at+1, above; REQ-MATCH-5: d2 == d1 is a tie."""
-    cov = fc.FunctionalCoverage()
+    cov = fcov.FunctionalCoverage()
     d1 = [3, 99, 100, 101, 500, 100]
     d2 = [9, 99, 120, 101, 600, 100]
     frame(cov, 0, 6, d1=d1, d2=d2)
@@ -68,7 +70,7 @@ def test_search_distance_against_the_threshold_and_ties() -> None:
 def test_suppression_banks_and_configuration() -> None:
     """REQ-MATCH-2 suppressed per frame, REQ-MATCH-1 bank n mod 2 after the first frame,
     REQ-REG-1/REQ-SYS-3 the registers a frame ran with, crossed threshold x ratio."""
-    cov = fc.FunctionalCoverage()
+    cov = fcov.FunctionalCoverage()
     frame(cov, 0, 3, sup=0)
     frame(cov, 1, 3, sup=1, match_threshold=14000, ratio_enable=True)
     frame(cov, 2, 3, sup=5, match_threshold=(1 << 18) - 1, suppress_radius=15)
@@ -91,7 +93,7 @@ def test_suppression_banks_and_configuration() -> None:
 
 def test_transport_and_hardened() -> None:
     """REQ-TX-1: stalls and waits seen or not; REQ-HARD-7 sampled only if HW_VARIANT != 0."""
-    cov = fc.FunctionalCoverage()
+    cov = fcov.FunctionalCoverage()
     cov.sample_transport(12, 0)
     assert cov.sample_hardened(0, 5, 5, 5) is False
     assert cov.sample_hardened(3, 1, 0, 7) is True
@@ -113,7 +115,7 @@ def test_transport_and_hardened() -> None:
 
 def test_unknown_label_is_an_error_not_a_silent_miss() -> None:
     """REQ-FI-4: an outcome outside the bins raises instead of being dropped."""
-    cov = fc.FunctionalCoverage()
+    cov = fcov.FunctionalCoverage()
     with pytest.raises(ValueError, match="no bin"):
         cov.sample_campaign([{"site_class": "memory", "outcome": "exploded"}])
 
@@ -130,11 +132,11 @@ def _campaign(path: Path, rows: list[tuple[str, str]]) -> Path:
 
 def test_merge_adds_hits_of_runs_and_campaigns(tmp_path: Path) -> None:
     """REQ-MATCH-3, REQ-FI-4: two runs' hits add up; campaigns cross site_class x outcome."""
-    a = fc.FunctionalCoverage()
+    a = fcov.FunctionalCoverage()
     frame(a, 0, 0)
     frame(a, 1, 8)
     a.export(tmp_path / "runs" / "a.xml")
-    b = fc.FunctionalCoverage()
+    b = fcov.FunctionalCoverage()
     frame(b, 0, 8)
     b.export(tmp_path / "runs" / "sub" / "b.xml")
     db = _campaign(
@@ -145,7 +147,7 @@ def test_merge_adds_hits_of_runs_and_campaigns(tmp_path: Path) -> None:
     assert doc["runs"] == 2
     assert doc["tool"].startswith("cocotb-coverage ")
     groups = {g["name"]: g for g in doc["covergroups"]}
-    assert list(groups) == list(fc.GROUPS)
+    assert list(groups) == list(fcov.GROUPS)
     feat = {b["name"]: b for b in groups["features"]["bins"]}
     assert feat["count.limit"]["hits"] == 2 and feat["count.limit"]["covered"]
     assert feat["count.zero"]["hits"] == 1
@@ -172,7 +174,7 @@ def test_merge_adds_hits_of_runs_and_campaigns(tmp_path: Path) -> None:
 
 def test_merge_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """REQ-MATCH-3: `siftqual coverage merge`; no database at all is one error line, exit 2."""
-    a = fc.FunctionalCoverage()
+    a = fcov.FunctionalCoverage()
     frame(a, 0, 1)
     a.export(tmp_path / "runs" / "a.xml")
     assert main(["coverage", "merge", str(tmp_path / "runs"), "-o", str(tmp_path / "o")]) == 0
@@ -199,7 +201,7 @@ def test_merge_counts_runs_in_a_folder_below_the_output(tmp_path: Path) -> None:
     gives the same document (the merge's own files are not runs)."""
     out = tmp_path / "coverage"
     for i, variant in enumerate(("base", "hardened")):
-        c = fc.FunctionalCoverage()
+        c = fcov.FunctionalCoverage()
         frame(c, 0, i)
         c.export(out / "functional-runs" / variant / f"run{i}.xml")
     first = fc.merge([out / "functional-runs"], out)
@@ -215,7 +217,7 @@ def test_run_file_names_are_unique_per_job() -> None:
         "MATCH_DV_PARAMS": '{"LimitMax": 64, "P": 1}',
         "COCOTB_RANDOM_SEED": "3",
     }
-    name = fc.run_file_name(env)
+    name = fcov.run_file_name(env)
     assert name.startswith("SmokeRealImagesTest.LimitMax64_P1.s3.") and name.endswith(".xml")
 
 
@@ -223,7 +225,7 @@ def test_a_real_pyuvm_run_writes_its_database(tmp_path: Path) -> None:
     """REQ-MATCH-1, REQ-MATCH-3, REQ-TX-1: `siftqual regress` with SIFTQUAL_COVERAGE_DIR set
     (relative) leaves one database per job, and the merge of it has the run's frames."""
     env = {k: v for k, v in os.environ.items() if k != "PYTEST_CURRENT_TEST"}
-    env[fc.COVERAGE_DIR_ENV] = "cov"  # relative to the regression's directory
+    env[fcov.COVERAGE_DIR_ENV] = "cov"  # relative to the regression's directory
     cmd = [sys.executable, "-m", "siftqual.cli", "regress", "--test", "uvm_smoke"]
     cmd += ["--testcase", "SmokeRealImagesTest", "--out", str(tmp_path / "reg")]
     p = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=1200)
@@ -244,4 +246,4 @@ def test_campaign_site_classes_are_the_fault_injection_classes() -> None:
     fault-injection code gives its sites (the outcomes come from Outcome itself)."""
     from siftqual.fault_injection.sites import CLASSES
 
-    assert fc.SITE_CLASSES == CLASSES
+    assert fcov.SITE_CLASSES == CLASSES

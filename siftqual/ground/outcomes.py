@@ -2,8 +2,11 @@
 
 Every injection of a campaign ends in exactly one :class:`Outcome`, decided
 by comparing the faulty run with the fault-free (golden) run.  The
-statistics (``stats.py``) count these classes; the architectural
-vulnerability factor counts only the classes in :data:`FAILURES`.
+campaign statistics (fault_injection/stats.py) count these classes; the
+architectural vulnerability factor counts only the classes in
+:data:`FAILURES`.  The vocabulary lives in the ground layer because the
+functional covergroups (dut/dv/fcov.py) bin campaign rows by it too, and the
+DV library sits below fault_injection.
 """
 
 from __future__ import annotations

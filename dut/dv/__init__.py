@@ -1,0 +1,1 @@
+"""The DV library every block's cocotb tests use (clock, streams, watchdog, registers)."""
