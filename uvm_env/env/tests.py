@@ -5,7 +5,12 @@ the scoreboards' check_phase.
 
 The cocotb entry points (cocotb_tests.py) fill :data:`CONTEXT` before
 ``run_test`` (run_test clears ConfigDB, so the values travel through here and
-the test's build_phase publishes them in ConfigDB)."""
+the test's build_phase publishes them in ConfigDB).
+
+Every test runs under the DV library's simulated-time watchdog (the entry
+points are ``watchdog.test``): each stream the test sends states a bound
+from the model's run of that stimulus (:meth:`MatchBaseTest.send`), and the
+drain to idle gets that bound again plus the idle wait's own reads."""
 
 from __future__ import annotations
 
@@ -14,6 +19,8 @@ from typing import Any, ClassVar
 import numpy as np
 from pyuvm import ConfigDB, uvm_test
 
+from siftqual.dut.dv import watchdog
+from siftqual.dut.match.dv.match_dv import stream_cycles
 from siftqual.uvm_env.agents.transport import Transports
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.constants import DESC_BITS, DESC_LEN
@@ -47,9 +54,12 @@ from .stimulus import (
     records,
 )
 
-#: Filled by the cocotb entry point: transports, seed, stall, limit_max, fault,
+#: Filled by the cocotb entry point: transports, seed, stall, limit_max, ways, fault,
 #: fault_frame, coverage_json.
 CONTEXT: dict[str, Any] = {}
+#: Cycles :meth:`MatchBaseTest.wait_idle` may spend after the output is complete: its
+#: 2000 idle STATUS reads, a few cycles each.
+IDLE_WAIT_CYCLES = 2000 * 4
 
 
 class MatchBaseTest(uvm_test):
@@ -72,6 +82,8 @@ class MatchBaseTest(uvm_test):
         self.tp: Transports = ctx["transports"]
         self.seed = int(ctx.get("seed", 1))
         self.limit_max = int(ctx.get("limit_max", 4096))
+        self.ways = int(ctx.get("ways", 1))
+        self.last_bound = 0
         self.cfg = self.config()
         stall = ctx.get("stall")
         self.stall = int(stall) if stall is not None else self.stall_percent
@@ -102,10 +114,25 @@ class MatchBaseTest(uvm_test):
                 return  # the scoreboard reports what is missing
         raise AssertionError("match_top did not go idle")
 
+    def expect_frames(self, frames: Frames, what: str, per_beat: int = 0) -> None:
+        """State the watchdog's bound for ``frames``: the model's cycles for them at this
+        test's stall and gap, ``per_beat`` more cycles a beat (a paced input)."""
+        beats = [b for f in frames for b in f]
+        cycles = stream_cycles(
+            beats, self.cfg, self.limit_max, self.ways, 1 - self.stall / 100, self.gap_percent / 100
+        )
+        self.last_bound = watchdog.bound(cycles + per_beat * len(beats))
+        watchdog.expect(self.last_bound, f"{type(self).__name__} {what}: {len(beats)} beats")
+
+    async def send(self, name: str, frames: Frames, per_beat: int = 0) -> None:
+        """Drive ``frames`` through the keypoint agent under a bound scaled to them."""
+        self.expect_frames(frames, name, per_beat)
+        await KpFramesSeq(name, frames).start(self.env.kp.seqr)
+
     async def stream(self) -> None:
         """The stimulus part of run_phase (tests with several phases override it)."""
         rng = np.random.default_rng(self.seed)
-        await KpFramesSeq("kp", self.frames(rng)).start(self.env.kp.seqr)
+        await self.send("kp", self.frames(rng))
 
     async def run_phase(self) -> None:
         self.raise_objection()
@@ -118,6 +145,7 @@ class MatchBaseTest(uvm_test):
         await RegProgramSeq("program", self.cfg).start(self.env.reg.seqr)
         await self.stream()
         await self.tp.kp.drained()
+        watchdog.expect(self.last_bound + IDLE_WAIT_CYCLES, f"{type(self).__name__}: drain")
         await self.wait_idle()
         await ReadStatusSeq().start(self.env.reg.seqr)
         # Let the monitors publish what the last cycles delivered.
@@ -200,17 +228,17 @@ class RegisterChangeTest(MatchBaseTest):
 
     async def stream(self) -> None:
         rng = np.random.default_rng(self.seed)
-        seqr, reg = self.env.kp.seqr, self.env.reg.seqr
+        reg = self.env.reg.seqr
         frames = random_frames(rng, [8, 9, 12, 7, 11, 6, 10])
-        await KpFramesSeq("a", frames[:2]).start(seqr)
+        await self.send("a", frames[:2])
         second = self.cfg.replace(
             feature_limit=8, match_threshold=9000, ratio_enable=True, tx_max_payload=241
         )
         await RegProgramSeq("between", second).start(seqr=reg)
-        await KpFramesSeq("b", frames[2:4]).start(seqr)
+        await self.send("b", frames[2:4])
         # A write inside frame 4 (after its SOF): frame 4 keeps `second`, frame 5 sees it.
         f4 = frames[4]
-        await KpFramesSeq("c", [f4[:5]]).start(seqr)
+        await self.send("c", [f4[:5]])
         third = second.replace(
             suppress_radius=0,
             feature_limit=100_000,  # saturates to LimitMax
@@ -218,7 +246,7 @@ class RegisterChangeTest(MatchBaseTest):
             tx_src_ip=bytes((10, 0, 0, 7)),
         )
         await RegProgramSeq("inside", third).start(seqr=reg)
-        await KpFramesSeq("d", [f4[5:], *frames[5:]]).start(seqr)
+        await self.send("d", [f4[5:], *frames[5:]])
 
 
 def _addresses(byte: int) -> dict[str, object]:
@@ -301,7 +329,7 @@ class ConfigExtremesTest(MatchBaseTest):
         for k, (frame, change) in enumerate(zip(frames, EXTREMES, strict=True)):
             if k:
                 await RegProgramSeq(f"cfg{k}", SMALL.replace(**change)).start(self.env.reg.seqr)
-            await KpFramesSeq(f"frame{k}", [frame]).start(self.env.kp.seqr)
+            await self.send(f"frame{k}", [frame])
 
 
 #: Addresses REQ-REG-1 maps to nothing: between the blocks, past the end, and
@@ -365,7 +393,7 @@ class RegisterReadbackTest(MatchBaseTest):
                     errors.append(f"unmapped 0x{a:02x} read 0x{got:08x}")
         await RegProgramSeq("restore", self.cfg).start(reg)
         rng = np.random.default_rng(self.seed)
-        await KpFramesSeq("frame", random_frames(rng, [12])).start(self.env.kp.seqr)
+        await self.send("frame", random_frames(rng, [12]))
 
 
 class SparseStreamTest(MatchBaseTest):
@@ -390,7 +418,7 @@ class SparseStreamTest(MatchBaseTest):
         kp.set_pace(self.PACE)
         rng = np.random.default_rng(self.seed)
         for k, frame in enumerate(random_frames(rng, [30, 36, 41, 25])):
-            await KpFramesSeq(f"frame{k}", [frame]).start(self.env.kp.seqr)
+            await self.send(f"frame{k}", [frame], per_beat=self.PACE)
             await kp.drained()
             await self.wait_idle()
 

@@ -26,7 +26,7 @@ from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, config_writ
 __all__ = ["COUNTER_REGS", "HARDENED_REGS", "REG", "config_writes"]
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.constants import DESC_BITS, DESC_LEN
-from siftqual.uvm_env.model.match_core import Beat, Kind, beat_data
+from siftqual.uvm_env.model.match_core import Beat, MatchCore, beat_data
 from siftqual.uvm_env.model.record import pack
 
 DV = Path(__file__).resolve().parent
@@ -161,10 +161,6 @@ async def drive_beats(
     dut.kp_valid_i.value = 0
 
 
-#: Bytes on the wire per stored keypoint (its record), per match, per packet (headers).
-_REC_BYTES, _MATCH_BYTES, _PKT_BYTES = 225, 16, 74
-
-
 def stream_cycles(
     beats: list[Beat],
     cfg: PipelineConfig,
@@ -173,20 +169,18 @@ def stream_cycles(
     p_ready: float = 1.0,
     gap: float = 0.0,
 ) -> float:
-    """Cycles match_top may take for ``beats`` from the stimulus alone (a watchdog bound).
+    """Cycles match_top is expected to take for ``beats`` (the base of a watchdog bound).
 
-    Every keypoint is taken as stored, searched over a full previous bank
-    (ceil(limit / P) + 9 cycles, dut/match/README.md) and matched, and every
-    output byte waits for the sink's ``p_ready``; input gaps stretch the beats.
+    From the model's run of the stimulus: two cycles a beat, every stored
+    keypoint searched over the previous bank (ceil(prev_count / P) + 9 cycles,
+    dut/match/README.md), input gaps stretching the beats, and every output
+    byte waiting for the sink's ``p_ready``.
     """
-    limit = max(1, min(int(cfg.feature_limit), limit_max))
-    n_kp = sum(1 for b in beats if b.kind == Kind.KP)
-    n_frames = sum(1 for b in beats if b.kind == Kind.SOF)
-    search = n_kp * (-(-limit // ways) + 9) + 2 * len(beats)
-    room = int(cfg.tx_max_payload) - 16
-    packets = n_kp / max(1, room // _REC_BYTES) + n_kp / max(1, room // _MATCH_BYTES)
-    out = n_kp * (_REC_BYTES + _MATCH_BYTES) + (packets + 2 * n_frames + 3) * _PKT_BYTES
-    return search / (1.0 - min(gap, 0.9)) + out / max(p_ready, 0.05)
+    core = MatchCore(cfg, feature_limit_max=limit_max)
+    core.feed_all(beats)
+    search = sum(f.tx.kp_stored * (-(-f.tx.prev_stored // ways) + 9) for f in core.frames)
+    out = sum(len(pkt) for f in core.frames for pkt in f.packets)
+    return (2 * len(beats) + search) / (1.0 - min(gap, 0.9)) + out / max(p_ready, 0.05)
 
 
 def hw_variant() -> int:
