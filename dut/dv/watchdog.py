@@ -62,8 +62,9 @@ class Watchdog:
         now = int(get_sim_time(unit="ns"))
         self.deadline_ns = now + max(1, int(cycles)) * self.period_ns
         self.what = what
-        if self._task is None or self._task.done():
-            self._task = cocotb.start_soon(self._watch())
+        # A new task: the running one may sleep until a later, older deadline.
+        self._cancel()
+        self._task = cocotb.start_soon(self._watch())
 
     def expect(self, cycles: int, what: str) -> None:
         """Like :meth:`arm`, and counts as the test's stimulus bound."""
@@ -73,6 +74,9 @@ class Watchdog:
     def stop(self) -> None:
         """No deadline any more (the test is over)."""
         self.deadline_ns = None
+        self._cancel()
+
+    def _cancel(self) -> None:
         if self._task is not None and not self._task.done():
             self._task.cancel()
         self._task = None
