@@ -84,6 +84,7 @@ class MatchBaseTest(uvm_test):
         self.limit_max = int(ctx.get("limit_max", 4096))
         self.ways = int(ctx.get("ways", 1))
         self.last_bound = 0
+        self.prev_frames: Frames = []
         self.cfg = self.config()
         stall = ctx.get("stall")
         self.stall = int(stall) if stall is not None else self.stall_percent
@@ -115,11 +116,25 @@ class MatchBaseTest(uvm_test):
         raise AssertionError("match_top did not go idle")
 
     def expect_frames(self, frames: Frames, what: str, per_beat: int = 0) -> None:
-        """State the watchdog's bound for ``frames``: the model's cycles for them at this
-        test's stall and gap, ``per_beat`` more cycles a beat (a paced input)."""
-        beats = [b for f in frames for b in f]
+        """State the watchdog's bound for ``frames``: the model's cycles at this test's
+        stall and gap, ``per_beat`` more cycles a beat (a paced input).
+
+        A test may reprogram the registers between its streams, so the model runs
+        the worst configuration (every keypoint stored up to LimitMax, searched and
+        matched, one record a packet), and on the previous stream too: its output
+        may still be leaving (the input waits from EOF until FRAME_END has left).
+        """
+        worst = self.cfg.replace(
+            feature_limit=self.limit_max,
+            suppress_radius=0,
+            match_threshold=(1 << 18) - 1,
+            ratio_enable=False,
+            tx_max_payload=241,
+        )
+        beats = [b for f in [*self.prev_frames, *frames] for b in f]
+        self.prev_frames = list(frames)
         cycles = stream_cycles(
-            beats, self.cfg, self.limit_max, self.ways, 1 - self.stall / 100, self.gap_percent / 100
+            beats, worst, self.limit_max, self.ways, 1 - self.stall / 100, self.gap_percent / 100
         )
         self.last_bound = watchdog.bound(cycles + per_beat * len(beats))
         watchdog.expect(self.last_bound, f"{type(self).__name__} {what}: {len(beats)} beats")
