@@ -27,8 +27,8 @@ cycles, which a fault may shift without any output being wrong.
 
 from __future__ import annotations
 
-from siftqual.ground.outcomes import Outcome
 from siftqual.fault_injection.simulator import RawResult
+from siftqual.ground.outcomes import Outcome
 from siftqual.ground.regmap import REG
 
 #: Slack over the golden run's cycles before a run counts as hung.

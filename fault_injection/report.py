@@ -17,10 +17,10 @@ from typing import Any
 
 from siftqual.fault_injection import stats
 from siftqual.fault_injection.orbits import ORBITS
-from siftqual.ground.outcomes import FAILURES, Outcome
 from siftqual.fault_injection.sites import design_hash, enumerate_sites
 from siftqual.fault_injection.store import Store
 from siftqual.ground.errors import SiftqualError
+from siftqual.ground.outcomes import FAILURES, Outcome
 
 
 def summarise_db(db: Path, confidence: float = 0.95) -> dict[str, Any]:

@@ -3,9 +3,9 @@
 A campaign is a list of rows, one per injection, each a mapping (or an
 object with these attributes) with at least ``site``, ``site_class``,
 ``structure``, ``bits``, ``cycle`` and ``outcome`` (an ``Outcome`` of
-siftqual/ground/outcomes.py or its string value).  Only ``site_class``, ``structure`` and ``outcome`` enter
-the statistics; ``bits`` and ``cycle`` of a row (what was flipped, when)
-are the fault list's business.
+siftqual/ground/outcomes.py or its string value).  Only ``site_class``,
+``structure`` and ``outcome`` enter the statistics; ``bits`` and ``cycle``
+of a row (what was flipped, when) are the fault list's business.
 
 What this module computes, and from which source (the README's
 "Statistics" section explains each in more words):
@@ -42,8 +42,8 @@ import numpy as np
 import numpy.typing as npt
 from scipy import stats as sps
 
-from siftqual.ground.outcomes import FAILURES, Outcome, parse_outcome
 from siftqual.ground.errors import SiftqualError
+from siftqual.ground.outcomes import FAILURES, Outcome, parse_outcome
 
 FIT_HOURS = 1e9
 """Device-hours per FIT unit: 1 FIT is one failure in 1e9 device-hours."""

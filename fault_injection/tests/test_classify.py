@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from siftqual.fault_injection.classify import classify, hang_bound
-from siftqual.ground.outcomes import Outcome
 from siftqual.fault_injection.simulator import RawResult
+from siftqual.ground.outcomes import Outcome
 from siftqual.ground.regmap import REG
 
 GOLDEN = [0] * 32

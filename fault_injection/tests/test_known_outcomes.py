@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 
 from siftqual.fault_injection.classify import classify
-from siftqual.ground.outcomes import Outcome
 from siftqual.fault_injection.simulator import FaultLine
+from siftqual.ground.outcomes import Outcome
 
 from .conftest import LIMIT_MAX, Built
 

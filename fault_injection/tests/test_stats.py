@@ -18,7 +18,6 @@ from siftqual.fault_injection.orbits import (
     ORBITS,
     orbit,
 )
-from siftqual.ground.outcomes import FAILURES, Outcome, parse_outcome
 from siftqual.fault_injection.stats import (
     OVERALL,
     Rate,
@@ -37,6 +36,7 @@ from siftqual.fault_injection.stats import (
     wilson,
 )
 from siftqual.ground.errors import SiftqualError
+from siftqual.ground.outcomes import FAILURES, Outcome, parse_outcome
 
 # -- outcome classes ----------------------------------------------------------
 
