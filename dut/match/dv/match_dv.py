@@ -90,8 +90,6 @@ def near_desc(rng: np.random.Generator, base: np.ndarray, spread: int) -> np.nda
     return np.clip(base + noise, 0, (1 << DESC_BITS) - 1)
 
 
-
-
 def cfg_int(cfg: PipelineConfig) -> int:
     """The packed cfg_t value of an (already saturated) configuration; the layout
     is the register description's (regmap.CFG_FIELDS, match_reg_pkg)."""
