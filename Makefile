@@ -17,27 +17,33 @@ $(STAMP): pyproject.toml constraints.txt
 
 venv: $(STAMP)
 
+# Run a command, then stop the compiler cache's server (it would otherwise idle
+# on for SCCACHE_IDLE_SECONDS); the command's exit status is kept.
+define and_stop_cache
+$(1); rc=$$?; $(BIN)/sccache --stop-server >/dev/null 2>&1; exit $$rc
+endef
+
 ## make test-fast: the inner loop (< 3 min on 2 cores): every test that builds no RTL
 ## (conftest.py lists those that do) and one small RTL build
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -m "(not sim and not slow) or fast_rtl" -n auto --dist loadgroup
+	$(call and_stop_cache,$(BIN)/python -m pytest -m "(not sim and not slow) or fast_rtl" -n auto --dist loadgroup)
 
 ## make test: the regression CI runs (small frames, short streams; < 15 min on 2 cores)
 test: $(STAMP)
-	$(BIN)/python -m pytest -m "not slow" -n auto --dist loadgroup
+	$(call and_stop_cache,$(BIN)/python -m pytest -m "not slow" -n auto --dist loadgroup)
 
 ## make test-slow: the nightly set (full 2048x1088 frames, long streams)
 test-slow: $(STAMP)
-	$(BIN)/python -m pytest -m slow -n auto --dist loadgroup
+	$(call and_stop_cache,$(BIN)/python -m pytest -m slow -n auto --dist loadgroup)
 
 ## make qualify: the whole main job (model path, tests, regression and campaigns on both
 ## variants, synthesis, coverage closure) ending in the certification report; prints its path
 qualify: $(STAMP)
-	$(BIN)/siftqual qualify --out build/qualify
+	$(call and_stop_cache,$(BIN)/siftqual qualify --out build/qualify)
 
 ## make bench: speed and quality figures, measured side by side in one run
 bench: $(STAMP)
-	$(BIN)/siftqual bench --out build/bench
+	$(call and_stop_cache,$(BIN)/siftqual bench --out build/bench)
 
 ## make regs: regenerate the files made from dut/regs/*.rdl (dut/regs/README.md)
 regs: $(STAMP)
