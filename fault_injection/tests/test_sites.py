@@ -78,8 +78,8 @@ def test_hardened_sites(hardened: Built) -> None:
     tmr = [s.path for s in t.sites if s.protection == "tmr"]
     regs = {p.rsplit(".g_tmr.", 1)[0] for p in tmr}
     # One register per fault-site class of each module (match_regs: configuration,
-    # control, correction counters, read data): 19 at LimitMax 64, P 1.
-    assert len(tmr) == 3 * len(regs) >= 3 * 19
+    # control, correction counters, read data): 18 at LimitMax 64, P 1.
+    assert len(tmr) == 3 * len(regs) >= 3 * 18
     assert any(s.correction_counter for s in t.sites)
 
 

@@ -83,6 +83,11 @@ def compiler_cache_env(base: dict[str, str]) -> dict[str, str]:
         "SCCACHE_DIR": base.get("SCCACHE_DIR", str(REPO_ROOT / "build" / "sccache")),
         "SCCACHE_IDLE_TIMEOUT": base.get("SCCACHE_IDLE_TIMEOUT", str(SCCACHE_IDLE_SECONDS)),
         "SCCACHE_CACHE_SIZE": base.get("SCCACHE_CACHE_SIZE", "2G"),
+        # Its preprocessor cache ("direct") mode keys a compile by the include
+        # files it names; every Verilator model's Vtop__ALL.cpp names the same
+        # relative files, so one model's object was served for another's (a
+        # build that crashed at once).  Keyed by the preprocessed source only.
+        "SCCACHE_DIRECT": "false",
     }
 
 
