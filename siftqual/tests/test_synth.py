@@ -90,6 +90,7 @@ def test_bank_ram_maps_to_ramb36(work: Path) -> None:
 
 
 @NX
+@pytest.mark.slow  # a bank RAM on NG-Ultra: minutes of Yosys
 def test_bank_ram_maps_to_nx_ram_with_read_first_in_fabric(work: Path) -> None:
     """REQ-SYS-2: synth_nanoxplore -family ultra puts the array in NX_RAM blocks
     (1800 / 24 bits of the 2k x 24 mode = 75), but Yosys's NX_RAM model has no
@@ -221,6 +222,7 @@ def test_device_capacities_carry_their_sources() -> None:
 # ---- The whole core -------------------------------------------------------------------
 
 
+@pytest.mark.slow  # a whole-core synthesis per target: minutes of CPU (make qualify runs its own)
 @pytest.mark.parametrize(
     "target",
     [pytest.param("xc7k410t", marks=XC7), pytest.param("ng-ultra", marks=NX)],
@@ -244,6 +246,7 @@ def test_core_synthesizes_and_every_cell_is_counted(runs: _Runs, target: str) ->
 
 
 @NX
+@pytest.mark.slow  # a whole-core synthesis: minutes of CPU
 def test_ng_ultra_bank_ram_in_nx_ram(runs: _Runs) -> None:
     """REQ-SYS-2: on NG-Ultra the bank (2 x 64 records of 1800 bits) is 75 NX_RAM
     in 2k x 24 mode and not flops; the read-first emulation adds ~2 x 1800."""
@@ -254,6 +257,7 @@ def test_ng_ultra_bank_ram_in_nx_ram(runs: _Runs) -> None:
 
 
 @NX
+@pytest.mark.slow  # reads the whole-core synthesis runs
 def test_json_report_round_trips(runs: _Runs, tmp_path: Path) -> None:
     """The --json document: results (one SynthResult schema for every target),
     overheads and the paper's figures; it survives a JSON round trip."""
