@@ -26,8 +26,8 @@ from siftqual.ground.paths import REPO_ROOT
 
 TX_DV = REPO_ROOT / "dut" / "match" / "dv"
 #: The loop bound of the KEYPOINTS packets in match_tx's packet plan.
-GOOD = "kp_next < (CntW+1)'(n_rec_q)"
-BROKEN = "kp_next <= (CntW+1)'(n_rec_q)"
+GOOD = "kp_next < (CntW + 1)'(n_rec_q)"
+BROKEN = "kp_next <= (CntW + 1)'(n_rec_q)"
 #: The broken copy and its build (an output folder, like every build).
 BROKEN_BUILD = REPO_ROOT / "build" / "sim" / "match_tx-broken-loop"
 #: Wall-clock bound of build and run together, seconds (a hang would take the job's 600 s).

@@ -218,10 +218,10 @@ def test_timeout_kills_the_job(smoke: tuple[int, Path], tmp_path: Path) -> None:
     # Reuses the smoke profile's kp_filter build; half a second is far below its run time.
     path = tmp_path / "tl.yaml"
     path.write_text(
+        "sources: {match: siftqual:match:top}\n"
         "tests:\n"
         "  - {name: slow, module: test_match_kp_filter, toplevel: match_kp_filter,"
-        " sources: [match/rtl/match_pkg.sv, prim/rtl/prim_tmr_reg.sv,"
-        " match/rtl/match_kp_filter.sv],"
+        " sources: match,"
         " testcases: [suppression_and_limit], params: [{LimitMax: 64}], profiles: [smoke],"
         " timeout: 0.5}\n"
     )
