@@ -855,7 +855,15 @@ HARDENED_TESTS = [
 ]
 
 
-@pytest.mark.parametrize("shape", list(BUILDS))
+#: ``make test`` runs P 1 and the default build; the P 4 builds (every test, and the
+#: hardened variant's upsets through VPI) are the nightly set's: minutes each.
+NIGHTLY_BUILDS = ("p4", "p4-hardened")
+
+
+@pytest.mark.parametrize(
+    "shape",
+    [pytest.param(s, marks=pytest.mark.slow) if s in NIGHTLY_BUILDS else s for s in BUILDS],
+)
 def test_match_top(shape: str) -> None:
     """REQ-KPS-1..3, REQ-MATCH-1..8, REQ-TX-1..9, REQ-STAT-1, REQ-REG-1, REQ-REG-2 on
     LimitMax 64 with P 4 and P 1 (every test), and the default build; REQ-HARD-1..8 on

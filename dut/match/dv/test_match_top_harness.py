@@ -1,8 +1,8 @@
 """match_top through the plain Verilator C++ harness, every variant against the base.
 
-Builds are small (LimitMax 64, P 1); base and hardened only, to keep the
-quick suite quick (tmr and ecc are the same RTL with one of the two
-parameters, linted in test_match_top.py and exercised per block).
+Builds are small (LimitMax 64, P 1).  ``make test`` builds the two flight
+candidates, base and hardened; the tmr-only and ecc-only design points (the
+same RTL with one of the two parameters) are the nightly set's.
 
 REQ-HARD-8: the hardened builds (siftqual/variants.py) produce the same
 Ethernet frames, the same status counters and the same stream cycle stamps
@@ -14,6 +14,8 @@ scrubber has swept in the ECC builds only.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -24,9 +26,10 @@ from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import MatchCore
 
 LIMIT_MAX = 64
-#: Every build variant (siftqual/variants.py): the flight candidates base and hardened,
-#: and the tmr-only and ecc-only design-space points.
-VARIANTS = ("base", "tmr", "ecc", "hardened")
+#: The flight candidates (siftqual/variants.py), built by every run of the suite.
+VARIANTS = ("base", "hardened")
+#: The tmr-only and ecc-only design-space points: the nightly set.
+DESIGN_POINTS = ("tmr", "ecc")
 CFG = PipelineConfig(width=320, height=240).replace(
     feature_limit=40, suppress_radius=2, ratio_enable=True
 )
@@ -47,23 +50,23 @@ def _beats() -> list:
     return match_dv.kp_beats(frames)
 
 
+def _run(variant: str, work: Path) -> harness.HarnessResult:
+    exe = harness.build(limit_max=LIMIT_MAX, ways=1, variant=variant)
+    work.mkdir(parents=True, exist_ok=True)
+    stim = harness.stimulus_for(_beats(), CFG, stall_percent=30, seed=5)
+    return harness.run(exe, stim, work)
+
+
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, harness.HarnessResult]:
-    beats = _beats()
-    out = {}
-    for variant in VARIANTS:
-        exe = harness.build(limit_max=LIMIT_MAX, ways=1, variant=variant)
-        stim = harness.stimulus_for(beats, CFG, stall_percent=30, seed=5)
-        out[variant] = harness.run(exe, stim, tmp_path_factory.mktemp(variant))
-    return out
+    return {v: _run(v, tmp_path_factory.mktemp(v)) for v in VARIANTS}
 
 
-def test_variants_equal_model_and_base(runs: dict[str, harness.HarnessResult]) -> None:
-    """REQ-HARD-8, REQ-MATCH-1..8, REQ-TX-1..9, REQ-STAT-1: bytes and counters equal the
-    model for every variant; each variant's cycle stamps equal the base's."""
+def _equal_model_and_base(
+    runs: dict[str, harness.HarnessResult], base: harness.HarnessResult
+) -> None:
     core = MatchCore(CFG, feature_limit_max=LIMIT_MAX)
     expected = core.feed_all(_beats())
-    base = runs["base"]
     assert core.counters["matches_out"] > 20 and core.counters["kp_over_limit"] > 0
     for name, r in runs.items():
         assert not r.timed_out, name
@@ -73,6 +76,21 @@ def test_variants_equal_model_and_base(runs: dict[str, harness.HarnessResult]) -
         assert r.sof_cycles == base.sof_cycles, f"{name}: SOF cycles differ"
         assert r.frame_end_cycles == base.frame_end_cycles, f"{name}: FRAME_END cycles differ"
         assert r.total_cycles == base.total_cycles, name
+
+
+def test_variants_equal_model_and_base(runs: dict[str, harness.HarnessResult]) -> None:
+    """REQ-HARD-8, REQ-MATCH-1..8, REQ-TX-1..9, REQ-STAT-1: bytes and counters equal the
+    model for every variant; each variant's cycle stamps equal the base's."""
+    _equal_model_and_base(runs, runs["base"])
+
+
+@pytest.mark.slow  # two more C++ harness builds
+def test_design_points_equal_model_and_base(
+    runs: dict[str, harness.HarnessResult], tmp_path: Path
+) -> None:
+    """REQ-HARD-8: the tmr-only and ecc-only builds, likewise."""
+    more = {v: _run(v, tmp_path / v) for v in DESIGN_POINTS}
+    _equal_model_and_base(more, runs["base"])
 
 
 def test_variant_registers(runs: dict[str, harness.HarnessResult]) -> None:

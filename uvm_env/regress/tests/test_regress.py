@@ -1,7 +1,7 @@
 """The regression runner end to end: smoke green, dask equal, broken RTL red.
 
-Few testcases and shared builds keep this near 3 minutes on 2 cores; the
-first run of a fresh checkout also pays for the Verilator builds.
+One block's smoke jobs and shared builds keep this near 3 minutes on 2 cores;
+the whole smoke profile is the nightly set's (and ``make qualify``'s).
 """
 
 from __future__ import annotations
@@ -38,10 +38,15 @@ def _statuses(out: Path) -> dict[str, str]:
     return {r["id"]: r["status"] for r in summary["results"]}
 
 
+#: The part of the smoke profile these tests run: one small block's testcases
+#: and seeds (the whole profile runs in ``make qualify`` and the nightly set).
+MINI = ["--profile", "smoke", "--test", "kp_filter"]
+
+
 @pytest.fixture(scope="module")
 def smoke(tmp_path_factory: pytest.TempPathFactory) -> tuple[int, Path]:
     out = tmp_path_factory.mktemp("smoke")
-    status = cli.main(["--profile", "smoke", "-j", "2", "--out", str(out)])
+    status = cli.main([*MINI, "-j", "2", "--out", str(out)])
     return status, out
 
 
@@ -65,8 +70,7 @@ def test_testlist_loads_and_expands() -> None:
     ]
 
 
-def test_smoke_profile_is_green(smoke: tuple[int, Path]) -> None:
-    status, out = smoke
+def _green(status: int, out: Path) -> None:
     assert status == 0
     st = _statuses(out)
     assert st and set(st.values()) == {"pass"}
@@ -75,6 +79,16 @@ def test_smoke_profile_is_green(smoke: tuple[int, Path]) -> None:
     for row in json.loads((out / "summary.json").read_text())["results"]:
         assert Path(row["log"]).is_file()
         assert row["sim_time_ns"] and row["sim_time_ns"] > 0
+
+
+def test_smoke_jobs_are_green(smoke: tuple[int, Path]) -> None:
+    _green(*smoke)
+    assert len(_statuses(smoke[1])) > 1
+
+
+@pytest.mark.slow  # every block and the pyuvm smoke: minutes of builds
+def test_the_whole_smoke_profile_is_green(tmp_path: Path) -> None:
+    _green(cli.main(["--profile", "smoke", "-j", "2", "--out", str(tmp_path)]), tmp_path)
 
 
 def test_dask_local_cluster_gives_the_same_results(smoke: tuple[int, Path], tmp_path: Path) -> None:
@@ -87,9 +101,7 @@ def test_dask_local_cluster_gives_the_same_results(smoke: tuple[int, Path], tmp_
         host="127.0.0.1",
         dashboard_address=None,
     ) as cluster:
-        status = cli.main(
-            ["--profile", "smoke", "--dask", cluster.scheduler_address, "--out", str(tmp_path)]
-        )
+        status = cli.main([*MINI, "--dask", cluster.scheduler_address, "--out", str(tmp_path)])
     assert status == smoke[0] == 0
     assert _statuses(tmp_path) == _statuses(smoke[1])
     summary = json.loads((tmp_path / "summary.json").read_text())
