@@ -44,8 +44,13 @@ def _add_registers(p: argparse.ArgumentParser) -> None:
     g.add_argument("--feature-limit", type=int, help="keypoints stored per frame (490)")
     g.add_argument("--suppress-radius", type=int, help="suppression radius in pixels (3)")
     g.add_argument("--match-threshold", type=int, help="largest accepted L1 distance")
-    g.add_argument("--ratio", dest="ratio_enable", action="store_true", help="Lowe ratio test on")
-    g.add_argument("--ratio-q8", type=int, help="ratio in 1/256 (205 = 0.8)")
+    g.add_argument(
+        "--ratio",
+        dest="ratio_enable",
+        action=argparse.BooleanOptionalAction,
+        help="Lowe ratio test on or off (on)",
+    )
+    g.add_argument("--ratio-q8", type=int, help="ratio in 1/256 (192 = 0.75)")
 
 
 def _config(args: argparse.Namespace, width: int, height: int):
@@ -59,12 +64,11 @@ def _config(args: argparse.Namespace, width: int, height: int):
             "feature_limit",
             "suppress_radius",
             "match_threshold",
+            "ratio_enable",
             "ratio_q8",
         )
         if getattr(args, k, None) is not None
     }
-    if getattr(args, "ratio_enable", False):
-        regs["ratio_enable"] = True
     return PipelineConfig(width=width, height=height, **regs)
 
 
@@ -141,11 +145,9 @@ def cmd_sim(args: argparse.Namespace) -> int:
 
     overrides = {
         k: getattr(args, k)
-        for k in ("feature_limit", "suppress_radius", "match_threshold", "ratio_q8")
+        for k in ("feature_limit", "suppress_radius", "match_threshold", "ratio_enable", "ratio_q8")
         if getattr(args, k, None) is not None
     }
-    if args.ratio_enable:
-        overrides["ratio_enable"] = True
     if not args.keypoints.is_file():
         raise SiftqualError(f"{args.keypoints}: no such file")
     if not 0 <= args.stall < 100:

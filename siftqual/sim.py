@@ -52,8 +52,8 @@ def _jsonl(path: Path) -> list[dict]:
     return rows
 
 
-def load_beats(keypoints: Path, frames: Path | None) -> list[Beat]:
-    """The keypoint stream of a model run (REQ-KPS-1)."""
+def load_beats(keypoints: Path, frames: Path | None, rows: int) -> list[Beat]:
+    """The keypoint stream of a model run (REQ-KPS-1) for a sensor of ``rows`` rows."""
     kps = _jsonl(keypoints)
     by_frame: dict[int, list[dict]] = {}
     try:
@@ -65,9 +65,9 @@ def load_beats(keypoints: Path, frames: Path | None) -> list[Beat]:
             meta = [(f, int(v[0].get("block_id", 0)), 0) for f, v in sorted(by_frame.items())]
         beats: list[Beat] = []
         for frame, block_id, flags in meta:
-            beats.append(Beat.sof(frame, block_id, flags))
+            beats.append(Beat.sof(frame, block_id, flags, rows))
             for kp in sorted(by_frame.get(frame, []), key=lambda k: int(k["index"])):
-                beats.append(Beat.kp(bytes(from_hex(kp["record"]))))
+                beats.append(Beat.kp(bytes(from_hex(kp["record"])), int(kp["score"])))
             beats.append(Beat.eof())
     except (KeyError, TypeError, ValueError) as exc:
         raise SiftqualError(f"{keypoints}: malformed keypoint or frame line ({exc})") from exc
@@ -126,8 +126,8 @@ def simulate(
     src = keypoints.parent
     frames = frames if frames is not None else src / "frames.jsonl"
     status = status if status is not None else src / "status.json"
-    beats = load_beats(keypoints, frames)
     cfg = load_config(status, overrides or {})
+    beats = load_beats(keypoints, frames, cfg.height)
     expected = MatchCore(cfg, feature_limit_max=limit_max)
     exp_packets = expected.feed_all(beats)
 

@@ -41,6 +41,7 @@ import cocotb_coverage
 from cocotb_coverage import coverage as cc
 
 from siftqual.ground.outcomes import Outcome
+from siftqual.ground.regmap import RESETS
 
 #: Root of every siftqual coverage item in cocotb-coverage's coverage_db.
 ROOT = "siftqual"
@@ -96,8 +97,8 @@ CROSSES: dict[str, dict[str, tuple[str, str]]] = {
     "campaign": {"class_x_outcome": ("site_class", "outcome")},
 }
 #: Reset values of suppress_radius and match_threshold (REQ-SYS-3).
-DEFAULT_SUPPRESS_RADIUS = 3
-DEFAULT_MATCH_THRESHOLD = 14000
+DEFAULT_SUPPRESS_RADIUS = RESETS["suppress_radius"]
+DEFAULT_MATCH_THRESHOLD = RESETS["match_threshold"]
 #: Largest values the registers hold (REQ-SYS-3: 18-bit match_threshold, radius 0..15).
 MATCH_THRESHOLD_MAX = (1 << 18) - 1
 SUPPRESS_RADIUS_MAX = 15
@@ -138,7 +139,7 @@ def threshold_bin(d1: int, threshold: int) -> str:
 
 
 def match_threshold_bin(v: int) -> str:
-    """REQ-REG-1/REQ-SYS-3: the match_threshold a frame ran with (18 bits, reset 14000)."""
+    """REQ-REG-1/REQ-SYS-3: the match_threshold a frame ran with (18 bits, around its reset)."""
     if v == 0:
         return "zero"
     if v >= MATCH_THRESHOLD_MAX:

@@ -70,7 +70,7 @@ REGISTERS = {
         "RW",
         True,
         False,
-        (Field("ratio_enable", 0, 1, 0, True, model_name="ratio_enable"),),
+        (Field("ratio_enable", 0, 1, 1, True, model_name="ratio_enable"),),
     ),
     "MATCH_THRESHOLD": Register(
         "MATCH_THRESHOLD",
@@ -80,7 +80,7 @@ REGISTERS = {
         "RW",
         True,
         True,
-        (Field("value", 0, 18, 14000, True, model_name="match_threshold", sat=(0, 262143)),),
+        (Field("value", 0, 18, 131072, True, model_name="match_threshold", sat=(0, 262143)),),
     ),
     "FEATURE_LIMIT": Register(
         "FEATURE_LIMIT",
@@ -121,7 +121,7 @@ REGISTERS = {
         "RW",
         True,
         True,
-        (Field("value", 0, 8, 205, True, model_name="ratio_q8", sat=(0, 255)),),
+        (Field("value", 0, 8, 192, True, model_name="ratio_q8", sat=(0, 255)),),
     ),
     "TX_SRC_MAC_HI": Register(
         "TX_SRC_MAC_HI",
@@ -572,7 +572,7 @@ REGISTERS = {
         "RW",
         False,
         True,
-        (Field("value", 0, 13, 40, True, model_name="contrast_threshold", sat=(0, 8191)),),
+        (Field("value", 0, 13, 16, True, model_name="contrast_threshold", sat=(0, 8191)),),
     ),
     "KP_DETECTED_O0": Register(
         "KP_DETECTED_O0",
@@ -685,11 +685,11 @@ RANGES = {
 #: REQ-SYS-3 reset values of the configuration values, by model name
 #: (before a build parameter lowers one).
 RESETS = {
-    "ratio_enable": 0,
-    "match_threshold": 14000,
+    "ratio_enable": 1,
+    "match_threshold": 0x20000,
     "feature_limit": 490,
     "suppress_radius": 3,
-    "ratio_q8": 205,
+    "ratio_q8": 192,
     "tx_src_mac": 0x20000000001,
     "tx_dst_mac": 0x20000000064,
     "tx_src_ip": 0xC0000201,
@@ -699,7 +699,7 @@ RESETS = {
     "tx_max_payload": 1472,
     "rx_udp_port": 20202,
     "rx_max_payload": 8964,
-    "contrast_threshold": 40,
+    "contrast_threshold": 16,
 }
 #: The packed cfg_t of match_reg_pkg: (model name, width), MSB first.
 CFG_FIELDS = (

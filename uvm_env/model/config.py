@@ -6,7 +6,7 @@ import dataclasses
 from dataclasses import dataclass, field
 
 from siftqual.ground.errors import SiftqualError
-from siftqual.ground.regmap import RANGES
+from siftqual.ground.regmap import RANGES, RESETS
 
 #: Largest feature_limit the banks are built for (REQ-MATCH-1): the top of
 #: its REQ-SYS-3 range in the register description.
@@ -43,21 +43,21 @@ class PipelineConfig:
 
     width: int = 2048
     height: int = 1088
-    rx_udp_port: int = 20202
-    rx_max_payload: int = 8964
-    contrast_threshold: int = 40
-    feature_limit: int = 490
-    suppress_radius: int = 3
-    match_threshold: int = 14000
-    ratio_enable: bool = False
-    ratio_q8: int = 205
+    rx_udp_port: int = RESETS["rx_udp_port"]
+    rx_max_payload: int = RESETS["rx_max_payload"]
+    contrast_threshold: int = RESETS["contrast_threshold"]
+    feature_limit: int = RESETS["feature_limit"]
+    suppress_radius: int = RESETS["suppress_radius"]
+    match_threshold: int = RESETS["match_threshold"]
+    ratio_enable: bool = bool(RESETS["ratio_enable"])
+    ratio_q8: int = RESETS["ratio_q8"]
     tx_src_mac: bytes = field(default=_mac("02:00:00:00:00:01"))
     tx_dst_mac: bytes = field(default=_mac("02:00:00:00:00:64"))
     tx_src_ip: bytes = field(default=_ip("192.0.2.1"))
     tx_dst_ip: bytes = field(default=_ip("192.0.2.100"))
-    tx_src_port: int = 20203
-    tx_dst_port: int = 20204
-    tx_max_payload: int = 1472
+    tx_src_port: int = RESETS["tx_src_port"]
+    tx_dst_port: int = RESETS["tx_dst_port"]
+    tx_max_payload: int = RESETS["tx_max_payload"]
 
     def __post_init__(self) -> None:
         w, h = self.width, self.height

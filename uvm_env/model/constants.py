@@ -16,7 +16,11 @@ N_OCTAVES = 4
 N_GAUSS = 6
 N_DOG = N_GAUSS - 1
 DETECT_LAYERS = (1, 2, 3)
-SIGMA0 = 1.6
+SIGMA0 = 1.0
+#: Blur the camera is assumed to have before K_INIT (REQ-DOG-3).
+CAMERA_SIGMA = 0.5
+#: Base of the orientation and descriptor window scale (REQ-ORI-3, REQ-DESC-1).
+WINDOW_SCALE0 = 1.6
 
 
 def layer_sigma(i: int) -> float:
@@ -24,15 +28,20 @@ def layer_sigma(i: int) -> float:
     return SIGMA0 * 2.0 ** (i / 3.0)
 
 
+def window_scale(i: int) -> float:
+    """Scale the windows of detection layer ``i`` are drawn for (REQ-DESC-1)."""
+    return WINDOW_SCALE0 * 2.0 ** (i / 3.0)
+
+
 #: Gaussian kernels, taps summing to 1024 (REQ-DOG-3).
 KERNEL_SUM_BITS = 10
-K_INIT = (1, 8, 38, 113, 217, 270, 217, 113, 38, 8, 1)
+K_INIT = (1, 33, 242, 472, 242, 33, 1)
 K_LAYER = {
-    1: (2, 17, 88, 239, 332, 239, 88, 17, 2),
-    2: (1, 9, 40, 114, 215, 266, 215, 114, 40, 9, 1),
-    3: (2, 8, 25, 64, 124, 184, 210, 184, 124, 64, 25, 8, 2),
-    4: (1, 3, 8, 21, 44, 79, 120, 153, 166, 153, 120, 79, 44, 21, 8, 3, 1),
-    5: (1, 2, 5, 10, 20, 36, 57, 83, 107, 126, 130, 126, 107, 83, 57, 36, 20, 10, 5, 2, 1),
+    1: (18, 228, 532, 228, 18),
+    2: (3, 50, 248, 422, 248, 50, 3),
+    3: (2, 16, 87, 240, 334, 240, 87, 16, 2),
+    4: (1, 9, 39, 114, 215, 268, 215, 114, 39, 9, 1),
+    5: (2, 7, 25, 63, 124, 185, 212, 185, 124, 63, 25, 7, 2),
 }
 #: Fractional bits of the U8.4 Gaussian layers (REQ-DOG-2).
 FRAC_BITS = 4
@@ -59,11 +68,17 @@ DESC_LEN = N_SPATIAL * N_ORIENT
 DESC_BITS = 13
 DESC_MAX = (1 << DESC_BITS) - 1
 #: h'_j = min(h_j, S >> CLIP_SHIFT) (REQ-DESC-4).
-CLIP_SHIFT = 8
+CLIP_SHIFT = 9
 QUANT_SHIFT = 16
 
 #: Matcher (REQ-MATCH-2).
 SUPP_DEPTH = 16
+#: Feature budget (REQ-MATCH-3): bands of rows, and each band's guaranteed
+#: share feature_limit >> GUARANTEE_SHIFT.
+BUDGET_BANDS = 8
+GUARANTEE_SHIFT = 4
+#: Bits of the keypoint score |v| (REQ-KPS-1): |D| <= 4080 (REQ-DOG-2).
+SCORE_BITS = 12
 
 
 def gauss_weights(radius: int, sigma_w: float) -> np.ndarray:
@@ -74,7 +89,7 @@ def gauss_weights(radius: int, sigma_w: float) -> np.ndarray:
 
 def ori_weights(layer: int) -> np.ndarray:
     """``wo`` of REQ-ORI-3 for a detection layer."""
-    return gauss_weights(ORI_RADIUS[layer], 1.5 * layer_sigma(layer))
+    return gauss_weights(ORI_RADIUS[layer], 1.5 * window_scale(layer))
 
 
 def desc_weights(layer: int) -> np.ndarray:

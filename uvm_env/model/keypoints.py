@@ -31,6 +31,11 @@ class Detections:
     def __len__(self) -> int:
         return int(self.octave.shape[0])
 
+    @property
+    def score(self) -> np.ndarray:
+        """|v|, the keypoint's rank in the feature budget (REQ-KPS-1, REQ-MATCH-3)."""
+        return np.abs(self.value)
+
     def take(self, idx: np.ndarray) -> Detections:
         """The subset ``idx``, in that order."""
         return Detections(**{f: getattr(self, f)[idx] for f in self.__dataclass_fields__})

@@ -15,6 +15,7 @@ from enum import IntEnum
 import numpy as np
 
 from .config import FEATURE_LIMIT_MAX, PipelineConfig
+from .constants import SCORE_BITS
 from .matcher import OVER_LIMIT, SUPPRESSED, Matcher
 from .record import RECORD_BYTES, unpack
 from .tx import Transmitter
@@ -58,20 +59,24 @@ class Beat:
 
     kind: Kind
     record: bytes = b""  #: 225 bytes, MSB first (REQ-REC-2), KP only
+    score: int = 0  #: |v| (12 bits), KP only
     frame_count: int = 0  #: SOF only
     block_id: int = 0  #: SOF only
     flags: int = 0  #: SOF only
+    rows: int = 0  #: the frame's rows H (12 bits; 0: one band), SOF only
 
     @staticmethod
-    def sof(frame_count: int, block_id: int, flags: int = 0) -> Beat:
-        return Beat(Kind.SOF, frame_count=frame_count, block_id=block_id, flags=flags)
+    def sof(frame_count: int, block_id: int, flags: int = 0, rows: int = 0) -> Beat:
+        return Beat(Kind.SOF, frame_count=frame_count, block_id=block_id, flags=flags, rows=rows)
 
     @staticmethod
-    def kp(record: bytes | np.ndarray) -> Beat:
+    def kp(record: bytes | np.ndarray, score: int = 0) -> Beat:
         rec = bytes(np.asarray(record, dtype=np.uint8)) if not isinstance(record, bytes) else record
         if len(rec) != RECORD_BYTES:
             raise ValueError(f"a record is {RECORD_BYTES} bytes, got {len(rec)}")
-        return Beat(Kind.KP, record=rec)
+        if not 0 <= score < 1 << SCORE_BITS:
+            raise ValueError(f"a score is {SCORE_BITS} bits, got {score}")
+        return Beat(Kind.KP, record=rec, score=int(score))
 
     @staticmethod
     def eof() -> Beat:
@@ -95,7 +100,9 @@ class _Open:
     frame_count: int
     block_id: int
     flags: int
+    rows: int
     records: list[bytes] = field(default_factory=list)
+    scores: list[int] = field(default_factory=list)
 
 
 class MatchCore:
@@ -128,9 +135,10 @@ class MatchCore:
             if self._open is not None:  # REQ-KPS-2: a SOF closes the open frame
                 self._count("kp_stream_errors")
                 out = self._close()
-            self._open = _Open(beat.frame_count, beat.block_id, beat.flags)
+            self._open = _Open(beat.frame_count, beat.block_id, beat.flags, beat.rows)
         elif beat.kind == Kind.KP and self._open is not None:
             self._open.records.append(beat.record)
+            self._open.scores.append(beat.score)
         elif beat.kind == Kind.EOF and self._open is not None:
             out = self._close()
         else:  # KP or EOF outside a frame, or the reserved kind
@@ -155,7 +163,8 @@ class MatchCore:
             else np.zeros((0, RECORD_BYTES), np.uint8)
         )
         dec = unpack(recs)
-        fm = self.matcher.frame(dec.x, dec.y, dec.desc)
+        score = np.array(fr.scores, np.int64)
+        fm = self.matcher.frame(dec.x, dec.y, score, fr.rows, dec.desc)
         tx = TxFrame(
             frame_count=fr.frame_count,
             block_id=fr.block_id,
@@ -180,9 +189,14 @@ class MatchCore:
         return packets
 
 
-def sof_data(frame_count: int, block_id: int, flags: int) -> int:
+def sof_data(frame_count: int, block_id: int, flags: int, rows: int = 0) -> int:
     """The 1800-bit data word of a SOF beat in the RTL (dut/match/README.md)."""
-    return (flags & 0xFFFF) | (block_id & 0xFFFF) << 16 | (frame_count & 0xFFFF) << 32
+    return (
+        (flags & 0xFFFF)
+        | (block_id & 0xFFFF) << 16
+        | (frame_count & 0xFFFF) << 32
+        | (rows & 0xFFF) << 48
+    )
 
 
 def beat_data(beat: Beat) -> int:
@@ -190,5 +204,5 @@ def beat_data(beat: Beat) -> int:
     if beat.kind == Kind.KP:
         return int.from_bytes(beat.record, "big")
     if beat.kind == Kind.SOF:
-        return sof_data(beat.frame_count, beat.block_id, beat.flags)
+        return sof_data(beat.frame_count, beat.block_id, beat.flags, beat.rows)
     return 0

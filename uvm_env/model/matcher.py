@@ -7,11 +7,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.distance import cdist
 
+from .budget import OVER_LIMIT, STORED, SUPPRESSED, select
 from .config import PipelineConfig
-from .constants import SUPP_DEPTH
 
-#: Fate of each keypoint entering the matcher.
-STORED, SUPPRESSED, OVER_LIMIT = 0, 1, 2
+__all__ = ["OVER_LIMIT", "STORED", "SUPPRESSED", "FrameMatch", "Matcher", "search", "select"]
 
 
 @dataclass
@@ -19,54 +18,13 @@ class FrameMatch:
     """The matcher's view of one frame."""
 
     fate: np.ndarray  #: per input keypoint: STORED, SUPPRESSED or OVER_LIMIT
-    slot: np.ndarray  #: per input keypoint: its slot, -1 when not stored
+    slot: np.ndarray  #: per input keypoint: its slot at EOF, -1 when not stored
     stored_idx: np.ndarray  #: input indices of the stored keypoints, slot order
     matches: np.ndarray  #: (M, 7) int64, columns types.MATCH_COLUMNS
     d1: np.ndarray  #: per stored keypoint: best distance (-1 when no previous frame)
     j1: np.ndarray  #: per stored keypoint: best previous slot (-1 when none)
     d2: np.ndarray  #: per stored keypoint: second distance (-1 when none)
     prev_stored: int
-
-
-def select(x: np.ndarray, y: np.ndarray, limit: int, radius: int) -> tuple[np.ndarray, np.ndarray]:
-    """Suppression and feature limit in stream order (REQ-MATCH-2, REQ-MATCH-3).
-
-    Returns (fate, slot) per keypoint.  Suppression depends on every earlier
-    decision, so it is a loop over keypoints (not pixels); once the frame is
-    full the history is frozen and the rest is decided in one vector step.
-    """
-    n = int(x.shape[0])
-    fate = np.full(n, OVER_LIMIT, np.int64)
-    slot = np.full(n, -1, np.int64)
-    r2 = radius * radius
-    hx: list[int] = []
-    hy: list[int] = []
-    stored = 0
-    xs = x.tolist()
-    ys = y.tolist()
-    i = 0
-    while i < n and stored < limit:
-        xi, yi = xs[i], ys[i]
-        if radius > 0 and any(
-            (xi - a) * (xi - a) + (yi - b) * (yi - b) <= r2 for a, b in zip(hx, hy, strict=True)
-        ):
-            fate[i] = SUPPRESSED
-        else:
-            fate[i] = STORED
-            slot[i] = stored
-            stored += 1
-            hx.append(xi)
-            hy.append(yi)
-            if len(hx) > SUPP_DEPTH:
-                del hx[0], hy[0]
-        i += 1
-    if i < n and radius > 0 and hx:
-        hxa, hya = np.array(hx), np.array(hy)
-        dx = x[i:, None] - hxa[None, :]
-        dy = y[i:, None] - hya[None, :]
-        near = ((dx * dx + dy * dy) <= r2).any(axis=1)
-        fate[i:][near] = SUPPRESSED
-    return fate, slot
 
 
 def search(cur: np.ndarray, prev: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -100,11 +58,14 @@ class Matcher:
         self.frames = 0
         self.prev_valid = False
 
-    def frame(self, x: np.ndarray, y: np.ndarray, desc: np.ndarray) -> FrameMatch:
-        """Process the keypoints of one frame in stream order."""
+    def frame(
+        self, x: np.ndarray, y: np.ndarray, score: np.ndarray, rows: int, desc: np.ndarray
+    ) -> FrameMatch:
+        """Process the keypoints of one frame (stream order) of ``rows`` rows."""
         cfg = self.cfg
-        fate, slot = select(x, y, cfg.feature_limit, cfg.suppress_radius)
-        stored_idx = np.nonzero(fate == STORED)[0]
+        fate, slot = select(x, y, score, rows, cfg.feature_limit, cfg.suppress_radius)
+        held = np.nonzero(slot >= 0)[0]
+        stored_idx = held[np.argsort(slot[held])]
         cur = {"x": x[stored_idx], "y": y[stored_idx], "desc": desc[stored_idx]}
         prev = self.banks[(self.frames - 1) % 2] if self.prev_valid else None
         n = stored_idx.shape[0]

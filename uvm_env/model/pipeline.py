@@ -88,7 +88,7 @@ class FramePipeline:
         rgb, grey, octaves, det, theta, desc = self.detect_frame(rx.bayer)
         flagged = np.full(len(det), int(rx.flags != 0), np.int64)
         records = pack(desc, det.x, det.y, det.octave, theta, det.polarity, flagged)
-        fm = self.matcher.frame(det.x, det.y, desc)
+        fm = self.matcher.frame(det.x, det.y, det.score, self.cfg.height, desc)
         tx = TxFrame(
             frame_count=rx.frame_count,
             block_id=rx.block_id,

@@ -69,6 +69,7 @@ def keypoint_rows(res: FrameResult) -> Iterator[dict]:
             "c": int(det.c[n]),
             "orientation": int(res.theta_k[n]),
             "polarity": int(det.polarity[n]),
+            "score": int(det.score[n]),
             "fate": FATE_NAMES[int(fm.fate[n])],
             "slot": slot if slot >= 0 else None,
             "descriptor": res.desc[n].tolist(),

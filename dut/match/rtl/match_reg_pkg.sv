@@ -126,11 +126,11 @@ package match_reg_pkg;
   // Reset values; a build parameter lowers the bounded ones (FEATURE_LIMIT).
   function automatic cfg_t cfg_reset(int unsigned LimitMax);
     cfg_t c;
-    c.ratio_enable = 1'h0;
-    c.match_threshold = 18'h36B0;
+    c.ratio_enable = 1'h1;
+    c.match_threshold = 18'h20000;
     c.feature_limit = 13'(LimitMax < 490 ? LimitMax : 490);
     c.suppress_radius = 4'h3;
-    c.ratio_q8 = 8'hCD;
+    c.ratio_q8 = 8'hC0;
     c.tx_src_mac = {16'h200, 32'h1};
     c.tx_dst_mac = {16'h200, 32'h64};
     c.tx_src_ip = 32'hC0000201;

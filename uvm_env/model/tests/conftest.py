@@ -244,13 +244,13 @@ def weight_table(radius: int, sigma_w: float) -> list[int]:
     return [round(255 * math.exp(-rho2 / (2 * sigma_w * sigma_w))) for rho2 in range(radius**2 + 1)]
 
 
-def layer_sigma(i: int) -> float:
+def window_scale(i: int) -> float:
     return 1.6 * 2 ** (i / 3)
 
 
 def orientation(L: np.ndarray, r: int, c: int, layer: int, ro: int) -> tuple[list[int], int]:
     """(H, theta_k) of REQ-ORI-3/4 for one keypoint of detection layer ``layer``."""
-    wo = weight_table(ro, 1.5 * layer_sigma(layer))
+    wo = weight_table(ro, 1.5 * window_scale(layer))
     H = [0] * 32
     for dy in range(-ro, ro + 1):
         for dx in range(-ro, ro + 1):
@@ -328,7 +328,7 @@ _HELPERS = SimpleNamespace(
     atan2q=atan2q,
     gradient=gradient,
     weight_table=weight_table,
-    layer_sigma=layer_sigma,
+    window_scale=window_scale,
     orientation=orientation,
     ori_peak=ori_peak,
     descriptor_raw=descriptor_raw,

@@ -55,7 +55,7 @@ def test_weight_tables(spec, layer):
     """REQ-ORI-3, REQ-DESC-3: wo and wd are round(255 exp(-rho2 / 2 s^2)) over rho2 = 0..R^2."""
     ro = ORI_RADIUS[layer]
     R = DESC_GEOMETRY[layer][0]
-    assert ori_weights(layer).tolist() == spec.weight_table(ro, 1.5 * spec.layer_sigma(layer))
+    assert ori_weights(layer).tolist() == spec.weight_table(ro, 1.5 * spec.window_scale(layer))
     assert desc_weights(layer).tolist() == spec.weight_table(R, R / 2)
     assert ori_weights(layer)[0] == desc_weights(layer)[0] == 255
     assert all(0 <= w <= 255 for w in desc_weights(layer).tolist())

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.constants import EDGE_R, EMIT_LAG, MARGIN
+from siftqual.uvm_env.model.constants import EDGE_R, EMIT_LAG, MARGIN, SIGMA0
 from siftqual.uvm_env.model.keypoints import detect, div_round
 from siftqual.uvm_env.model.pyramid import Octave, build_pyramid
 
@@ -74,12 +74,12 @@ def test_gaussian_blob_found_at_centre(k, i, bright):
 
     A blob of scale s blurred to scale t has centre value ~ s^2 / (s^2 + t^2);
     D[i] = G[i+1] - G[i] is most negative (bright blob) when t_i = s / 2^(1/6),
-    so s = 1.6 * 2^(i/3) * 2^(1/6) * 2^k lands in layer i of octave k.  A bright
+    so s = sigma_0 * 2^(i/3) * 2^(1/6) * 2^k lands in layer i of octave k.  A bright
     blob on dark makes D negative at its centre: a minimum, polarity 1.
     """
     w = h = 192
     cy, cx = 96, 100  # on the grid of every octave up to 2
-    s = 1.6 * 2 ** (i / 3) * 2 ** (1 / 6) * 2**k
+    s = SIGMA0 * 2 ** (i / 3) * 2 ** (1 / 6) * 2**k
     yy, xx = np.mgrid[0:h, 0:w]
     g = np.exp(-((yy - cy) ** 2 + (xx - cx) ** 2) / (2 * s * s))
     img = np.round(20 + 200 * g if bright else 220 - 200 * g).astype(np.uint8)

@@ -26,27 +26,42 @@ class RefMatcher:
         self.n = 0
         self.prev_valid = False
 
-    def frame(self, kps):
+    def frame(self, kps, rows: int = 0):
+        """One frame of ``(X, Y, desc[, score])`` keypoints (score 0 when left out)."""
         cfg = self.cfg
         r2 = cfg.suppress_radius**2
-        stored: list[tuple[int, int, list[int]]] = []
+        guarantee = cfg.feature_limit >> 4
+        held: list[tuple[int, int, int]] = []  # (keypoint index, band, score) per slot
         history: list[tuple[int, int]] = []
-        fate, slot = [], []
-        for X, Y, d in kps:
-            recent = history[-SUPP_DEPTH:]
+        fate = [OVER_LIMIT] * len(kps)
+        for i, kp in enumerate(kps):
+            X, Y = kp[0], kp[1]
+            score = kp[3] if len(kp) > 3 else 0
             if cfg.suppress_radius > 0 and any(
-                (X - a) ** 2 + (Y - b) ** 2 <= r2 for a, b in recent
+                (X - a) ** 2 + (Y - b) ** 2 <= r2 for a, b in history[-SUPP_DEPTH:]
             ):
-                fate.append(SUPPRESSED)
-                slot.append(-1)
-            elif len(stored) < cfg.feature_limit:
-                fate.append(STORED)
-                slot.append(len(stored))
-                stored.append((X, Y, list(d)))
-                history.append((X, Y))
-            else:
-                fate.append(OVER_LIMIT)
-                slot.append(-1)
+                fate[i] = SUPPRESSED
+                continue
+            history.append((X, Y))
+            band = sum(Y >= (k * rows) >> 3 for k in range(1, 8))
+            if len(held) < cfg.feature_limit:
+                held.append((i, band, score))
+                continue
+            n = [sum(1 for h in held if h[1] == b) for b in range(8)]
+            pool = [
+                s
+                for s, h in enumerate(held)
+                if n[h[1]] > guarantee or (h[1] == band and n[band] >= guarantee)
+            ]
+            low = min(held[s][2] for s in pool)
+            victim = max(s for s in pool if held[s][2] == low)
+            if n[band] < guarantee or score > low:
+                held[victim] = (i, band, score)
+        slot = [-1] * len(kps)
+        for s, (i, _, _) in enumerate(held):
+            fate[i] = STORED
+            slot[i] = s
+        stored = [(kps[i][0], kps[i][1], list(kps[i][2])) for i, _, _ in held]
         matches, d1s, j1s, d2s = [], [], [], []
         prev = self.banks[(self.n - 1) % 2] if self.prev_valid else None
         for s, (X, Y, d) in enumerate(stored):
@@ -81,23 +96,26 @@ class RefMatcher:
         }
 
 
-def _arrays(kps):
+def _arrays(kps, rows: int = 0):
+    """Matcher.frame's arguments for ``(X, Y, desc[, score])`` keypoints."""
     x = np.array([k[0] for k in kps], np.int64)
     y = np.array([k[1] for k in kps], np.int64)
+    score = np.array([k[3] if len(k) > 3 else 0 for k in kps], np.int64)
     d = np.array([k[2] for k in kps], np.uint16).reshape(len(kps), 136)
-    return x, y, d
+    return x, y, score, rows, d
 
 
-def _run(cfg, frames):
+def _run(cfg, frames, rows: int = 0):
     """Feed frames to model and reference; assert equality; return the model's results."""
     model, ref = Matcher(cfg), RefMatcher(cfg)
     out = []
     for n, kps in enumerate(frames):
-        fm = model.frame(*_arrays(kps))
-        want = ref.frame(kps)
+        fm = model.frame(*_arrays(kps, rows))
+        want = ref.frame(kps, rows)
         assert fm.fate.tolist() == want["fate"], n
         assert fm.slot.tolist() == want["slot"], n
-        assert fm.stored_idx.tolist() == [i for i, f in enumerate(want["fate"]) if f == STORED]
+        by_slot = sorted((s, i) for i, s in enumerate(want["slot"]) if s >= 0)
+        assert fm.stored_idx.tolist() == [i for _, i in by_slot], n
         assert [tuple(m) for m in fm.matches.tolist()] == want["matches"], n
         assert fm.d1.tolist() == want["d1"], n
         assert fm.j1.tolist() == want["j1"], n
@@ -242,11 +260,13 @@ def test_feature_limit_max_4096():
     y = (np.arange(n) // 400) * 5
     d0 = rng.integers(0, 8192, (n, 136)).astype(np.uint16)
     m = Matcher(cfg)
-    f0 = m.frame(x, y, d0)
+    f0 = m.frame(x, y, np.zeros(n, np.int64), 0, d0)
     assert (f0.fate == STORED).sum() == 4096 and (f0.fate == OVER_LIMIT).sum() == 4
     assert f0.slot[4095] == 4095
     probe = np.array([0, 4095, 17, 4096])  # 4096 was dropped: no exact partner
-    f1 = m.frame(np.array([1, 11, 21, 31]), np.array([1, 1, 1, 1]), d0[probe])
+    f1 = m.frame(
+        np.array([1, 11, 21, 31]), np.array([1, 1, 1, 1]), np.zeros(4, np.int64), 0, d0[probe]
+    )
     assert f1.prev_stored == 4096
     assert f1.j1[:3].tolist() == [0, 4095, 17] and f1.d1[:3].tolist() == [0, 0, 0]
     # brute force for the dropped probe

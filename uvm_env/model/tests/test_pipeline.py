@@ -123,10 +123,12 @@ def test_matches_consistent_with_records(spec):
         assert d1 <= CFG.match_threshold
         assert (x, y) == (int(cur.x[s]), int(cur.y[s]))
         assert (px, py) == (int(prev.x[j1]), int(prev.y[j1]))
-    # and no stored keypoint under the threshold is missing from the matches
+    # and no stored keypoint passing the threshold and the ratio test is missing
+    assert CFG.ratio_enable  # the reset value
     for s in range(len(cur)):
-        dist = np.abs(pd - cur.desc[s].astype(np.int64)).sum(axis=1)
-        assert (dist.min() <= CFG.match_threshold) == (s in set(slots.tolist()))
+        dist = np.sort(np.abs(pd - cur.desc[s].astype(np.int64)).sum(axis=1))
+        ok = dist[0] <= CFG.match_threshold and dist[0] * 256 < dist[1] * CFG.ratio_q8
+        assert ok == (s in set(slots.tolist()))
 
 
 def test_chain_against_independent_oracles(spec):

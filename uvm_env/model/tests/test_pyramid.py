@@ -136,7 +136,7 @@ def test_octave_geometry_and_decimation():
 
 
 def test_layer_scales_follow_sigma_i(spec):
-    """REQ-DOG-1: layer i has scale 1.6 * 2^(i/3): the measured blur of an impulse matches."""
+    """REQ-DOG-1: layer i has scale 1.0 * 2^(i/3): the measured blur of an impulse matches."""
     # The variance of a kernel cascade is the sum of the tap variances; an impulse's
     # G[0][i] second moment must be sigma_i^2 - 0.5^2 (the assumed camera blur) within 2 %.
     kern = spec.kernels()
@@ -147,8 +147,8 @@ def test_layer_scales_follow_sigma_i(spec):
         return float((t * u * u).sum() / t.sum())
 
     total = var(kern["K_init"])
-    assert abs(total - (1.6**2 - 0.25)) < 0.02 * 1.6**2
+    assert abs(total - (1.0**2 - 0.25)) < 0.02 * 1.0**2
     for i in range(1, 6):
         total += var(kern[f"K_{i}"])
-        sigma_i = 1.6 * 2 ** (i / 3)
+        sigma_i = 1.0 * 2 ** (i / 3)
         assert abs(total - (sigma_i**2 - 0.25)) < 0.02 * sigma_i**2, i

@@ -69,10 +69,10 @@ def _model_kernels() -> dict[str, tuple[int, ...]]:
 
 
 def _sigmas() -> dict[str, float]:
-    """sigma of each kernel from REQ-DOG-1/3: camera blur 0.5 to 1.6, then layer to layer."""
-    s = {"K_init": math.sqrt(1.6**2 - 0.5**2)}
+    """sigma of each kernel from REQ-DOG-1/3: camera blur 0.5 to 1.0, then layer to layer."""
+    s = {"K_init": math.sqrt(1.0**2 - 0.5**2)}
     for i in range(1, 6):
-        s[f"K_{i}"] = math.sqrt((1.6 * 2 ** (i / 3)) ** 2 - (1.6 * 2 ** ((i - 1) / 3)) ** 2)
+        s[f"K_{i}"] = math.sqrt((1.0 * 2 ** (i / 3)) ** 2 - (1.0 * 2 ** ((i - 1) / 3)) ** 2)
     return s
 
 
@@ -112,13 +112,14 @@ def test_kernel_taps_from_the_stated_formula(spec):
 
 
 def test_octave_layer_counts_and_scale(spec):
-    """REQ-DOG-1, REQ-DOG-2, REQ-DOG-4: four octaves, six G layers, sigma_0 = 1.6, U8.4."""
+    """REQ-DOG-1, REQ-DOG-2, REQ-DOG-4: four octaves, six G layers, sigma_0 = 1.0, U8.4."""
     text = spec.text()
     assert _one(r"\*\*REQ-DOG-1\*\* Four octaves `k = 0\.\.3`", text)
     assert _one(r"six Gaussian layers\s+`G\[k\]\[0\.\.5\]` and five DoG layers", text)
-    assert _one(r"`sigma_i = 1\.6 \* 2\^\(i/3\)`", text)
-    assert (C.N_OCTAVES, C.N_GAUSS, C.N_DOG, C.SIGMA0) == (4, 6, 5, 1.6)
-    assert [C.layer_sigma(i) for i in range(6)] == [1.6 * 2 ** (i / 3) for i in range(6)]
+    assert _one(r"`sigma_i = 1\.0 \* 2\^\(i/3\)`", text)
+    assert _one(r"camera blur of 0\.5\) to\s+`sigma_0 = 1\.0`", text)
+    assert (C.N_OCTAVES, C.N_GAUSS, C.N_DOG, C.SIGMA0, C.CAMERA_SIGMA) == (4, 6, 5, 1.0, 0.5)
+    assert [C.layer_sigma(i) for i in range(6)] == [1.0 * 2 ** (i / 3) for i in range(6)]
     assert C.DETECT_LAYERS == (1, 2, 3)
     assert _one(r"unsigned U8\.(\d+) fixed point", text).group(1) == str(C.FRAC_BITS)
     shift = int(_one(r"`G\[0\]\[0\] = \(S_init\(grey\) \+ 2\^15\) >> (\d+)`", text).group(1))
@@ -175,16 +176,16 @@ def test_atan_table_from_formula(spec):
 
 
 def test_orientation_radii(spec):
-    """REQ-ORI-3: Ro = 9, 11, 14 for layers 1, 2, 3; 32 bins of 8 units; wo sigma = 1.5 sigma_i."""
+    """REQ-ORI-3: Ro = 9, 11, 14 for layers 1, 2, 3; 32 bins of 8 units; wo sigma = 1.5 s_i."""
     text = spec.text()
     m = _one(r"`Ro = (\d+), (\d+), (\d+)` for layers 1, 2, 3", text)
     assert {1: int(m.group(1)), 2: int(m.group(2)), 3: int(m.group(3))} == C.ORI_RADIUS
     assert _one(r"(\d+) bins of (\d+) units", text).groups() == (str(C.ORI_BINS), "8")
-    assert _one(r"`wo\[rho2\] = round\(255 \* exp\(-rho2 / \(2 \* \(1\.5 sigma_i\)\^2\)\)\)`", text)
+    assert _one(r"`wo\[rho2\] = round\(255 \* exp\(-rho2 / \(2 \* \(1\.5 s_i\)\^2\)\)\)`", text)
 
 
 def test_descriptor_geometry_table(spec):
-    """REQ-DESC-1: the (R, r0, r1) table per layer, and its sigma column = 1.6 * 2^(i/3)."""
+    """REQ-DESC-1: the (R, r0, r1) table per layer, and its s_i column = 1.6 * 2^(i/3)."""
     rows = re.findall(
         r"^\|\s*([123])\s*\|\s*([\d.]+)\s*\|\s*(\d+)\s*\|\s*(\d+)\s*\|\s*(\d+)\s*\|\s*$",
         spec.text(),
@@ -193,8 +194,10 @@ def test_descriptor_geometry_table(spec):
     assert len(rows) == 3
     got = {int(layer): (int(R), int(r0), int(r1)) for layer, _s, R, r0, r1 in rows}
     assert got == C.DESC_GEOMETRY
-    for layer, sigma, *_ in rows:
-        assert abs(float(sigma) - 1.6 * 2 ** (int(layer) / 3)) < 5e-4
+    assert _one(r"window scale `s_i = 1\.6 \* 2\^\(i/3\)`", spec.text())
+    for layer, scale, *_ in rows:
+        assert abs(float(scale) - 1.6 * 2 ** (int(layer) / 3)) < 5e-4
+        assert C.window_scale(int(layer)) == 1.6 * 2 ** (int(layer) / 3)
     # the descriptor window plus the gradient pixel is the detector margin (REQ-KP-1)
     assert max(R for R, _, _ in got.values()) + 1 == C.MARGIN
 
