@@ -90,7 +90,7 @@ def test_a_band_under_its_guarantee_evicts_whatever_its_score():
     rows, limit = 800, 16  # G = 1
     y = np.array([0] * 16 + [790])
     x = np.arange(17) * 10
-    score = np.array(list(range(100, 116)) + [1])
+    score = np.array([*range(100, 116), 1])
     fate, slot = select(x, y, score, rows, limit, radius=0)
     assert fate[16] == STORED and slot[16] == 0  # the weakest of band 0 was slot 0
     assert fate[0] == OVER_LIMIT

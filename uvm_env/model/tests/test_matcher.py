@@ -43,7 +43,7 @@ class RefMatcher:
                 fate[i] = SUPPRESSED
                 continue
             history.append((X, Y))
-            band = sum(Y >= (k * rows) >> 3 for k in range(1, 8))
+            band = sum((k * rows) >> 3 <= Y for k in range(1, 8))
             if len(held) < cfg.feature_limit:
                 held.append((i, band, score))
                 continue
