@@ -80,9 +80,7 @@ def beats(spec: WorkloadSpec) -> list[Beat]:
         dx, dy = 6 * k, 2 * k
         f = np.ascontiguousarray(big[4 + dy : 4 + dy + spec.height, 4 + dx : 4 + dx + spec.width])
         res = pipe.process(RxFrame(k, k + 1, 0, mosaic_rggb(f)))
-        out.append(Beat.sof(k, k + 1, 0))
-        out.extend(Beat.kp(r) for r in res.records)
-        out.append(Beat.eof())
+        out.extend(res.beats())
     return out
 
 

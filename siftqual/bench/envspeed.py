@@ -108,14 +108,18 @@ async def signal_per_clock(dut: Any) -> None:
         await FallingEdge(dut.clk_i)
         cycles += 1
     dut.reg_we_i.value = 0
+    from siftqual.uvm_env.fastpath.bridge import BEAT_BYTES
+
     raw = Path(p["beats"]).read_bytes()
     frames, cur, k = 0, bytearray(), 0
-    n_beats = len(raw) // 226
+    n_beats = len(raw) // BEAT_BYTES
     while cycles < p["max_cycles"] and frames < p["n_frames"]:
         if k < n_beats:
+            beat = raw[k * BEAT_BYTES : (k + 1) * BEAT_BYTES]
             dut.kp_valid_i.value = 1
-            dut.kp_kind_i.value = raw[k * 226]
-            dut.kp_data_i.value = int.from_bytes(raw[k * 226 + 1 : (k + 1) * 226], "big")
+            dut.kp_kind_i.value = beat[0]
+            dut.kp_score_i.value = int.from_bytes(beat[1:3], "little")
+            dut.kp_data_i.value = int.from_bytes(beat[3:], "big")
         else:
             dut.kp_valid_i.value = 0
         fire = k < n_beats and int(dut.kp_ready_o.value)

@@ -93,6 +93,7 @@ class SignalKpSource:
                 dut.kp_valid_i.value = 1
                 dut.kp_kind_i.value = int(self._cur.kind)
                 dut.kp_data_i.value = beat_data(self._cur)
+                dut.kp_score_i.value = self._cur.score
             elif self._cur is None:
                 dut.kp_valid_i.value = 0
             ready = self._cur is not None and bool(int(dut.kp_ready_o.value))

@@ -60,7 +60,7 @@ def real_image_frames(
             dx, dy = 16 + 3 * s, 16 - 2 * s
             f = np.ascontiguousarray(big[dy : dy + cfg.height, dx : dx + cfg.width])
             res = pipe.process(RxFrame(k, k + 1, k % 3, mosaic_rggb(f)))
-            out.append(frame_beats(res.records, k, k + 1, k % 3))
+            out.append(res.beats())
             k += 1
     return out
 

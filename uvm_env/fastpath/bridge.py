@@ -23,7 +23,8 @@ if TYPE_CHECKING:
     from siftqual.uvm_env.model.match_core import Beat
 
 RECORD_BYTES = 225
-BEAT_BYTES = 1 + RECORD_BYTES
+#: One queued beat: kind byte, score (u16 little-endian), the 1800-bit word MSB first.
+BEAT_BYTES = 1 + 2 + RECORD_BYTES
 #: Large enough for any Ethernet frame the core sends (tx_max_payload <= 2047).
 _MAX_FRAME = 4096
 
@@ -64,11 +65,11 @@ def lib() -> ctypes.CDLL:
 
 
 def encode_beats(beats: Iterable[Beat]) -> bytes:
-    """Beats as the C queue's records: kind byte, then the 1800-bit word MSB first."""
+    """Beats as the C queue's records: kind byte, score, then the 1800-bit word MSB first."""
     parts: list[bytes] = []
     for b in beats:
         kind = int(b.kind)
-        parts.append(bytes((kind,)))
+        parts.append(bytes((kind,)) + b.score.to_bytes(2, "little"))
         if kind == 0:  # KP: the data word is the record's bytes
             parts.append(b.record)
         else:

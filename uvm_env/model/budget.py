@@ -49,8 +49,19 @@ def select(
     """(fate, slot) per keypoint in stream order (REQ-MATCH-2, REQ-MATCH-3).
 
     ``slot`` is the keypoint's slot at the end of the frame, -1 when it is not
-    stored.  Before the bank is full this is one step per keypoint; after, one
-    vector step over the ``limit`` slots per candidate (the victim search).
+    stored.
+    """
+    fate, slot, _ = admissions(x, y, score, rows, limit, radius)
+    return fate, slot
+
+
+def admissions(
+    x: np.ndarray, y: np.ndarray, score: np.ndarray, rows: int, limit: int, radius: int
+) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
+    """``select`` and the writes it makes: (keypoint, slot) per admission, in order.
+
+    Before the bank is full this is one step per keypoint; after, one vector
+    step over the ``limit`` slots per candidate (the victim search).
     """
     n = int(x.shape[0])
     fate = np.where(suppressed(x, y, radius), SUPPRESSED, OVER_LIMIT).astype(np.int64)
@@ -62,6 +73,7 @@ def select(
     s_band = np.zeros(limit, np.int64)
     count = np.zeros(BUDGET_BANDS, np.int64)
     stored = 0
+    log: list[tuple[int, int]] = []
     for i in np.nonzero(fate == OVER_LIMIT)[0].tolist():
         b = int(band[i])
         if stored < limit:
@@ -78,6 +90,7 @@ def select(
                 continue  # the candidate is the weakest: dropped
             count[s_band[slot]] -= 1
         owner[slot] = i
+        log.append((i, slot))
         s_score[slot] = score[i]
         s_band[slot] = b
         count[b] += 1
@@ -85,4 +98,4 @@ def select(
     held = owner[:stored]
     slot_of[held] = np.arange(stored)
     fate[held] = STORED
-    return fate, slot_of
+    return fate, slot_of, log

@@ -93,6 +93,8 @@ class CoreFrame:
     d1: np.ndarray
     j1: np.ndarray
     d2: np.ndarray
+    admitted: list[tuple[int, int]]  #: (beat index in the frame, slot) per bank write
+    inputs: np.ndarray  #: (N, 225) the records of the frame's KP beats, in order
 
 
 @dataclass
@@ -185,7 +187,7 @@ class MatchCore:
         self._count("frames_out")
         self._count("tx_packets", len(packets))
         self._count("tx_bytes", sum(len(p) for p in packets))
-        self.frames.append(CoreFrame(tx, packets, fm.fate, fm.d1, fm.j1, fm.d2))
+        self.frames.append(CoreFrame(tx, packets, fm.fate, fm.d1, fm.j1, fm.d2, fm.admitted, recs))
         return packets
 
 

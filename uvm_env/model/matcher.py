@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.spatial.distance import cdist
 
-from .budget import OVER_LIMIT, STORED, SUPPRESSED, select
+from .budget import OVER_LIMIT, STORED, SUPPRESSED, admissions, select
 from .config import PipelineConfig
 
 __all__ = ["OVER_LIMIT", "STORED", "SUPPRESSED", "FrameMatch", "Matcher", "search", "select"]
@@ -25,6 +25,8 @@ class FrameMatch:
     j1: np.ndarray  #: per stored keypoint: best previous slot (-1 when none)
     d2: np.ndarray  #: per stored keypoint: second distance (-1 when none)
     prev_stored: int
+    #: (input index, slot) of each admission in stream order: the bank writes
+    admitted: list[tuple[int, int]] = field(default_factory=list)
 
 
 def search(cur: np.ndarray, prev: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -63,7 +65,7 @@ class Matcher:
     ) -> FrameMatch:
         """Process the keypoints of one frame (stream order) of ``rows`` rows."""
         cfg = self.cfg
-        fate, slot = select(x, y, score, rows, cfg.feature_limit, cfg.suppress_radius)
+        fate, slot, admitted = admissions(x, y, score, rows, cfg.feature_limit, cfg.suppress_radius)
         held = np.nonzero(slot >= 0)[0]
         stored_idx = held[np.argsort(slot[held])]
         cur = {"x": x[stored_idx], "y": y[stored_idx], "desc": desc[stored_idx]}
@@ -87,4 +89,4 @@ class Matcher:
         self.banks[self.frames % 2] = cur  # frame n overwrites frame n-2
         self.frames += 1
         self.prev_valid = True
-        return FrameMatch(fate, slot, stored_idx, matches, d1, j1, d2, prev_stored)
+        return FrameMatch(fate, slot, stored_idx, matches, d1, j1, d2, prev_stored, admitted)

@@ -17,6 +17,7 @@ from .constants import DESC_LEN, N_OCTAVES
 from .demosaic import demosaic_rggb, rgb_to_grey
 from .descriptor import describe
 from .keypoints import Detections, detect
+from .match_core import Beat
 from .matcher import OVER_LIMIT, SUPPRESSED, FrameMatch, Matcher
 from .pyramid import Octave, build_pyramid
 from .record import pack
@@ -37,6 +38,14 @@ class FrameResult:
     match: FrameMatch  #: matcher decisions (REQ-MATCH)
     tx: TxFrame  #: what goes to the transmitter (REQ-TX-1)
     octaves: list[Octave] | None = field(default=None, repr=False)
+
+    def beats(self) -> list[Beat]:
+        """The frame as the detector streams it to the matcher (REQ-KPS-1): SOF with
+        the sensor's rows, one KP per detection with its score, EOF."""
+        rx = self.rx
+        kps = (Beat.kp(r, int(s)) for r, s in zip(self.records, self.det.score, strict=True))
+        rows = int(self.grey.shape[0])
+        return [Beat.sof(rx.frame_count, rx.block_id, rx.flags, rows), *kps, Beat.eof()]
 
     @property
     def kp_detected(self) -> list[int]:

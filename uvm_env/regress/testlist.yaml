@@ -50,7 +50,7 @@ tests:
     module: test_match_kp_filter
     toplevel: match_kp_filter
     sources: match
-    testcases: [suppression_and_limit, select_corners, malformed_streams, reset_mid_frame]
+    testcases: [suppression_and_limit, select_corners, feature_budget, malformed_streams, reset_mid_frame]
     params: [{LimitMax: 64}]
     seeds: [1, 2]
     profiles: [smoke, nightly]

@@ -97,16 +97,29 @@ def cfg_int(cfg: PipelineConfig) -> int:
 
 
 def kp_beats(
-    frames: list[np.ndarray], meta: list[tuple[int, int, int]] | None = None
+    frames: list[np.ndarray],
+    meta: list[tuple[int, int, int]] | None = None,
+    scores: list[np.ndarray] | None = None,
+    rows: int = 0,
 ) -> list[Beat]:
-    """SOF, KP..., EOF per frame of (N, 225) records (REQ-KPS-1)."""
+    """SOF, KP..., EOF per frame of (N, 225) records (REQ-KPS-1).
+
+    ``scores`` gives each frame's KP scores (0 when left out: the budget then
+    keeps the first ``feature_limit`` candidates); ``rows`` the SOF's rows.
+    """
     beats: list[Beat] = []
     for i, recs in enumerate(frames):
         fc, bid, flags = meta[i] if meta is not None else (i, i + 1, 0)
-        beats.append(Beat.sof(fc, bid, flags))
-        beats.extend(Beat.kp(r) for r in recs)
+        sc = scores[i] if scores is not None else np.zeros(len(recs), np.int64)
+        beats.append(Beat.sof(fc, bid, flags, rows))
+        beats.extend(Beat.kp(r, int(v)) for r, v in zip(recs, sc, strict=True))
         beats.append(Beat.eof())
     return beats
+
+
+def rand_scores(rng: np.random.Generator, n: int, levels: int = 4096) -> np.ndarray:
+    """Scores for ``n`` keypoints; a small ``levels`` makes ties (REQ-MATCH-3's slot rule)."""
+    return rng.integers(0, levels, n).astype(np.int64) * (4096 // levels)
 
 
 async def drive_beats(
@@ -129,6 +142,7 @@ async def drive_beats(
         dut.kp_valid_i.value = 1
         dut.kp_kind_i.value = int(b.kind)
         dut.kp_data_i.value = beat_data(b)
+        dut.kp_score_i.value = b.score
         while True:
             ready = int(dut.kp_ready_o.value)
             if ready and stamps is not None:

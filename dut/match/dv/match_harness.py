@@ -55,7 +55,8 @@ class Stimulus:
 
     def beat(self, beat: Beat) -> None:
         self.ops.append(
-            struct.pack("<BB", 2, int(beat.kind)) + beat_data(beat).to_bytes(225, "big")
+            struct.pack("<BBH", 2, int(beat.kind), beat.score)
+            + beat_data(beat).to_bytes(225, "big")
         )
 
     def idle(self, cycles: int) -> None:
@@ -66,7 +67,7 @@ class Stimulus:
 
     def write(self, path: Path) -> None:
         with open(path, "wb") as f:
-            f.write(b"SQSTIM01" + struct.pack("<II", self.seed, self.stall_percent))
+            f.write(b"SQSTIM02" + struct.pack("<II", self.seed, self.stall_percent))
             f.writelines(self.ops)
             f.write(b"\x00")
 

@@ -41,7 +41,8 @@ class Seen:
 
 
 class Bench:
-    """Emulated engine (random latency, sometimes not ready) and close handshake."""
+    """Emulated banks (the read-back one cycle after fetch_o, as match_top's),
+    engine (random latency, sometimes not ready) and close handshake."""
 
     def __init__(self, dut: Any, seed: int) -> None:
         self.dut = dut
@@ -49,7 +50,12 @@ class Bench:
         self.seen = Seen()
         self.busy = 0  # engine cycles left; res_valid when it reaches 1
         self.close_wait = -1
+        self.bank: dict[tuple[int, int], int] = {}
+        self.fetch: tuple[int, int] | None = None  # read-back due next cycle
         dut.q_ready_i.value = 1
+        dut.fetch_valid_i.value = 0
+        dut.fetch_data_i.value = 0
+        dut.kp_score_i.value = 0
         dut.res_valid_i.value = 0
         dut.close_done_i.value = 0
         dut.kp_valid_i.value = 0
@@ -62,6 +68,8 @@ class Bench:
         self.seen = Seen()
         self.busy = 0
         self.close_wait = -1
+        self.bank = {}
+        self.fetch = None
 
     async def _loop(self) -> None:
         dut, rng = self.dut, self.rng
@@ -73,13 +81,16 @@ class Bench:
             if int(dut.sof_o.value):
                 seen.sofs += 1
             if int(dut.wr_en_o.value):
-                seen.writes.append(
-                    (
-                        int(dut.cur_bank_o.value),
-                        int(dut.wr_slot_o.value),
-                        int(dut.wr_data_o.value),
-                    )
-                )
+                w = (int(dut.cur_bank_o.value), int(dut.wr_slot_o.value), int(dut.wr_data_o.value))
+                seen.writes.append(w)
+                self.bank[w[:2]] = w[2]
+            # Bank read-back: the word of the slot asked for in the previous cycle.
+            dut.fetch_valid_i.value = int(self.fetch is not None)
+            if self.fetch is not None:
+                dut.fetch_data_i.value = self.bank.get(self.fetch, 0)
+            self.fetch = None
+            if int(dut.fetch_o.value):
+                self.fetch = (int(dut.cur_bank_o.value), int(dut.fetch_slot_o.value))
             # Engine: a result pulse ends a search; a new one starts on a handshake.
             dut.res_valid_i.value = int(self.busy == 1)
             if self.busy:
@@ -128,8 +139,9 @@ def expected(beats: list[Beat], cfg: PipelineConfig, limit_max: int) -> tuple[Ma
         exp.closes.append(
             (meta, tx.kp_in, tx.kp_suppressed, tx.kp_over_limit, tx.kp_stored, prev_count, n % 2)
         )
+        for i, s in fr.admitted:
+            exp.writes.append((n % 2, s, match_dv.rec_int(fr.inputs[i])))
         for s, rec in enumerate(tx.records):
-            exp.writes.append((n % 2, s, match_dv.rec_int(rec)))
             if prev_count:
                 exp.queries.append((s, match_dv.rec_int(rec)))
         prev_count = tx.kp_stored
@@ -148,7 +160,11 @@ def frame_records(rng: np.random.Generator, n: int, span: int = 40) -> np.ndarra
 
 
 async def run_stream(
-    bench: Bench, beats: list[Beat], cfg: PipelineConfig, seed: int, gap: float = 0.3
+    bench: Bench,
+    beats: list[Beat],
+    cfg: PipelineConfig,
+    seed: int,
+    gap: float = 0.3,
 ) -> None:
     """Reset, stream ``beats``, compare everything with the model."""
     dut = bench.dut
@@ -161,12 +177,17 @@ async def run_stream(
     bench.clear()
     clock.release_reset(dut)
     await FallingEdge(dut.clk_i)
-    # A beat waits for the emulated engine (up to 6 cycles, ready 80 %) and the gaps.
-    watchdog.expect(watchdog.bound(len(beats) * 10 / (1 - gap) + 20), f"{len(beats)} beats")
+    # A beat waits for the budget's scan (feature_limit slots once full), the read-back
+    # and the emulated engine (up to 6 cycles, ready 80 %), and the gaps.
+    per_beat = (14 + cfg.feature_limit) / (1 - gap)
+    watchdog.expect(watchdog.bound(len(beats) * per_beat + 20), f"{len(beats)} beats")
     await match_dv.drive_beats(dut, beats, random.Random(seed), gap)
+    _, exp = expected(beats, cfg, limit_max)
+    # The last frame's searches run after its EOF (the watchdog bounds them too).
+    while len(bench.seen.closes) < len(exp.closes) or not int(dut.kp_ready_o.value):
+        await FallingEdge(dut.clk_i)
     for _ in range(20):
         await FallingEdge(dut.clk_i)
-    _, exp = expected(beats, cfg, limit_max)
     got = bench.seen
     for k, (g, e) in enumerate(zip(got.closes, exp.closes, strict=False)):
         assert g == e, f"frame {k}: close (meta, in, supp, over, stored, prev, bank) {g} != {e}"
@@ -199,9 +220,9 @@ async def suppression_and_limit(dut) -> None:  # noqa: ANN001
 @watchdog.test()
 async def select_corners(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-2, REQ-MATCH-3: distance exactly r and r+1 in x, y and diagonal (r^2
-    boundary: (3,4) at r = 5 suppressed, (4,4) not); the history holds 16 stored
-    keypoints, not suppressed ones; once full, the frozen history still suppresses;
-    exactly the limit; everything suppressed."""
+    boundary: (3,4) at r = 5 suppressed, (4,4) not); the history holds the last 16
+    candidates, not suppressed ones, also once the bank is full; exactly the limit;
+    everything suppressed."""
     await clock.start(dut)
     bench = Bench(dut, 2)
     rng = np.random.default_rng(2)
@@ -221,7 +242,7 @@ async def select_corners(dut) -> None:  # noqa: ANN001
     x = np.array([base + a for a, _ in pts]) % 2048
     y = np.array([b for _, b in pts])
     recs = match_dv.records(match_dv.rand_desc(rng, len(pts)), x, y, rng)
-    fate, _ = select(x, y, 30, 5)
+    fate, _ = select(x, y, np.zeros(len(x), np.int64), 0, 30, 5)
     assert fate[1] == 1 and fate[3] == 1 and fate[2] == 0
     assert fate[-2] == 1 and fate[-1] == 0
     cfg = PipelineConfig(width=256, height=192, suppress_radius=5, feature_limit=30)
@@ -237,6 +258,30 @@ async def select_corners(dut) -> None:  # noqa: ANN001
     pile = match_dv.records(match_dv.rand_desc(rng, 20), np.full(20, 7), np.full(20, 9), rng)
     cfg = PipelineConfig(width=256, height=192, suppress_radius=1, feature_limit=64)
     await run_stream(bench, match_dv.kp_beats([pile, pile]), cfg, seed=3)
+
+
+@watchdog.test()
+async def feature_budget(dut) -> None:  # noqa: ANN001
+    """REQ-MATCH-3, REQ-KPS-1: random scores (with ties) over 8 bands of rows; every
+    limit from 1 to LimitMax; bands starved, crowded and empty; the victim, the
+    guarantee, the slot writes and the read-back order equal the model's."""
+    await clock.start(dut)
+    bench = Bench(dut, 7)
+    rng = np.random.default_rng(7)
+    limit_max = build.params()["LimitMax"]
+    cases = [(1, 0), (16, 192), (17, 1088), (40, 192), (limit_max, 1088), (33, 0), (64, 2048)]
+    for k, (limit, rows) in enumerate(cases):
+        frames, scores = [], []
+        for _ in range(3):
+            n = int(rng.integers(limit // 2, 2 * limit + 20))
+            # most keypoints in the top rows, a few below, some bands empty
+            y = np.minimum((rng.random(n) ** 2 * max(rows, 64)).astype(np.int64), 2047)
+            x = rng.integers(0, 2048, n)
+            frames.append(match_dv.records(match_dv.rand_desc(rng, n), x, y, rng))
+            scores.append(match_dv.rand_scores(rng, n, levels=[4096, 16][k % 2]))
+        cfg = PipelineConfig(width=256, height=192, suppress_radius=k % 3, feature_limit=limit)
+        beats = match_dv.kp_beats(frames, scores=scores, rows=rows)
+        await run_stream(bench, beats, cfg, seed=k)
 
 
 @watchdog.test()

@@ -222,9 +222,7 @@ def image_stream(
     for k, (dx, dy) in enumerate(shifts):
         f = np.ascontiguousarray(big[20 + dy : 20 + dy + H, 40 + dx : 40 + dx + W])
         res = pipe.process(RxFrame(k, block0 + k, k % 3, mosaic_rggb(f)))
-        beats.append(Beat.sof(k, block0 + k, k % 3))
-        beats.extend(Beat.kp(r) for r in res.records)
-        beats.append(Beat.eof())
+        beats.extend(res.beats())
         matches.append(res.tx.matches)
     return beats, matches
 

@@ -2,36 +2,38 @@
 //
 // * Framing and repair, REQ-KPS-1/2: a KP or EOF outside a frame and a
 //   reserved beat are dropped and counted; a SOF inside a frame first
-//   closes that frame like an EOF (the SOF waits in the input register
-//   meanwhile), then opens the new one.
-// * Suppression, REQ-MATCH-2: against the last SuppDepth keypoints stored
-//   in this frame.  With r <= 15, |dx| > r already gives dx^2 > r^2, so
-//   each comparator only squares 4-bit magnitudes; the result is the exact
-//   (X-Xs)^2 + (Y-Ys)^2 <= r^2 of the SPEC.
-// * Limit and slot assignment, REQ-MATCH-3 (suppression tested first), the
-//   write of the stored record into the current bank, and the hand-off of
-//   the record to match_engine when there is a previous frame to search.
+//   closes that frame like an EOF (its metadata waits in pend meanwhile),
+//   then opens the new one.
+// * Suppression, REQ-MATCH-2: against the last SuppDepth candidates (the
+//   keypoints not suppressed) of this frame.  With r <= 15, |dx| > r already
+//   gives dx^2 > r^2, so each comparator only squares 4-bit magnitudes; the
+//   result is the exact (X-Xs)^2 + (Y-Ys)^2 <= r^2 of the SPEC.
+// * Feature budget, REQ-MATCH-3: match_budget decides each candidate's
+//   slot (or its drop); an admitted record is written into the current bank.
+// * Search, REQ-MATCH-5..8: at EOF, when there is a previous frame, every
+//   held slot in order is read back from the current bank (the fetch port,
+//   shared with match_tx in match_top) into the input register and handed to
+//   match_engine; its matches reach the FIFO in slot order.  The search
+//   waits for EOF because the budget may still replace a slot until then.
 // * Banks, REQ-MATCH-1: frame n lives in bank n mod 2; after a frame's
 //   close (its packets sent) the banks swap, prev_valid is set and
 //   prev_count becomes the frame's stored count.
 //
 // One beat at a time: kp_ready_o is high only while the input register is
-// empty, so a beat is decided in the cycle after it is accepted; a stored
-// keypoint with a previous frame keeps the register (and kp_ready_o low)
-// until the engine has searched it, which is why match_engine may read the
-// query from q_record_o without latching it.  Decisions read the frame
-// configuration cfg_i, which match_regs samples on sof_o (a SOF opening a
-// frame): it is stable from the cycle after, before the next beat can be
-// decided.
+// empty.  Decisions read the frame configuration cfg_i, which match_regs
+// samples on sof_o (a SOF opening a frame): it is stable from the cycle
+// after, before the next beat can be decided.
 //
-// Tmr = 1 (REQ-HARD-1): every flop but the 1800-bit input register data_q
+// Tmr = 1 (REQ-HARD-1): every flop but the input register data_q/score_q
 // (datapath, REQ-HARD-2) is a prim_tmr_reg: the FSM, the frame counters,
-// the bank state, the frame metadata and the suppression history.
+// the bank state, the frame metadata and the suppression history; Ecc = 1
+// protects the budget's side RAM (match_budget).
 module match_kp_filter
   import match_pkg::*;
 #(
   parameter int unsigned LimitMax = 4096,
   parameter bit          Tmr = 1'b0,
+  parameter bit          Ecc = 1'b0,
   localparam int unsigned CntW = $clog2(LimitMax + 1),
   localparam int unsigned SlotW = $clog2(LimitMax)
 ) (
@@ -42,6 +44,7 @@ module match_kp_filter
   output logic             kp_ready_o,
   input  logic [1:0]       kp_kind_i,
   input  record_t          kp_data_i,
+  input  logic [ScoreW-1:0] kp_score_i,
   // Frame configuration, sampled by match_regs on sof_o
   input  cfg_t             cfg_i,
   output logic             sof_o,
@@ -49,6 +52,11 @@ module match_kp_filter
   output logic             wr_en_o,
   output logic [SlotW-1:0] wr_slot_o,
   output record_t          wr_data_o,
+  // Read-back of a held record from the current bank (at EOF)
+  output logic             fetch_o,
+  output logic [SlotW-1:0] fetch_slot_o,
+  input  logic             fetch_valid_i,
+  input  record_t          fetch_data_i,
   // Search in the previous bank
   output logic             q_valid_o,
   input  logic             q_ready_i,
@@ -70,29 +78,39 @@ module match_kp_filter
   // Status
   output logic             frame_open_o,
   output logic             stream_err_o,
+  output logic             side_corr_o,
+  output logic             side_uncorr_o,
+  output logic             side_sweep_o,
   output logic             tmr_err_o
 );
 
   typedef enum logic [2:0] {
     StIdle,    // input register empty, kp_ready_o high
     StBeat,    // decide the beat in the input register
-    StQuery,   // hand the stored keypoint to the engine
+    StBudget,  // wait for match_budget's decision on a candidate
+    StFetch,   // read back held slot s from the current bank
+    StLoad,    // its record arrives in the input register
+    StQuery,   // hand it to the engine
     StSearch,  // wait for the engine's result
-    StClose    // wait for the frame's packets; a SOF waits here too
+    StClose    // wait for the frame's packets
   } state_e;
 
   state_e state_q, state_d;
   kind_e kind_q, kind_d;
   record_t data_q;
+  logic [ScoreW-1:0] score_q;
   logic open_q, open_d;
   frame_meta_t meta_q, meta_d;
-  logic [CntW-1:0] stored_q, stored_d;
+  logic pend_q, pend_d;  // a SOF closed the frame: its frame opens after the close
+  frame_meta_t pend_meta_q, pend_meta_d;
+  logic [RowsW-1:0] pend_rows_q, pend_rows_d;
+  logic [CntW-1:0] srch_q, srch_d;  // slot being searched at EOF
   logic [31:0] kp_in_q, kp_sup_q, kp_over_q, kp_in_d, kp_sup_d, kp_over_d;
   logic cur_bank_q, prev_valid_q, cur_bank_d, prev_valid_d;
   logic [CntW-1:0] prev_count_q, prev_count_d;
   logic stream_err_d;
 
-  // Suppression history, entry 0 the most recent stored keypoint.
+  // Suppression history, entry 0 the most recent candidate.
   logic [SuppDepth-1:0] hist_v_q, hist_v_d;
   logic [SuppDepth-1:0][CoordW-1:0] hist_x_q, hist_y_q, hist_x_d, hist_y_d;
 
@@ -121,35 +139,75 @@ module match_kp_filter
                      ({1'b0, dx2} + {1'b0, dy2} <= {1'b0, r2});
   end
 
-  logic suppressed, full, search;
+  logic suppressed, search;
   assign suppressed = (cfg_i.suppress_radius != '0) & (|near);
-  assign full       = (stored_q >= CntW'(cfg_i.feature_limit));
   assign search     = prev_valid_q & (prev_count_q != '0);
 
-  logic accept, beat_kp, store, open_beat;
-  assign accept    = kp_valid_i & kp_ready_o;
-  assign beat_kp   = (state_q == StBeat) & (kind_q == KindKp) & open_q;
-  assign store     = beat_kp & ~suppressed & ~full;
+  logic accept, candidate, open_now, open_after;
+  assign accept     = kp_valid_i & kp_ready_o;
+  assign candidate  = (state_q == StBeat) & (kind_q == KindKp) & open_q & ~suppressed;
   // A SOF that opens a frame: straight away, or after closing the old one.
-  assign open_beat = ((state_q == StBeat) & (kind_q == KindSof) & ~open_q) |
-                     ((state_q == StClose) & close_done_i & (kind_q == KindSof));
+  assign open_now   = (state_q == StBeat) & (kind_q == KindSof) & ~open_q;
+  assign open_after = (state_q == StClose) & close_done_i & pend_q;
+
+  // ---- Feature budget -------------------------------------------------------
+
+  logic b_done, b_admit, b_drop, b_tmr_err;
+  logic [SlotW-1:0] b_slot;
+  logic [CntW-1:0] stored_q;
+
+  match_budget #(
+    .LimitMax(LimitMax),
+    .Tmr     (Tmr),
+    .Ecc     (Ecc)
+  ) u_budget (
+    .clk_i,
+    .rst_ni,
+    .start_i     (open_now | open_after),
+    .rows_i      (open_now ? data_q[RowsLsb+:RowsW] : pend_rows_q),
+    .limit_i     (CntW'(cfg_i.feature_limit)),
+    .cand_valid_i(candidate),
+    .cand_y_i    (y),
+    .cand_score_i(score_q),
+    .done_o      (b_done),
+    .admit_o     (b_admit),
+    .drop_o      (b_drop),
+    .slot_o      (b_slot),
+    .stored_o    (stored_q),
+    .corr_o      (side_corr_o),
+    .uncorr_o    (side_uncorr_o),
+    .sweep_o     (side_sweep_o),
+    .tmr_err_o   (b_tmr_err)
+  );
 
   function automatic logic [31:0] sat_inc(logic [31:0] v);
     return (v == '1) ? v : v + 1'b1;
   endfunction
 
+  // The input register: a beat, or at EOF a held record read back.
   always_ff @(posedge clk_i) begin
     if (accept) begin
-      data_q <= kp_data_i;
+      data_q  <= kp_data_i;
+      score_q <= kp_score_i;
+    end else if (state_q == StLoad && fetch_valid_i) begin
+      data_q <= fetch_data_i;
     end
   end
+
+  // After EOF: search every held slot when there is a previous frame.
+  function automatic state_e after_eof(logic s, logic [CntW-1:0] n);
+    return (s && n != '0) ? StFetch : StClose;
+  endfunction
 
   always_comb begin
     state_d      = state_q;
     kind_d       = kind_q;
     open_d       = open_q;
     meta_d       = meta_q;
-    stored_d     = stored_q;
+    pend_d       = pend_q;
+    pend_meta_d  = pend_meta_q;
+    pend_rows_d  = pend_rows_q;
+    srch_d       = srch_q;
     kp_in_d      = kp_in_q;
     kp_sup_d     = kp_sup_q;
     kp_over_d    = kp_over_q;
@@ -170,6 +228,7 @@ module match_kp_filter
       end
       StBeat: begin
         state_d = StIdle;
+        srch_d  = '0;
         unique case (kind_q)
           KindKp: begin
             if (!open_q) begin
@@ -178,13 +237,8 @@ module match_kp_filter
               kp_in_d = sat_inc(kp_in_q);
               if (suppressed) begin
                 kp_sup_d = sat_inc(kp_sup_q);
-              end else if (full) begin
-                kp_over_d = sat_inc(kp_over_q);
               end else begin
-                stored_d = stored_q + 1'b1;
-                if (search) begin
-                  state_d = q_ready_i ? StSearch : StQuery;
-                end
+                state_d = StBudget;
               end
             end
           end
@@ -193,18 +247,35 @@ module match_kp_filter
               stream_err_d = 1'b1;
             end else begin
               open_d  = 1'b0;
-              state_d = StClose;
+              state_d = after_eof(search, stored_q);
             end
           end
           KindSof: begin
             if (open_q) begin
               stream_err_d = 1'b1;
               open_d       = 1'b0;
-              state_d      = StClose;
+              pend_d       = 1'b1;
+              pend_meta_d  = data_q[$bits(frame_meta_t)-1:0];
+              pend_rows_d  = data_q[RowsLsb+:RowsW];
+              state_d      = after_eof(search, stored_q);
             end
           end
           default: stream_err_d = 1'b1;  // reserved kind
         endcase
+      end
+      StBudget: begin
+        if (b_done) begin
+          state_d = StIdle;
+          if (b_drop) begin
+            kp_over_d = sat_inc(kp_over_q);
+          end
+        end
+      end
+      StFetch: state_d = StLoad;
+      StLoad: begin
+        if (fetch_valid_i) begin
+          state_d = StQuery;
+        end
       end
       StQuery: begin
         if (q_ready_i) begin
@@ -213,7 +284,8 @@ module match_kp_filter
       end
       StSearch: begin
         if (res_valid_i) begin
-          state_d = StIdle;
+          srch_d  = srch_q + 1'b1;
+          state_d = (srch_q + 1'b1 == stored_q) ? StClose : StFetch;
         end
       end
       StClose: begin
@@ -222,12 +294,13 @@ module match_kp_filter
           cur_bank_d   = ~cur_bank_q;
           prev_valid_d = 1'b1;
           prev_count_d = stored_q;
+          pend_d       = 1'b0;
         end
       end
       default: state_d = StIdle;
     endcase
 
-    if (store) begin
+    if (candidate) begin
       hist_v_d    = {hist_v_q[SuppDepth-2:0], 1'b1};
       hist_x_d[0] = x;
       hist_y_d[0] = y;
@@ -237,10 +310,9 @@ module match_kp_filter
       end
     end
 
-    if (open_beat) begin
+    if (open_now || open_after) begin
       open_d    = 1'b1;
-      meta_d    = data_q[$bits(frame_meta_t)-1:0];
-      stored_d  = '0;
+      meta_d    = open_now ? data_q[$bits(frame_meta_t)-1:0] : pend_meta_q;
       kp_in_d   = '0;
       kp_sup_d  = '0;
       kp_over_d = '0;
@@ -253,7 +325,7 @@ module match_kp_filter
   // One prim_tmr_reg per fault-site class and structure
   // (fault_injection/sites.py): the filter's control state (the FSM at the
   // low end, so its bits are the register's bit 0 up) and the suppression
-  // history.
+  // history; the budget's own state is in match_budget.
 
   typedef struct packed {
     logic            stream_err;
@@ -263,7 +335,10 @@ module match_kp_filter
     logic [31:0]     kp_over;
     logic [31:0]     kp_sup;
     logic [31:0]     kp_in;
-    logic [CntW-1:0] stored;
+    logic [CntW-1:0] srch;
+    logic [RowsW-1:0] pend_rows;
+    frame_meta_t     pend_meta;
+    logic            pend;
     frame_meta_t     meta;
     logic            open;
     kind_e           kind;
@@ -280,7 +355,10 @@ module match_kp_filter
   assign ctrl_d.kp_over    = kp_over_d;
   assign ctrl_d.kp_sup     = kp_sup_d;
   assign ctrl_d.kp_in      = kp_in_d;
-  assign ctrl_d.stored     = stored_d;
+  assign ctrl_d.srch       = srch_d;
+  assign ctrl_d.pend_rows  = pend_rows_d;
+  assign ctrl_d.pend_meta  = pend_meta_d;
+  assign ctrl_d.pend       = pend_d;
   assign ctrl_d.meta       = meta_d;
   assign ctrl_d.open       = open_d;
   assign ctrl_d.kind       = kind_d;
@@ -304,7 +382,10 @@ module match_kp_filter
   assign kp_over_q    = ctrl_q.kp_over;
   assign kp_sup_q     = ctrl_q.kp_sup;
   assign kp_in_q      = ctrl_q.kp_in;
-  assign stored_q     = ctrl_q.stored;
+  assign srch_q       = ctrl_q.srch;
+  assign pend_rows_q  = ctrl_q.pend_rows;
+  assign pend_meta_q  = ctrl_q.pend_meta;
+  assign pend_q       = ctrl_q.pend;
   assign meta_q       = ctrl_q.meta;
   assign open_q       = ctrl_q.open;
   assign kind_q       = ctrl_q.kind;
@@ -338,19 +419,21 @@ module match_kp_filter
   assign hist_x_q = hist_q.x;
   assign hist_v_q = hist_q.v;
 
-  assign tmr_err_o = ctrl_mm | hist_mm;
+  assign tmr_err_o = ctrl_mm | hist_mm | b_tmr_err;
 
   assign kp_ready_o   = (state_q == StIdle);
-  assign sof_o        = open_beat;
+  assign sof_o        = open_now | open_after;
 
-  assign wr_en_o      = store;
-  assign wr_slot_o    = stored_q[SlotW-1:0];
+  assign wr_en_o      = (state_q == StBudget) & b_done & b_admit;
+  assign wr_slot_o    = b_slot;
   assign wr_data_o    = data_q;
 
-  assign q_valid_o    = (store & search) | (state_q == StQuery);
+  assign fetch_o      = (state_q == StFetch);
+  assign fetch_slot_o = srch_q[SlotW-1:0];
+
+  assign q_valid_o    = (state_q == StQuery);
   assign q_record_o   = data_q;
-  // The slot counter has moved on by the time a waiting query is accepted.
-  assign q_slot_o     = (state_q == StQuery) ? SlotW'(stored_q - 1'b1) : stored_q[SlotW-1:0];
+  assign q_slot_o     = srch_q[SlotW-1:0];
 
   assign cur_bank_o   = cur_bank_q;
   assign prev_valid_o = prev_valid_q;
@@ -394,7 +477,7 @@ module match_kp_filter
       q_valid_o && !q_ready_i |=> q_valid_o && $stable({q_record_o, q_slot_o}))
     else $error("match_kp_filter: query dropped or changed while not accepted");
   State_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
-      state_q inside {StIdle, StBeat, StQuery, StSearch, StClose})
+      state_q inside {StIdle, StBeat, StBudget, StFetch, StLoad, StQuery, StSearch, StClose})
     else $error("match_kp_filter: illegal state %0d", state_q);
   // Never more stored keypoints than slots.
   Stored_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)

@@ -14,6 +14,9 @@ package match_pkg;
   // L1 distance of two descriptors: at most 136 * 8191 < 2^21.
   localparam int unsigned DistW = 21;
   localparam int unsigned SuppDepth = 16;  // REQ-MATCH-2
+  // Keypoint score |v| and the frame's rows, REQ-KPS-1 (|v| <= 4080, H <= 2048).
+  localparam int unsigned ScoreW = 12;
+  localparam int unsigned RowsW = 12;
 
   typedef logic [RecordW-1:0] record_t;
 
@@ -25,12 +28,14 @@ package match_pkg;
     KindRsv = 2'd3
   } kind_e;
 
-  // Frame metadata carried by SOF (kp_data_i[47:0]).
+  // Frame metadata carried by SOF (kp_data_i[47:0]); the frame's rows follow
+  // in kp_data_i[59:48].
   typedef struct packed {
     logic [15:0] frame_count;
     logic [15:0] block_id;
     logic [15:0] flags;
   } frame_meta_t;
+  localparam int unsigned RowsLsb = 48;
 
   // Configuration registers, REQ-SYS-3 / REQ-REG-1 (already saturated); the
   // layout is generated from dut/regs/match.rdl.

@@ -47,6 +47,7 @@ module match_top
   output logic               kp_ready_o,
   input  logic [1:0]         kp_kind_i,
   input  logic [RecordW-1:0] kp_data_i,
+  input  logic [ScoreW-1:0]  kp_score_i,
   // Ethernet frames out, AXI4-Stream 8 bit
   output logic [7:0]         eth_tdata_o,
   output logic               eth_tvalid_o,
@@ -124,9 +125,13 @@ module match_top
 
   logic filter_tmr_err, engine_tmr_err, fifo_tmr_err, tx_tmr_err, top_tmr_err;
 
+  logic fetch, side_corr, side_uncorr, side_sweep;
+  logic [SlotW-1:0] fetch_slot;
+
   match_kp_filter #(
     .LimitMax(LimitMax),
-    .Tmr     (Tmr)
+    .Tmr     (Tmr),
+    .Ecc     (Ecc)
   ) u_filter (
     .clk_i,
     .rst_ni,
@@ -134,11 +139,16 @@ module match_top
     .kp_ready_o,
     .kp_kind_i,
     .kp_data_i,
+    .kp_score_i,
     .cfg_i          (cfg),
     .sof_o          (sof),
     .wr_en_o        (wr_en),
     .wr_slot_o      (wr_slot),
     .wr_data_o      (wr_data),
+    .fetch_o        (fetch),
+    .fetch_slot_o   (fetch_slot),
+    .fetch_valid_i  (rec_valid_q),
+    .fetch_data_i   (rec_data),
     .q_valid_o      (q_valid),
     .q_ready_i      (q_ready),
     .q_record_o     (q_record),
@@ -156,6 +166,9 @@ module match_top
     .kp_stored_o    (f_stored),
     .frame_open_o   (frame_open),
     .stream_err_o   (stream_err),
+    .side_corr_o    (side_corr),
+    .side_uncorr_o  (side_uncorr),
+    .side_sweep_o   (side_sweep),
     .tmr_err_o      (filter_tmr_err)
   );
 
@@ -163,8 +176,14 @@ module match_top
 
   logic                  eng_rd_en;
   logic [RowW-1:0]       eng_rd_row;
-  logic rec_req, rec_valid_q;
-  logic [SlotW-1:0]      rec_slot;
+  logic rec_req, rec_valid_q, tx_rec_req;
+  logic [SlotW-1:0]      rec_slot, tx_rec_slot;
+
+  // Single records of the current bank: the filter's read-back of held
+  // slots for the search at EOF, then match_tx's; never both (the filter
+  // closes the frame, which starts match_tx, after its last search).
+  assign rec_req  = fetch | tx_rec_req;
+  assign rec_slot = fetch ? fetch_slot : tx_rec_slot;
   record_t [P-1:0]       rd_data;
   logic [AddrW-1:0] raddr, waddr;
   logic [WayW-1:0] rec_way_q;
@@ -176,7 +195,8 @@ module match_top
   endfunction
 
   assign waddr = {cur_bank, slot_row(wr_slot)};
-  // The engine reads the previous bank, match_tx the current one; never both.
+  // The engine reads the previous bank, the record reads the current one;
+  // never both.
   assign raddr = eng_rd_en ? {~cur_bank, eng_rd_row} : {cur_bank, slot_row(rec_slot)};
 
   logic [P-1:0] way_corr, way_uncorr, way_sweep, way_tmr_err;
@@ -378,8 +398,8 @@ module match_top
     .frame_end_i(fend),
     .busy_o     (tx_busy),
     .done_o     (tx_done),
-    .rec_req_o  (rec_req),
-    .rec_slot_o (rec_slot),
+    .rec_req_o  (tx_rec_req),
+    .rec_slot_o (tx_rec_slot),
     .rec_valid_i(rec_valid_q),
     .rec_data_i (rec_data),
     .m_valid_i  (m_valid),
@@ -398,8 +418,8 @@ module match_top
 
   // Events of this cycle: one per RAM word corrected / found uncorrectable.
   always_comb begin
-    ecc_corr_n   = 8'(fifo_corr);
-    ecc_uncorr_n = 8'(fifo_uncorr);
+    ecc_corr_n   = 8'(fifo_corr) + 8'(side_corr);
+    ecc_uncorr_n = 8'(fifo_uncorr) + 8'(side_uncorr);
     for (int unsigned w = 0; w < P; w++) begin
       ecc_corr_n   = ecc_corr_n + 8'(way_corr[w]);
       ecc_uncorr_n = ecc_uncorr_n + 8'(way_uncorr[w]);
@@ -414,7 +434,7 @@ module match_top
 
   logic unused_top;
   assign unused_top = ^{unused_d1, unused_d2, unused_j1, unused_fifo, unused_empty, tx_busy,
-                        rec_way_q, way_sweep};
+                        rec_way_q, way_sweep, side_sweep};
 
   // ---- Checks ---------------------------------------------------------------
 

@@ -19,10 +19,12 @@
 namespace {
 
 constexpr int kRecordBytes = 225;             // one 1800-bit kp_data word, MSB first
-constexpr int kBeatBytes = 1 + kRecordBytes;  // kind byte, then the word
+// Kind byte, the KP score (u16, little-endian), then the word.
+constexpr int kBeatBytes = 1 + 2 + kRecordBytes;
 
 struct Beat {
   uint8_t kind;
+  uint16_t score;
   uint8_t data[kRecordBytes];
   uint64_t barrier;  // register ops queued before this beat
 };
@@ -71,7 +73,7 @@ extern "C" {
 
 // ---- DPI-C (called from match_tb_top) ---------------------------------------
 
-int sq_kp_next(int fire, int* kind, svBitVecVal* data) {
+int sq_kp_next(int fire, int* kind, int* score, svBitVecVal* data) {
   ++g.dpi_calls;
   if (fire) {
     ++g.kp_accepted;
@@ -81,6 +83,7 @@ int sq_kp_next(int fire, int* kind, svBitVecVal* data) {
   const Beat& b = g.kp_q.front();
   if (g.reg_issued < b.barrier) return 0;
   *kind = b.kind;
+  *score = b.score;
   // Big-endian bytes into 32-bit words, word 0 = bits 31..0.
   constexpr int kWords = (kRecordBytes * 8 + 31) / 32;
   for (int w = 0; w < kWords; ++w) data[w] = 0;
@@ -145,12 +148,15 @@ void sq_clear() {
   g.dpi_calls = calls;
 }
 
-// n beats of kBeatBytes each: kind, then the 225-byte data word MSB first.
+// n beats of kBeatBytes each: kind, score (u16 little-endian), then the
+// 225-byte data word MSB first.
 void sq_kp_push(const uint8_t* buf, size_t n) {
   for (size_t i = 0; i < n; ++i) {
+    const uint8_t* beat = buf + i * kBeatBytes;
     Beat b;
-    b.kind = buf[i * kBeatBytes];
-    std::memcpy(b.data, buf + i * kBeatBytes + 1, kRecordBytes);
+    b.kind = beat[0];
+    b.score = static_cast<uint16_t>(beat[1] | (beat[2] << 8));
+    std::memcpy(b.data, beat + 3, kRecordBytes);
     b.barrier = g.reg_queued;
     g.kp_q.push_back(b);
   }

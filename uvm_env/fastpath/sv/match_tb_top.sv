@@ -22,7 +22,7 @@ module match_tb_top #(
 
   // Returns 1 with a beat loaded, 0 when beats wait behind register writes,
   // -1 when the queue is empty.  fire: the previous beat was accepted.
-  import "DPI-C" function int sq_kp_next(input int fire, output int kind,
+  import "DPI-C" function int sq_kp_next(input int fire, output int kind, output int score,
                                          output bit [RecordW-1:0] data);
   // Returns 1 when this byte closed a frame (tlast).
   import "DPI-C" function int sq_eth_byte(input int data, input int last);
@@ -52,6 +52,7 @@ module match_tb_top #(
   logic               kp_valid = 1'b0, kp_ready;
   logic [1:0]         kp_kind = '0;
   logic [RecordW-1:0] kp_data = '0;
+  logic [ScoreW-1:0]  kp_score = '0;
   logic [7:0]         eth_tdata;
   logic               eth_tvalid, eth_tlast;
   logic               eth_tready = 1'b1;
@@ -69,6 +70,7 @@ module match_tb_top #(
     .kp_ready_o  (kp_ready),
     .kp_kind_i   (kp_kind),
     .kp_data_i   (kp_data),
+    .kp_score_i  (kp_score),
     .eth_tdata_o (eth_tdata),
     .eth_tvalid_o(eth_tvalid),
     .eth_tready_i(eth_tready),
@@ -83,7 +85,7 @@ module match_tb_top #(
   logic rd_s1 = 1'b0, rd_s2 = 1'b0;  // a read issued one / two edges ago
 
   always @(posedge clk_i) begin : tb
-    int                 got, kind, we, addr, wdata;
+    int                 got, kind, score, we, addr, wdata;
     bit [RecordW-1:0]   data;
     logic               fire;
     cycles <= cycles + 64'd1;
@@ -100,12 +102,13 @@ module match_tb_top #(
       // earlier edge, so the write lands before the frame samples the registers.
       fire = kp_valid && kp_ready;
       if (!kp_valid || fire) begin
-        got = sq_kp_next(int'(fire), kind, data);
+        got = sq_kp_next(int'(fire), kind, score, data);
         kp_valid  <= got == 1;
         src_empty <= got == -1;
         if (got == 1) begin
           kp_kind <= kind[1:0];
           kp_data <= data;
+          kp_score <= score[ScoreW-1:0];
         end
       end
 

@@ -6,9 +6,10 @@
 // frame and a register dump to a binary result file.  `siftqual sim` and
 // `make bench` drive it; the pyuvm environment measures itself against it.
 //
-// Stimulus file (little-endian): "SQSTIM01", u32 seed, u32 stall_percent,
-// then ops: 1 REG_WRITE u8 addr u32 data | 2 BEAT u8 kind, 225 bytes (the
-// 1800-bit kp_data word, most significant byte first) | 3 IDLE u32 cycles |
+// Stimulus file (little-endian): "SQSTIM02", u32 seed, u32 stall_percent,
+// then ops: 1 REG_WRITE u8 addr u32 data | 2 BEAT u8 kind, u16 score (the
+// kp_score_i of a KP), 225 bytes (the 1800-bit kp_data word, most
+// significant byte first) | 3 IDLE u32 cycles |
 // 4 RESET u32 cycles | 0 END.
 // Result file: "SQRES001", then records: 'P' u32 len, bytes (an Ethernet
 // frame) | 'S' u64 cycle (a SOF accepted) | 'E' u64 cycle (a FRAME_END

@@ -33,8 +33,8 @@ constexpr uint32_t kStatusAddr = 0x68;
 // One REQ-REC-1 record: the 1800-bit kp_data word, most significant byte first.
 constexpr int kRecordBytes = 225;
 
-// One stimulus op: 1 REG_WRITE (addr, value) | 2 BEAT (kind, data) |
-// 3 IDLE (cycles in value) | 4 RESET (cycles in value).
+// One stimulus op: 1 REG_WRITE (addr, value) | 2 BEAT (kind, score in value,
+// data) | 3 IDLE (cycles in value) | 4 RESET (cycles in value).
 struct Op {
   uint8_t code;
   uint8_t kind_or_addr;
@@ -56,7 +56,7 @@ inline StimulusError load_stimulus(const char* path, std::vector<Op>* ops, uint3
   FILE* f = fopen(path, "rb");
   if (!f) return StimulusError::kOpen;
   char magic[8];
-  if (!read_exact(f, magic, 8) || memcmp(magic, "SQSTIM01", 8) != 0 || !read_exact(f, seed, 4) ||
+  if (!read_exact(f, magic, 8) || memcmp(magic, "SQSTIM02", 8) != 0 || !read_exact(f, seed, 4) ||
       !read_exact(f, stall, 4)) {
     fclose(f);
     return StimulusError::kNotStimulus;
@@ -67,9 +67,13 @@ inline StimulusError load_stimulus(const char* path, std::vector<Op>* ops, uint3
     bool ok = true;
     switch (op.code) {
       case 1: ok = read_exact(f, &op.kind_or_addr, 1) && read_exact(f, &op.value, 4); break;
-      case 2:
-        ok = read_exact(f, &op.kind_or_addr, 1) && read_exact(f, op.data, kRecordBytes);
+      case 2: {
+        uint16_t score = 0;
+        ok = read_exact(f, &op.kind_or_addr, 1) && read_exact(f, &score, 2) &&
+             read_exact(f, op.data, kRecordBytes);
+        op.value = score;
         break;
+      }
       case 3:
       case 4: ok = read_exact(f, &op.value, 4); break;
       default: ok = false;
@@ -140,6 +144,7 @@ inline void drive_inputs(Vmatch_top* top, const std::vector<Op>& ops, Rng& rng,
         break;
       case 2:
         top->kp_kind_i = op.kind_or_addr;
+        top->kp_score_i = op.value;
         set_data(top, op.data);
         beat_pending = true;
         break;
