@@ -141,7 +141,7 @@ def test_consistent_set_is_closed(consistent: dict[str, Path]) -> None:
     assert set(doc) == {"requirements", "holes", "closed", "problems"}
     assert {r["status"] for r in doc["requirements"]} == {"pass"}
     r = next(r for r in doc["requirements"] if r["id"] == "REQ-MATCH-3")
-    assert r["title"].startswith("*Limit.*") or "Limit" in r["title"]
+    assert r["title"].startswith("*Feature budget.*") or "budget" in r["title"]
     assert all(t["status"] == "pass" for t in r["tests"] if t.get("required", True))
     # Development evidence (``also``) that was not given opens no hole.
     assert all(t["status"] == "not_run" for t in r["tests"] if not t.get("required", True))

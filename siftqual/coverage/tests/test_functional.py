@@ -72,7 +72,7 @@ def test_suppression_banks_and_configuration() -> None:
     REQ-REG-1/REQ-SYS-3 the registers a frame ran with, crossed threshold x ratio."""
     cov = fcov.FunctionalCoverage()
     frame(cov, 0, 3, sup=0)
-    frame(cov, 1, 3, sup=1, match_threshold=14000, ratio_enable=True)
+    frame(cov, 1, 3, sup=1, match_threshold=fcov.DEFAULT_MATCH_THRESHOLD, ratio_enable=True)
     frame(cov, 2, 3, sup=5, match_threshold=(1 << 18) - 1, suppress_radius=15)
     frame(cov, 3, 3, sup=2, match_threshold=0, suppress_radius=0, feature_limit=64)
     h = cov.hits()
