@@ -462,16 +462,17 @@ async def registers_at_sof(dut) -> None:  # noqa: ANN001
 
 @watchdog.test()
 async def stream_timing(dut) -> None:  # noqa: ANN001
-    """REQ-KPS-1 (dut/match/README.md timing): a beat that needs no search takes 2 cycles;
-    a stored keypoint with a previous bank ceil(prev_count / P) + 9; kp_ready_o stays low
-    from EOF until the FRAME_END's last byte has left (then 2 cycles to the next beat)."""
-    P = build.params().get("P", 1)
+    """REQ-KPS-1, REQ-MATCH-3 (dut/match/README.md timing): a beat that is no candidate
+    takes 2 cycles; a candidate 3 while the bank has room, feature_limit + 3 once it is
+    full (the victim scan); kp_ready_o stays low from EOF until the FRAME_END's last byte
+    has left (then 2 cycles to the next beat), the searches running in between."""
     await clock.start(dut)
     mon = EthMonitor(dut, 9)
     rng = np.random.default_rng(9)
     f0, f1 = random_frames(rng, [13, 10])
     f1[4, 0:4] = f1[3, 0:4]  # same coordinates as the keypoint before: suppressed
-    cfg = SMALL.replace(suppress_radius=1, feature_limit=40)
+    limit = 8
+    cfg = SMALL.replace(suppress_radius=1, feature_limit=limit)
     await reset(dut, mon)
     mon.frames, mon.ends = [], []
     await program(dut, cfg)
@@ -485,15 +486,18 @@ async def stream_timing(dut) -> None:  # noqa: ANN001
     assert first_mismatch(mon.frames, pred) is None
     d = np.diff(stamps).tolist()
     n0 = len(f0)
-    assert d[: n0 + 1] == [2] * (n0 + 1), f"frame 0 (no previous bank): {d[: n0 + 1]}"
+    # SOF, then the candidates: room for `limit`, a scan for the rest.
+    want0 = [2] + [3 if k < limit else limit + 3 for k in range(n0)]
+    assert d[: n0 + 1] == want0, f"frame 0: {d[: n0 + 1]}, expected {want0}"
     # The EOF of frame 0 holds the stream until frame 0's FRAME_END has left.
     end0 = mon.ends[len(pred.core.frames[0].packets) - 1]
     assert stamps[n0 + 2] - end0 == 2, f"SOF 1 {stamps[n0 + 2] - end0} cycles after FRAME_END"
-    search = -(-n0 // P) + 9
-    want = [2] + [2 if k == 4 else search for k in range(len(f1))]
+    cand = [k for k in range(len(f1)) if k != 4]  # kp 4 is suppressed: 2 cycles
+    want1 = [2] + [
+        2 if k == 4 else 3 if cand.index(k) < limit else limit + 3 for k in range(len(f1))
+    ]
     got = d[n0 + 2 : n0 + 3 + len(f1)]
-    assert got == want, f"frame 1 (prev_count {n0}, P {P}): {got}, expected {want}"
-    dut._log.info(f"searched keypoint: {search} cycles between beats (P {P}, prev_count {n0})")
+    assert got == want1, f"frame 1: {got}, expected {want1}"
 
 
 @watchdog.test()

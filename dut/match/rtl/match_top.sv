@@ -17,12 +17,12 @@
 // (and opens the waiting SOF's frame, if any).  The status counters take
 // the frame's totals at that point.
 //
-// Stream timing with kp_valid_i always high: a beat that starts no search
-// (SOF, a suppressed or over-limit KP, any KP without a previous frame)
-// takes 2 cycles; a stored KP with prev_count > 0 takes
-// ceil(prev_count / P) + 9 (match_engine's R + L + 4, plus the filter's
-// accept, decide and release cycles); after an EOF the next beat is taken
-// 2 cycles after the FRAME_END packet's last byte.
+// Stream timing with kp_valid_i always high: a beat that is no candidate
+// (SOF, EOF, a suppressed KP) takes 2 cycles, a candidate 3 while the bank
+// has room and feature_limit + 3 once it is full (match_budget's scan);
+// after EOF the filter searches every held slot (read-back 2 cycles, then
+// match_engine's R + L + 4 from the query's cycle), match_tx sends, and
+// the next beat is taken 2 cycles after the FRAME_END packet's last byte.
 //
 // Hardened variants (dut/SPEC.md REQ-HARD-1..8, siftqual/variants.py):
 // Tmr = 1 triplicates every control flop of every module (prim_tmr_reg,
