@@ -384,14 +384,18 @@ requirements:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:kp_filter.suppression_and_limit
   - regress:kp_filter.select_corners
+  - regress:kp_filter.feature_budget
   - regress:uvm_smoke.KeypointFloodTest
   also:
   - regress:uvm.RandomStreamTest
   - pytest:dut/match/dv/test_match_kp_filter.py::test_match_kp_filter
+  - pytest:uvm_env/model/tests/test_budget.py
   coverpoints:
   - features.count
+  - budget.decision
   - code:match_kp_filter
   - code:match_kp_filter_cover
+  - code:match_budget
 - id: REQ-MATCH-4
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest

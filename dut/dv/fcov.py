@@ -61,6 +61,9 @@ GROUPS: dict[str, tuple[tuple[str, ...], dict[str, tuple[str, ...]]]] = {
         {"count": ("zero", "one", "between", "limit_minus_1", "limit", "over_limit")},
     ),
     "suppression": (("REQ-MATCH-2",), {"frame": ("none", "one", "several")}),
+    # A frame's budget decisions: every candidate had room; a held keypoint was
+    # replaced (the victim); a candidate was dropped on arrival.
+    "budget": (("REQ-MATCH-3",), {"decision": ("room", "replaced", "dropped")}),
     "threshold": (
         ("REQ-MATCH-6",),
         {"d1": ("below", "at_minus_1", "at", "at_plus_1", "above")},
@@ -257,8 +260,12 @@ class FunctionalCoverage:
         suppress_radius: int,
         ratio_enable: bool,
         limit_max: int,
+        replaced: int,
+        dropped: int,
     ) -> None:
-        """One closed frame: its keypoint count, suppressions, searches and configuration.
+        """One closed frame: its keypoint count, suppressions, budget decisions (held
+        keypoints ``replaced``, candidates ``dropped`` on arrival), searches and
+        configuration.
 
         ``d1``/``d2`` are the best and second-best distances of the keypoints
         that were searched (REQ-MATCH-5/6); ``frame_index`` counts frames since reset
@@ -266,6 +273,12 @@ class FunctionalCoverage:
         """
         self._sample("features", count=features_bin(int(kp_in), int(feature_limit)))
         self._sample("suppression", frame=suppression_bin(int(suppressed)))
+        if not replaced and not dropped:
+            self._sample("budget", decision="room")
+        if replaced:
+            self._sample("budget", decision="replaced")
+        if dropped:
+            self._sample("budget", decision="dropped")
         bank = "first_frame" if frame_index == 0 else f"bank_{frame_index % 2}"
         self._sample("banks", write=bank)
         for a, b in zip(d1, d2, strict=True):

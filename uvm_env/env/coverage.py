@@ -120,6 +120,8 @@ class MatchCoverage(uvm_subscriber):
             suppress_radius=cfg.suppress_radius if cfg is not None else 0,
             ratio_enable=bool(cfg.ratio_enable) if cfg is not None else False,
             limit_max=self.limit_max,
+            replaced=len(fr.admitted) - int(fr.tx.kp_stored),
+            dropped=n - sup - len(fr.admitted),
         )
 
     def on_read(self, addr: int, value: int) -> None:

@@ -23,6 +23,8 @@ SRCS = match_dv.sources()
 PARAMS = [
     {"Width": 128, "Depth": 8, "Ecc": 1, "Tmr": 1, "LaneK": 64, "LaneR": 8, "Hold": 1},
     {"Width": 1800, "Depth": 16, "Ecc": 1, "Tmr": 0, "LaneK": 72, "LaneR": 8, "Hold": 0},
+    # the feature budget's side RAM: one (21, 15) lane
+    {"Width": 15, "Depth": 16, "Ecc": 1, "Tmr": 1, "LaneK": 15, "LaneR": 6, "Hold": 0},
 ]
 
 
@@ -33,6 +35,7 @@ class Bench:
         p = build.params()
         self.dut = dut
         self.width, self.depth, self.k = p["Width"], p["Depth"], p["LaneK"]
+        self.r = p["LaneR"]
         self.lanes = self.width // self.k
         self.hold = bool(p["Hold"])
         self.corr = self.uncorr = self.sweeps = 0
@@ -71,7 +74,7 @@ class Bench:
         return int(self.mem[a].value)
 
     def code(self, word: int) -> int:
-        return secded.encode_word(word, self.lanes, self.k, 8)
+        return secded.encode_word(word, self.lanes, self.k, self.r)
 
 
 @watchdog.test()
@@ -117,7 +120,7 @@ async def single_error_corrected_and_written_back(dut) -> None:  # noqa: ANN001
         await b.cycle(we=1, waddr=a, wdata=w)
         await b.idle(1)
         lane = trial % b.lanes
-        bit = lane * (b.k + 8) + rng.randrange(b.k + 8)
+        bit = lane * (b.k + b.r) + rng.randrange(b.k + b.r)
         b.mem[a].value = b.stored(a) ^ (1 << bit)
         c0 = b.corr
         got = await b.cycle(re=1, raddr=a)  # rdata_o and corr_o of this read
@@ -143,7 +146,7 @@ async def scrubber_repairs_idle_words(dut) -> None:  # noqa: ANN001
     await b.idle(b.depth + 2)
     c0 = b.corr
     for a in range(0, b.depth, 2):
-        b.mem[a].value = b.stored(a) ^ (1 << rng.randrange(b.k + 8))
+        b.mem[a].value = b.stored(a) ^ (1 << rng.randrange(b.k + b.r))
     await b.idle(b.depth + 3)
     assert b.corr - c0 == b.depth // 2
     assert all(b.stored(a) == b.code(w) for a, w in enumerate(words))
@@ -168,7 +171,7 @@ async def double_error_flagged_never_written_back(dut) -> None:  # noqa: ANN001
     b.mem[a].value = bad
     u0 = b.uncorr
     got = await b.cycle(re=1, raddr=a)
-    want, _, double = secded.decode_word(bad, b.lanes, b.k, 8)
+    want, _, double = secded.decode_word(bad, b.lanes, b.k, b.r)
     assert double and got == want
     assert b.uncorr - u0 == 1 and b.corr == 0
     await b.idle(2 * b.depth)

@@ -23,6 +23,8 @@ from siftqual.fault_injection.store import ResultRow, Store
 from siftqual.ground.paths import REPO_ROOT
 
 CFG = {
+    "replaced": 0,
+    "dropped": 0,
     "feature_limit": 8,
     "match_threshold": 100,
     "suppress_radius": 3,
@@ -47,6 +49,21 @@ def test_features_per_frame_bins_around_the_limit() -> None:
         "count.limit_minus_1": 1,
         "count.limit": 1,
         "count.over_limit": 2,
+    }
+
+
+def test_budget_decisions_per_frame() -> None:
+    """REQ-MATCH-3: room for all, a victim replaced, a candidate dropped; one frame may hit
+    both of the last two."""
+    cov = fcov.FunctionalCoverage()
+    frame(cov, 0, 5)
+    frame(cov, 1, 30, replaced=4)
+    frame(cov, 2, 30, replaced=2, dropped=7)
+    frame(cov, 3, 30, dropped=1)
+    assert cov.hits()["budget"] == {
+        "decision.room": 1,
+        "decision.replaced": 2,
+        "decision.dropped": 2,
     }
 
 

@@ -307,7 +307,7 @@ def test_suppression_radius_zero_disables():
 
 
 @pytest.mark.parametrize("radius", [1, 3, 15])
-def test_suppression_history_is_last_16_stored(radius):
+def test_suppression_history_is_the_last_16_candidates(radius):
     """REQ-MATCH-2: only the last SUPP_DEPTH = 16 *stored* keypoints are compared.
 
     p0..p16 are stored far apart; q near p0 (the 17th-last stored) is not
