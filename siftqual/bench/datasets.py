@@ -3,9 +3,12 @@
 Two kinds of frame pair, both built from images bundled with scikit-image
 (no network access):
 
-* *Homography pairs*: one photograph seen twice, the second time rotated by
-  5 degrees and scaled by 0.75 about the sensor centre (the paper's Figure 5).
-  The transform ``Hs`` between the frames is known exactly.
+* *Homography pairs*: one photograph seen twice, the second time through a
+  :class:`~siftqual.bench.pairs.Transform` (rotation and scale about the
+  sensor centre, gain, gamma, sensor noise); ``pairs.py`` builds them and
+  ``sets.py`` lists the benchmark's sets.  The transform ``Hs`` between the
+  frames is known exactly.  :func:`make_homography_pair` is the paper's
+  Figure 5 transform (5 degrees, scale 0.75).
 * *Stereo pair*: the Middlebury motorcycle pair with the disparity map of the
   left image, so the true position of a left pixel in the right image is known
   wherever the disparity is.
@@ -18,7 +21,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 from skimage import data
 
@@ -26,6 +28,8 @@ from skimage import data
 from siftqual.uvm_env.camera.fit import fit_image as fit  # noqa: F401  (re-export)
 from siftqual.uvm_env.camera.fit import to_rgb8
 from siftqual.uvm_env.camera.mosaic import mosaic_rggb as mosaic_rggb
+
+from .pairs import FramePair, PairSpec, Transform, make_pair
 
 #: Default sensor of the quality benchmark (the paper's figures are VGA-like).
 SENSOR_W, SENSOR_H = 640, 480
@@ -61,70 +65,47 @@ QUICK_PHOTOS: tuple[str, ...] = HOMOGRAPHY_PHOTOS[:3]
 
 #: Similarity between the frames of a homography pair (paper, Figure 5).
 ROTATION_DEG, SCALE = 5.0, 0.75
-
-#: Extra zoom of frame 0 so that frame 1 (scaled by 0.75) still shows photo everywhere.
-MARGIN = 1.08
+FIG5 = Transform(rotation_deg=ROTATION_DEG, scale=SCALE)
 
 #: Stereo frames are centre-cropped to this size (multiples of 16, REQ-SYS-1).
 STEREO_W, STEREO_H = 736, 496
 
+#: Names of the stereo pair's two images, loadable as photographs.
+STEREO_IMAGES = ("motorcycle_left", "motorcycle_right")
+
 
 def load_photo(name: str) -> np.ndarray:
-    """A scikit-image bundled photograph by name, as (h, w, 3) uint8 RGB."""
+    """A scikit-image bundled photograph by name, as (h, w, 3) uint8 RGB.
+
+    ``motorcycle_left`` and ``motorcycle_right`` are the stereo pair's images.
+    """
+    if name in STEREO_IMAGES:
+        return to_rgb8(data.stereo_motorcycle()[STEREO_IMAGES.index(name)])
     loader = getattr(data, name, None)
     if loader is None or not callable(loader):
         raise ValueError(f"scikit-image has no bundled image {name!r}")
     return to_rgb8(loader())
 
 
-def _affine3(m: np.ndarray) -> np.ndarray:
-    """2x3 affine matrix to its 3x3 homogeneous form."""
-    return np.vstack([np.asarray(m, np.float64), [0.0, 0.0, 1.0]])
-
-
 def similarity(width: int, height: int) -> np.ndarray:
-    """``Hs``: the 2x3 frame 0 -> frame 1 map (5 degrees, 0.75, about the sensor centre)."""
-    return cv2.getRotationMatrix2D((width / 2, height / 2), ROTATION_DEG, SCALE)
+    """``Hs`` of the Figure 5 pairs: 2x3, 5 degrees, 0.75, about the sensor centre."""
+    return FIG5.similarity(width, height)
 
 
-def placement(photo_w: int, photo_h: int, width: int, height: int) -> np.ndarray:
-    """``M0``: 2x3 scale + translation putting the photo centred over the sensor.
-
-    The scale ``max(W/w, H/h) / 0.75 * 1.08`` covers the sensor even after the
-    0.75 zoom-out of frame 1, so both frames show photograph on every pixel.
-    """
-    s0 = max(width / photo_w, height / photo_h) / SCALE * MARGIN
-    return np.array(
-        [[s0, 0.0, width / 2 - s0 * photo_w / 2], [0.0, s0, height / 2 - s0 * photo_h / 2]]
-    )
+def make_spec_pair(spec: PairSpec) -> FramePair:
+    """The frame pair a set lists: its photograph under its transform."""
+    return make_pair(load_photo(spec.photo), spec.width, spec.height, spec.transform, spec.name)
 
 
-@dataclass
-class HomographyPair:
-    """Two RGB frames of one photograph related by the similarity ``hs``."""
-
-    name: str
-    frame0: np.ndarray  #: (H, W, 3) uint8, the earlier frame
-    frame1: np.ndarray  #: (H, W, 3) uint8, frame 0 mapped by hs
-    hs: np.ndarray  #: 2x3, frame 0 coordinates -> frame 1 coordinates
+#: The Figure 5 pairs keep their historical name.
+HomographyPair = FramePair
 
 
 def make_homography_pair(
     name: str, width: int = SENSOR_W, height: int = SENSOR_H
 ) -> HomographyPair:
-    """Frame 0 = photo placed by M0; frame 1 = photo placed by Hs @ M0."""
-    photo = load_photo(name)
-    h, w = photo.shape[:2]
-    m0 = placement(w, h, width, height)
-    hs = similarity(width, height)
-    m1 = (_affine3(hs) @ _affine3(m0))[:2]
-
-    def warp(m: np.ndarray) -> np.ndarray:
-        return cv2.warpAffine(
-            photo, m, (width, height), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REFLECT
-        )
-
-    return HomographyPair(name, warp(m0), warp(m1), hs)
+    """The Figure 5 pair of one photograph (5 degrees, scale 0.75)."""
+    return make_spec_pair(PairSpec(name, FIG5, width, height))
 
 
 @dataclass
