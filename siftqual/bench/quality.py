@@ -1,4 +1,4 @@
-"""Matching quality: precision and count of the model next to OpenCV SIFT.
+"""Matching quality: correct matches and precision of the model next to OpenCV SIFT.
 
 Every method produces matches as an (M, 4) float64 array with columns
 ``x, y, px, py``: ``(x, y)`` a keypoint of frame 1 (the current frame, the
@@ -6,43 +6,55 @@ query side) and ``(px, py)`` the keypoint of frame 0 it was matched to.  A
 ground-truth *judge* turns such an array into two boolean arrays, ``correct``
 and ``valid`` (matches whose truth is unknown are not valid and are left out
 of the precision, but counted).
+
+The two methods: the model at its reset values (``PipelineConfig()`` with
+only the sensor size set) and OpenCV SIFT (490 features, brute-force L1
+nearest neighbour, Lowe's ratio 0.8) on ``cv2.cvtColor(RGB2GRAY)`` of the
+same RGB frames: the model's grey conversion without its demosaic.
+``quality_table.py`` sums the pairs into sets and prints them.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
 
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.pipeline import FramePipeline, FrameResult
+from siftqual.uvm_env.model.record import unpack
 from siftqual.uvm_env.model.types import RxFrame
 
-from . import datasets
+from . import datasets, spread
+from .pairs import PairSpec
+from .spread import Spread
 
 #: A match is correct when it lands within this many pixels of the truth.
 TOL_PX = 3.0
 
+#: Frames of this size get their spatial spread measured.
+SPREAD_SIZE = (2048, 1088)
+
 #: Two-sided 95 % normal quantile for the Wilson interval.
 Z95 = 1.959963984540054
 
-#: Baseline settings: the model's feature limit and Lowe's ratio.
+#: The baseline's settings, fixed: 490 features (the paper's feature limit), Lowe's ratio.
 CV_NFEATURES = 490
 CV_RATIO = 0.8
 
 #: Compared methods, in report order, with their table labels.
 METHODS: dict[str, str] = {
-    "model": "model (threshold only)",
-    "model_ratio": "model (ratio_q8 205)",
-    "opencv": "OpenCV SIFT 490, ratio 0.8",
+    "model": "model (reset values)",
+    "opencv": f"OpenCV SIFT {CV_NFEATURES}, ratio {CV_RATIO:g}",
 }
-MODEL_METHODS = ("model", "model_ratio")
 
-#: Target: model precision on the homography pairs.
-TARGET_HOMOGRAPHY_PRECISION = 0.9
+#: How OpenCV's grey image is made (stated in the table header).
+CV_GREY = "cv2.cvtColor(RGB2GRAY) of the RGB frames (the model's grey without its demosaic)"
 
 #: Ground truth: (M, 4) x, y, px, py -> (correct, valid), both (M,) bool.
 Judge = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
@@ -193,22 +205,44 @@ def run_model(
     return r0, r1
 
 
-def opencv_xy(
+def model_reset_values() -> dict[str, object]:
+    """The model's reset register values that shape matching (not the size or network)."""
+    cfg = PipelineConfig()
+    return {
+        f.name: getattr(cfg, f.name)
+        for f in dataclasses.fields(cfg)
+        if f.name not in ("width", "height") and not f.name.startswith(("rx_", "tx_"))
+    }
+
+
+@dataclass
+class CvResult:
+    """OpenCV SIFT on one pair: matches and the keypoints of both frames."""
+
+    xy: np.ndarray  #: (M, 4) x, y, px, py
+    kp0: np.ndarray  #: (N0, 2) frame 0 keypoints x, y
+    kp1: np.ndarray  #: (N1, 2) frame 1 keypoints x, y
+
+
+def opencv_match(
     grey0: np.ndarray,
     grey1: np.ndarray,
     nfeatures: int = CV_NFEATURES,
     ratio: float = CV_RATIO,
-) -> tuple[np.ndarray, int, int]:
+) -> CvResult:
     """OpenCV SIFT matches of frame 1 (query) against frame 0, with Lowe's ratio.
 
-    Returns ``(xy, n_kp0, n_kp1)``.  A query with a single candidate in frame 0
-    passes the ratio test, as in the model (REQ-MATCH-7).
+    A query with a single candidate in frame 0 passes the ratio test, as in
+    the model (REQ-MATCH-7).
     """
     sift = cv2.SIFT_create(nfeatures=nfeatures)
     kp0, d0 = sift.detectAndCompute(grey0, None)
     kp1, d1 = sift.detectAndCompute(grey1, None)
+    p0 = np.array([k.pt for k in kp0], np.float64).reshape(-1, 2)
+    p1 = np.array([k.pt for k in kp1], np.float64).reshape(-1, 2)
+    none = CvResult(np.zeros((0, 4)), p0, p1)
     if d0 is None or d1 is None or not kp0 or not kp1:
-        return np.zeros((0, 4)), len(kp0), len(kp1)
+        return none
     pairs = cv2.BFMatcher(cv2.NORM_L1).knnMatch(d1, d0, k=2)
     keep = [
         (m[0].queryIdx, m[0].trainIdx)
@@ -216,189 +250,126 @@ def opencv_xy(
         if m and (len(m) == 1 or m[0].distance < ratio * m[1].distance)
     ]
     if not keep:
-        return np.zeros((0, 4)), len(kp0), len(kp1)
+        return none
     q, t = np.array(keep, np.int64).T
-    p1 = np.array([k.pt for k in kp1], np.float64)
-    p0 = np.array([k.pt for k in kp0], np.float64)
-    return np.hstack([p1[q], p0[t]]), len(kp0), len(kp1)
+    return CvResult(np.hstack([p1[q], p0[t]]), p0, p1)
+
+
+def opencv_xy(
+    grey0: np.ndarray,
+    grey1: np.ndarray,
+    nfeatures: int = CV_NFEATURES,
+    ratio: float = CV_RATIO,
+) -> tuple[np.ndarray, int, int]:
+    """:func:`opencv_match` as ``(xy, n_kp0, n_kp1)``."""
+    r = opencv_match(grey0, grey1, nfeatures, ratio)
+    return r.xy, len(r.kp0), len(r.kp1)
+
+
+def cv_grey(rgb: np.ndarray) -> np.ndarray:
+    """OpenCV's grey image of an RGB frame."""
+    return cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2GRAY)
 
 
 @dataclass
 class PairResult:
-    """All methods on one frame pair."""
+    """Both methods on one frame pair."""
 
-    dataset: str  #: "homography" or "stereo"
+    set: str  #: "tuning", "held_out" or "stereo"
     name: str
     size: tuple[int, int]  #: (W, H)
-    scores: dict[str, Score]
+    scores: dict[str, Score]  #: method -> score
     keypoints: dict[str, int]  #: keypoints of frame 1 per method family
+    transform: dict[str, object] | None = None  #: Transform.to_dict(); None for stereo
+    spread: Spread | None = None  #: frame 1 per eighth (the large size only)
+    seconds: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def ratio(self) -> float | None:
+        """Model correct over OpenCV correct; None when OpenCV has none."""
+        cv = self.scores["opencv"].correct
+        return self.scores["model"].correct / cv if cv else None
 
     def to_dict(self) -> dict[str, object]:
         """JSON form."""
         return {
-            "dataset": self.dataset,
+            "set": self.set,
             "name": self.name,
             "size": list(self.size),
+            "transform": self.transform,
             "keypoints": self.keypoints,
             "methods": {m: s.to_dict() for m, s in self.scores.items()},
+            "ratio_correct": self.ratio,
+            "spread": self.spread.to_dict() if self.spread else None,
+            "seconds": self.seconds,
         }
 
 
 def evaluate_pair(
-    dataset: str, name: str, frame0: np.ndarray, frame1: np.ndarray, judge: Judge
+    set_name: str,
+    name: str,
+    frame0: np.ndarray,
+    frame1: np.ndarray,
+    judge: Judge,
+    transform: dict[str, object] | None = None,
+    with_spread: bool | None = None,
 ) -> PairResult:
-    """Run the model in both configurations and OpenCV on one RGB pair and judge them.
+    """The model (reset values) and OpenCV on one RGB pair, judged.
 
-    OpenCV sees the model's own grey images, so it differs from the model
-    only from the pyramid on.
+    ``with_spread`` (default: at the large size) adds frame 1's spread.
     """
     h, w = frame0.shape[:2]
-    base = PipelineConfig(width=w, height=h)
-    scores: dict[str, Score] = {}
-    r0, r1 = run_model(frame0, frame1, base)
-    scores["model"] = score(*judge(model_xy(r1.tx.matches)))
-    _, q1 = run_model(frame0, frame1, base.replace(ratio_enable=True))
-    scores["model_ratio"] = score(*judge(model_xy(q1.tx.matches)))
-    cv_xy, _, cv_kp1 = opencv_xy(r0.grey, r1.grey)
-    scores["opencv"] = score(*judge(cv_xy))
-    keypoints = {"model_detected": r1.tx.kp_in, "model_stored": r1.tx.kp_stored, "opencv": cv_kp1}
-    return PairResult(dataset, name, (w, h), scores, keypoints)
-
-
-def evaluate(
-    photos: Sequence[str] = datasets.HOMOGRAPHY_PHOTOS,
-    width: int = datasets.SENSOR_W,
-    height: int = datasets.SENSOR_H,
-    stereo: bool = True,
-) -> list[PairResult]:
-    """Every homography pair of ``photos`` and (optionally) the stereo pair."""
-    out: list[PairResult] = []
-    for name in photos:
-        pair = datasets.make_homography_pair(name, width, height)
-        out.append(
-            evaluate_pair("homography", name, pair.frame0, pair.frame1, homography_judge(pair.hs))
-        )
-    if stereo:
-        sp = datasets.make_stereo_pair()
-        out.append(evaluate_pair("stereo", sp.name, sp.left, sp.right, stereo_judge(sp.disparity)))
-    return out
-
-
-@dataclass(frozen=True)
-class Target:
-    """One PASS/FAIL target (printed, never asserted)."""
-
-    name: str
-    value: float | None
-    target: float | None
-
-    @property
-    def passed(self) -> bool:
-        """value >= target (a missing target passes, a missing value fails)."""
-        if self.value is None:
-            return False
-        return self.target is None or self.value >= self.target
-
-    def to_dict(self) -> dict[str, object]:
-        """JSON form."""
-        return {"name": self.name, "value": self.value, "target": self.target, "pass": self.passed}
-
-
-@dataclass
-class QualitySummary:
-    """Pair results, per-dataset totals and the targets."""
-
-    pairs: list[PairResult]
-    totals: dict[str, dict[str, Score]]  #: dataset -> method -> summed score
-    targets: list[Target]
-
-    def to_dict(self) -> dict[str, object]:
-        """JSON form."""
-        return {
-            "tolerance_px": TOL_PX,
-            "methods": METHODS,
-            "pairs": [p.to_dict() for p in self.pairs],
-            "aggregate": {
-                ds: {m: s.to_dict() for m, s in t.items()} for ds, t in self.totals.items()
-            },
-            "targets": [t.to_dict() for t in self.targets],
-        }
-
-
-def summarise(pairs: Sequence[PairResult]) -> QualitySummary:
-    """Per-dataset sums (precision = sum correct / sum matches) and the targets."""
-    seen = list(dict.fromkeys(p.dataset for p in pairs))
-    totals = {
-        ds: {m: aggregate([p.scores[m] for p in pairs if p.dataset == ds]) for m in METHODS}
-        for ds in seen
+    cfg = PipelineConfig(width=w, height=h)
+    t0 = time.perf_counter()
+    _, r1 = run_model(frame0, frame1, cfg)
+    t1 = time.perf_counter()
+    cv = opencv_match(cv_grey(frame0), cv_grey(frame1))
+    t2 = time.perf_counter()
+    m_xy = model_xy(r1.tx.matches)
+    m_ok, m_valid = judge(m_xy)
+    c_ok, c_valid = judge(cv.xy)
+    scores = {"model": score(m_ok, m_valid), "opencv": score(c_ok, c_valid)}
+    keypoints = {
+        "model_detected": r1.tx.kp_in,
+        "model_stored": r1.tx.kp_stored,
+        "opencv": len(cv.kp1),
     }
-    targets: list[Target] = []
-    for m in MODEL_METHODS:
-        if "homography" in totals:
-            targets.append(
-                Target(
-                    f"{METHODS[m]}: homography precision >= {TARGET_HOMOGRAPHY_PRECISION}",
-                    totals["homography"][m].precision,
-                    TARGET_HOMOGRAPHY_PRECISION,
-                )
-            )
-        for ds in seen:
-            targets.append(
-                Target(
-                    f"{METHODS[m]}: {ds} precision >= OpenCV",
-                    totals[ds][m].precision,
-                    totals[ds]["opencv"].precision,
-                )
-            )
-    return QualitySummary(list(pairs), totals, targets)
+    result = PairResult(set_name, name, (w, h), scores, keypoints, transform)
+    result.seconds = {"model": round(t1 - t0, 3), "opencv": round(t2 - t1, 3)}
+    if with_spread is None:
+        with_spread = (w, h) == SPREAD_SIZE
+    if with_spread:
+        stored = unpack(r1.tx.records)
+        points = {
+            "detected": np.column_stack([r1.det.x, r1.det.y]),
+            "stored": np.column_stack([stored.x, stored.y]),
+            "model_correct": m_xy[m_ok & m_valid, :2],
+            "opencv_keypoints": cv.kp1,
+            "opencv_correct": cv.xy[c_ok & c_valid, :2],
+        }
+        result.spread = spread.measure(w, h, cfg.feature_limit, points)
+    return result
 
 
-# --------------------------------------------------------------------------- report
-
-
-def _fmt(v: float | None) -> str:
-    return "-" if v is None else f"{v:.3f}"
-
-
-def _row(label: str, method: str, s: Score, extra: str = "") -> str:
-    if s.precision is None:
-        prec = "-"
-    else:
-        lo, hi = s.interval
-        prec = f"{s.precision:.3f} [{lo:.3f}, {hi:.3f}]"
-    return (
-        f"{label:<26} {METHODS[method]:<28} {s.matches:>7} {s.correct:>7} {s.excluded:>5}  "
-        f"{prec:<22}  {extra}"
-    ).rstrip()
-
-
-def format_table(summary: QualitySummary) -> str:
-    """Readable text table: one block per dataset, then the targets."""
-    head = (
-        f"{'pair':<26} {'method':<28} {'matches':>7} {'correct':>7} {'excl':>5}  "
-        f"{'precision [Wilson 95%]':<22}  frame-1 kp (model det/stored, cv)"
+def evaluate_spec(set_name: str, spec: PairSpec) -> PairResult:
+    """One listed homography pair: generated, run and judged."""
+    pair = datasets.make_spec_pair(spec)
+    return evaluate_pair(
+        set_name,
+        spec.name,
+        pair.frame0,
+        pair.frame1,
+        homography_judge(pair.hs),
+        spec.transform.to_dict(),
     )
-    rule = "-" * len(head)
-    lines: list[str] = []
-    for ds, total in summary.totals.items():
-        lines += [f"Quality: {ds} (correct within {TOL_PX:g} px)", rule, head, rule]
-        for p in summary.pairs:
-            if p.dataset != ds:
-                continue
-            kp = p.keypoints
-            for j, m in enumerate(METHODS):
-                first = j == 0
-                label = f"{p.name} {p.size[0]}x{p.size[1]}" if first else ""
-                extra = (
-                    f"{kp['model_detected']}/{kp['model_stored']}, {kp['opencv']}" if first else ""
-                )
-                lines.append(_row(label, m, p.scores[m], extra))
-        lines.append(rule)
-        for j, m in enumerate(METHODS):
-            lines.append(_row("ALL (sum)" if j == 0 else "", m, total[m]))
-        lines += [rule, ""]
-    lines.append("Quality targets (printed, not asserted)")
-    for t in summary.targets:
-        verdict = "PASS" if t.passed else "FAIL"
-        lines.append(f"  {verdict}  {t.name:<58} {_fmt(t.value)} vs {_fmt(t.target)}")
-    return "\n".join(lines)
+
+
+def evaluate_stereo(set_name: str = "stereo") -> PairResult:
+    """The stereo pair, judged by its disparity."""
+    sp = datasets.make_stereo_pair()
+    return evaluate_pair(set_name, sp.name, sp.left, sp.right, stereo_judge(sp.disparity))
+
+
+def evaluate(specs: Sequence[PairSpec], set_name: str) -> list[PairResult]:
+    """Every pair of one set."""
+    return [evaluate_spec(set_name, s) for s in specs]

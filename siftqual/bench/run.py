@@ -8,6 +8,7 @@ import os
 import platform
 import subprocess
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 import cv2
@@ -15,10 +16,13 @@ import numpy as np
 import scipy
 import skimage
 
-from . import datasets, envspeed, fi, quality, rtl, speed
+from . import envspeed, fi, quality, quality_table, rtl, sets, speed
 
 #: Repetitions of each timed call.
 FULL_REPS, QUICK_REPS = 5, 3
+
+#: Parts of the benchmark, in run order.
+SECTIONS = ("quality", "speed", "rtl", "env", "fault_injection")
 
 
 def _git_revision() -> str | None:
@@ -52,84 +56,119 @@ def environment() -> dict[str, object]:
     }
 
 
-def main(out_dir: Path, full: bool = True) -> dict[str, object]:
+def _print_set(s: quality_table.SetSummary) -> None:
+    """One set's table, spread and targets."""
+    print(flush=True)
+    print(quality_table.format_set(s), flush=True)
+    spreads = quality_table.format_spreads(s)
+    if spreads:
+        print(spreads, flush=True)
+    print(quality_table.format_targets(s.targets), flush=True)
+
+
+def run_quality(full: bool = True) -> quality_table.QualitySummary:
+    """Every set (tuning, held-out, stereo), each printed as soon as it is measured."""
+    print("\n".join(quality_table.header_lines()), flush=True)
+    pairs: list[quality.PairResult] = []
+    for name, specs in sets.homography_sets(full).items():
+        measured = quality.evaluate(specs, name)
+        _print_set(quality_table.summarise_set(name, measured))
+        pairs += measured
+    stereo = [quality.evaluate_stereo(sets.STEREO)]
+    _print_set(quality_table.summarise_set(sets.STEREO, stereo))
+    return quality_table.summarise(pairs + stereo)
+
+
+def main(out_dir: Path, full: bool = True, sections: Sequence[str] = SECTIONS) -> dict[str, object]:
     """Run the benchmark, print the tables, write ``out_dir/bench.json``; return its content.
 
-    ``full=False`` is the quick version: three photographs (plus the stereo
-    pair) and three timing repetitions.
+    ``full=False`` is the quick version: a handful of small pairs per set
+    (plus the stereo pair) and three timing repetitions.  ``sections``
+    picks what to run (the others are null in the JSON).
     """
+    unknown = set(sections) - set(SECTIONS)
+    if unknown:
+        raise ValueError(f"unknown bench sections {sorted(unknown)}; known: {SECTIONS}")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    photos = datasets.HOMOGRAPHY_PHOTOS if full else datasets.QUICK_PHOTOS
     reps = FULL_REPS if full else QUICK_REPS
     t_start = time.perf_counter()
+    elapsed: dict[str, float] = {}
 
-    t0 = time.perf_counter()
-    q = quality.summarise(quality.evaluate(photos))
-    t_quality = time.perf_counter() - t0
-    print(quality.format_table(q), flush=True)
-    print(flush=True)
-    held: quality.QualitySummary | None = None
-    if full:
-        held = quality.summarise(quality.evaluate(datasets.HELD_OUT_PHOTOS, stereo=False))
-        print("Held-out photographs (not used to choose any constant or reset value):")
-        print(quality.format_table(held), flush=True)
+    q: quality_table.QualitySummary | None = None
+    if "quality" in sections:
+        t0 = time.perf_counter()
+        q = run_quality(full)
+        elapsed["quality"] = time.perf_counter() - t0
+        print(f"\nquality: {elapsed['quality']:.1f} s", flush=True)
+
+    s: speed.SpeedResult | None = None
+    if "speed" in sections:
+        t0 = time.perf_counter()
         print(flush=True)
+        s = speed.measure(reps)
+        elapsed["speed"] = time.perf_counter() - t0
+        print(speed.format_table(s), flush=True)
 
-    t0 = time.perf_counter()
-    s = speed.measure(reps)
-    t_speed = time.perf_counter() - t0
-    print(speed.format_table(s), flush=True)
+    figs: list[rtl.CycleFigure] = []
+    if "rtl" in sections:
+        t0 = time.perf_counter()
+        print(
+            "\nRTL matching core (match_top, Verilator C++ harness, no backpressure):", flush=True
+        )
+        figs = rtl.measure(rtl.FEATURES if full else (490, 1000), ways=rtl.DEFAULT_WAYS)
+        if full:  # the speed/area trade-off: four ways next to the default one
+            figs += rtl.measure(rtl.FEATURES, ways=4)
+        elapsed["rtl"] = time.perf_counter() - t0
+        print(rtl.format_table(figs), flush=True)
 
-    t0 = time.perf_counter()
-    print("\nRTL matching core (match_top, Verilator C++ harness, no backpressure):", flush=True)
-    figs = rtl.measure(rtl.FEATURES if full else (490, 1000), ways=rtl.DEFAULT_WAYS)
-    if full:  # the speed/area trade-off: four ways next to the default one
-        figs += rtl.measure(rtl.FEATURES, ways=4)
-    t_rtl = time.perf_counter() - t0
-    print(rtl.format_table(figs), flush=True)
+    env_figs: list[dict] = []
+    if "env" in sections:
+        t0 = time.perf_counter()
+        print(
+            "\nVerification environment vs plain Verilator C++ harness (same DUT, same stimulus):"
+        )
+        env_figs = [envspeed.measure(features=4096, frames=2)] if full else []
+        env_figs.append(envspeed.measure(features=490, frames=3))
+        for d in env_figs:
+            print(envspeed.format_table(d), flush=True)
+        elapsed["env"] = time.perf_counter() - t0
 
-    t0 = time.perf_counter()
-    print("\nVerification environment vs plain Verilator C++ harness (same DUT, same stimulus):")
-    env_figs = [envspeed.measure(features=4096, frames=2)] if full else []
-    env_figs.append(envspeed.measure(features=490, frames=3))
-    for d in env_figs:
-        print(envspeed.format_table(d), flush=True)
-    t_env = time.perf_counter() - t0
-
-    t0 = time.perf_counter()
-    print(
-        "\nFault injection (2048x1088, 490 features, LimitMax 512, SBU over every bit, 2 jobs):",
-        flush=True,
-    )
-    fi_figs = [
-        fi.measure("base", n=400 if full else 150),
-        fi.measure("hardened", n=200 if full else 80),
-    ]
-    print(fi.format_table(fi_figs), flush=True)
-    t_fi = time.perf_counter() - t0
+    fi_figs: list[dict] = []
+    if "fault_injection" in sections:
+        t0 = time.perf_counter()
+        print(
+            "\nFault injection (2048x1088, 490 features, LimitMax 512, SBU over every bit,"
+            " 2 jobs):",
+            flush=True,
+        )
+        fi_figs = [
+            fi.measure("base", n=400 if full else 150),
+            fi.measure("hardened", n=200 if full else 80),
+        ]
+        print(fi.format_table(fi_figs), flush=True)
+        elapsed["fault_injection"] = time.perf_counter() - t0
 
     total = time.perf_counter() - t_start
+    elapsed["total"] = total
+    targets: list[dict[str, object]] = []
+    if q is not None:
+        for name, summary in q.sets.items():
+            targets += [{**t.to_dict(), "set": name} for t in summary.targets]
+    if s is not None:
+        targets.append(s.to_dict()["target"])
     report: dict[str, object] = {
         "mode": "full" if full else "quick",
+        "sections": list(sections),
         "environment": environment(),
-        "quality": q.to_dict(),
-        "quality_held_out": held.to_dict() if held else None,
-        "speed": s.to_dict(),
-        "rtl_cycles": rtl.to_dict(figs),
-        "env_speed": env_figs,
-        "fault_injection": fi_figs,
-        "targets": [t.to_dict() for t in q.targets]
-        + ([{**t.to_dict(), "set": "held_out"} for t in held.targets] if held else [])
-        + [s.to_dict()["target"]],
-        "elapsed_s": {
-            "quality": t_quality,
-            "speed": t_speed,
-            "rtl": t_rtl,
-            "env": t_env,
-            "fault_injection": t_fi,
-            "total": total,
-        },
+        "quality": q.to_dict() if q else None,
+        "quality_held_out": q.sets[sets.HELD_OUT].to_dict() if q else None,
+        "speed": s.to_dict() if s else None,
+        "rtl_cycles": rtl.to_dict(figs) if figs else None,
+        "env_speed": env_figs or None,
+        "fault_injection": fi_figs or None,
+        "targets": targets,
+        "elapsed_s": elapsed,
     }
     path = out_dir / "bench.json"
     path.write_text(json.dumps(report, indent=2) + "\n")
@@ -141,5 +180,6 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--out", type=Path, default=Path("build/bench"))
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--only", nargs="+", choices=SECTIONS, default=list(SECTIONS))
     a = ap.parse_args()
-    main(a.out, full=not a.quick)
+    main(a.out, full=not a.quick, sections=a.only)

@@ -1,4 +1,4 @@
-"""Ground truth, precision and Wilson interval of the benchmark, on hand-made cases."""
+"""Ground truth, precision, Wilson interval and targets of the benchmark, on hand-made cases."""
 
 import math
 
@@ -6,7 +6,7 @@ import cv2
 import numpy as np
 import pytest
 
-from siftqual.bench import datasets, quality
+from siftqual.bench import datasets, quality, quality_table
 
 W, H = 640, 480
 
@@ -118,7 +118,9 @@ def test_mosaic_rggb_sites():
 
 
 def test_targets_pass_and_fail():
-    assert quality.Target("t", 0.95, 0.9).passed
-    assert not quality.Target("t", 0.85, 0.9).passed
-    assert not quality.Target("t", None, 0.9).passed
-    assert quality.Target("t", 0.5, None).passed
+    assert quality_table.Target("t", 0.95, 0.9).passed
+    assert quality_table.Target("t", 0.9, 0.9).passed
+    assert not quality_table.Target("t", 0.85, 0.9).passed
+    assert not quality_table.Target("t", None, 0.9).passed
+    assert quality_table.Target("t", None, 30.0, none_passes=True).passed
+    assert quality_table.Target("t", 0.5, None).passed
