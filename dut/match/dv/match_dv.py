@@ -163,16 +163,22 @@ def stream_cycles(
 ) -> float:
     """Cycles match_top is expected to take for ``beats`` (the base of a watchdog bound).
 
-    From the model's run of the stimulus: two cycles a beat, every stored
-    keypoint searched over the previous bank (ceil(prev_count / P) + 9 cycles,
-    dut/match/README.md), input gaps stretching the beats, and every output
-    byte waiting for the sink's ``p_ready``.
+    From the model's run of the stimulus (dut/match/README.md timing): two
+    cycles a beat and one more a candidate, a scan of the feature_limit slots
+    for every candidate once the bank is full, every held keypoint searched
+    over the previous bank after EOF (ceil(prev_count / P) + 10 cycles),
+    input gaps stretching the beats, and every output byte waiting for the
+    sink's ``p_ready``.
     """
     core = MatchCore(cfg, feature_limit_max=limit_max)
     core.feed_all(beats)
-    search = sum(f.tx.kp_stored * (-(-f.tx.prev_stored // ways) + 9) for f in core.frames)
+    limit = core.cfg.feature_limit
+    cand = [f.tx.kp_in - f.tx.kp_suppressed for f in core.frames]
+    scan = sum(max(0, c - limit) * (limit + 1) for c in cand)
+    search = sum(f.tx.kp_stored * (-(-f.tx.prev_stored // ways) + 10) for f in core.frames)
+    stream = 2 * len(beats) + sum(cand) + scan
     out = sum(len(pkt) for f in core.frames for pkt in f.packets)
-    return (2 * len(beats) + search) / (1.0 - min(gap, 0.9)) + out / max(p_ready, 0.05)
+    return (stream + search) / (1.0 - min(gap, 0.9)) + out / max(p_ready, 0.05)
 
 
 def hw_variant() -> int:

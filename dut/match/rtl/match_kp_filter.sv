@@ -67,8 +67,10 @@ module match_kp_filter
   output logic             cur_bank_o,
   output logic             prev_valid_o,
   output logic [CntW-1:0]  prev_count_o,
-  // Frame close: held from EOF until close_done_i (packets sent)
+  // Frame close: close_o from the last search until close_done_i (packets
+  // sent); closing_o from EOF (the searches) until then
   output logic             close_o,
+  output logic             closing_o,
   input  logic             close_done_i,
   output frame_meta_t      meta_o,
   output logic [31:0]      kp_in_o,
@@ -440,6 +442,7 @@ module match_kp_filter
   assign prev_count_o = prev_count_q;
 
   assign close_o         = (state_q == StClose);
+  assign closing_o       = state_q inside {StFetch, StLoad, StQuery, StSearch, StClose};
   assign meta_o          = meta_q;
   assign kp_in_o         = kp_in_q;
   assign kp_suppressed_o = kp_sup_q;

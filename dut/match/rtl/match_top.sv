@@ -69,7 +69,7 @@ module match_top
   // ---- Configuration and status -----------------------------------------
 
   cfg_t cfg;
-  logic sof, frame_done, stream_err, frame_open, prev_valid, closing;
+  logic sof, frame_done, stream_err, frame_open, prev_valid, closing, frame_closing;
   logic pkt_sent;
   logic [11:0] pkt_bytes;
 
@@ -104,7 +104,7 @@ module match_top
     .stream_err_i     (stream_err),
     .frame_open_i     (frame_open),
     .prev_valid_i     (prev_valid),
-    .transmitting_i   (closing),
+    .transmitting_i   (frame_closing),
     .ecc_corr_i       (ecc_corr_n),
     .ecc_uncorr_i     (ecc_uncorr_n),
     .tmr_err_i        (tmr_err_any),
@@ -158,6 +158,7 @@ module match_top
     .prev_valid_o   (prev_valid),
     .prev_count_o   (prev_count),
     .close_o        (closing),
+    .closing_o      (frame_closing),
     .close_done_i   (close_done),
     .meta_o         (meta),
     .kp_in_o        (f_kp_in),

@@ -19,6 +19,7 @@ module match_tb_top #(
   parameter int unsigned P = 1
 ) ();
   import match_pkg::RecordW;
+  import match_pkg::ScoreW;
 
   // Returns 1 with a beat loaded, 0 when beats wait behind register writes,
   // -1 when the queue is empty.  fire: the previous beat was accepted.
