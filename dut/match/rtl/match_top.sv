@@ -127,6 +127,9 @@ module match_top
 
   logic fetch, side_corr, side_uncorr, side_sweep;
   logic [SlotW-1:0] fetch_slot;
+  // The current bank's record read (the filter's read-back, then match_tx's).
+  logic rec_valid_q;
+  record_t rec_data;
 
   match_kp_filter #(
     .LimitMax(LimitMax),
@@ -177,7 +180,7 @@ module match_top
 
   logic                  eng_rd_en;
   logic [RowW-1:0]       eng_rd_row;
-  logic rec_req, rec_valid_q, tx_rec_req;
+  logic rec_req, tx_rec_req;
   logic [SlotW-1:0]      rec_slot, tx_rec_slot;
 
   // Single records of the current bank: the filter's read-back of held
@@ -235,7 +238,6 @@ module match_top
     );
   end
 
-  record_t rec_data;
   if (P > 1) begin : g_rec_mux
     assign rec_data = rd_data[rec_way_q];
   end else begin : g_rec_one
