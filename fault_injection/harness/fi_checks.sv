@@ -22,7 +22,8 @@ module fi_state_check #(
   end
 endmodule
 
-bind match_kp_filter fi_state_check #(.Width(3), .States(5)) u_fi_state (.clk_i, .rst_ni, .state_i(state_q));
+// match_kp_filter's eight states fill its 3-bit encoding, and match_budget's four
+// its 2 bits: an upset there lands in a legal state, so they have no checker.
 bind match_engine fi_state_check #(.Width(2), .States(3)) u_fi_state (.clk_i, .rst_ni, .state_i(state_q));
 bind match_tx fi_state_check #(.Width(3), .States(5)) u_fi_state (.clk_i, .rst_ni, .state_i(state_q));
 bind eth_udp_tx fi_state_check #(.Width(3), .States(5)) u_fi_state (.clk_i, .rst_ni, .state_i(state_q));
