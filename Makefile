@@ -30,7 +30,7 @@ test-fast: $(STAMP)
 
 ## make test: the regression CI runs (small frames, short streams; < 15 min on 2 cores)
 test: $(STAMP)
-	$(call and_stop_cache,$(BIN)/python -m pytest -m "not slow" -n auto --dist loadgroup)
+	$(call and_stop_cache,$(BIN)/python -m pytest -m "not slow" -n auto --dist loadgroup --durations=25)
 
 ## make test-slow: the nightly set (full 2048x1088 frames, long streams)
 test-slow: $(STAMP)

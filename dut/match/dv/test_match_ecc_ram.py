@@ -10,6 +10,7 @@ from __future__ import annotations
 import random
 from pathlib import Path
 
+import pytest
 from cocotb.triggers import FallingEdge
 
 from siftqual.dut.dv import build, clock, watchdog
@@ -177,11 +178,16 @@ async def double_error_flagged_never_written_back(dut) -> None:  # noqa: ANN001
     assert b.corr == 0
 
 
-def test_match_ecc_ram() -> None:
+@pytest.mark.parametrize(
+    "shape",
+    # The 1800-bit bank shape is a long C++ build: nightly (the hardened match_top and
+    # the campaigns exercise its lanes on every run of the suite).
+    [pytest.param(0, id="fifo"), pytest.param(1, id="bank", marks=pytest.mark.slow)],
+)
+def test_match_ecc_ram(shape: int) -> None:
     """REQ-HARD-3..6: the FIFO shape (2 x (72, 64), Hold, TMR) and the bank shape
     (25 x (80, 72)) with injected upsets."""
-    for p in PARAMS:
-        build.run(TOP, SRCS, "test_match_ecc_ram", DV, p, internals=True)
+    build.run(TOP, SRCS, "test_match_ecc_ram", DV, PARAMS[shape], internals=True)
 
 
 def test_lint() -> None:
