@@ -6,7 +6,7 @@ table and the bits behind FIT are enumerated again from the same RTL) and
 the campaigns are laid out in columns: outcome rates with 95 %
 Clopper-Pearson intervals, the failure rate with its one-sided upper bound,
 AVF per structure, FIT and MTBF for the LEO and GEO upset rates.  Written as
-Markdown (for a reader) and JSON (for the certification report, issue 7).
+Markdown (for a reader) and JSON (for the certification report).
 """
 
 from __future__ import annotations

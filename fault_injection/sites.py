@@ -35,7 +35,7 @@ from siftqual.ground.paths import REPO_ROOT
 from siftqual.ground.toolchain import run_yosys
 from siftqual.ground.variants import parameters as variant_parameters
 
-#: Site classes of issue 5 (dut/SPEC.md REQ-FI-1).
+#: Site classes of the campaigns (dut/SPEC.md REQ-FI-1).
 CLASSES = ("memory", "descriptor", "configuration", "control")
 
 #: (pattern over the site path, class, structure); first match wins.  The

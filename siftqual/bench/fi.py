@@ -17,7 +17,7 @@ from pathlib import Path
 from siftqual.fault_injection.campaign import CampaignSpec, execute, prepare
 from siftqual.ground.paths import REPO_ROOT
 
-#: Issue 5's target on a 2-core machine.
+#: The campaign throughput target on a 2-core machine.
 TARGET_PER_HOUR = 10_000
 
 

@@ -1,4 +1,4 @@
-"""Build-time variants of the matching core (issue 6), in one place.
+"""Build-time variants of the matching core, in one place.
 
 A variant is a set of ``match_top`` parameters.  ``base`` is the design as
 the paper describes it (no parameters overridden); ``tmr`` triplicates every
