@@ -272,8 +272,11 @@ def test_json_report_round_trips(runs: _Runs, tmp_path: Path) -> None:
 @needs_tmr
 @pytest.mark.parametrize(
     "target",
-    # One flow per run of the suite (the flight target); both flows nightly.
-    [pytest.param("xc7k410t", marks=[XC7, pytest.mark.slow]), pytest.param("ng-ultra", marks=NX)],
+    # Two minutes of Yosys each: nightly (make qualify's syntheses count the voted bits).
+    [
+        pytest.param("xc7k410t", marks=[XC7, pytest.mark.slow]),
+        pytest.param("ng-ultra", marks=[NX, pytest.mark.slow]),
+    ],
 )
 def test_tmr_triples_the_control_flops_of_match_regs(work: Path, target: str) -> None:
     """REQ-HARD-1, REQ-HARD-8: match_regs holds control state only (configuration,
