@@ -292,6 +292,13 @@ waivers:
       holds at most Depth - 1 = 63 and bit 6 stays 0.
     approved_by: verification lead
   - what:
+      - "code:match_ecc_ram:toggle:*:g_ecc.ctrl_d.any"
+    rationale: >-
+      The next-state value of match_ecc_ram's "a word was read since reset" flag is the
+      constant 1 (the flop itself, ctrl_q.any, rises once after reset and is covered):
+      a constant has no toggle to cover.
+    approved_by: verification lead
+  - what:
       - "code:match_ecc_ram:toggle:*:g_ecc.held_single"
       - "code:match_ecc_ram:toggle:*:g_ecc.held_double"
       - "code:match_ecc_ram:toggle:*:g_ecc.held_bad_q"

@@ -176,12 +176,14 @@ CAMPAIGN_SHAPE = ["--size", "512x384", "--feature-limit", "60", "--limit-max", "
 #: hardened injections are what a one-sided 95 % upper bound below 0.1 % needs
 #: (REQ-FI-6, the hardened zero-claim).  The base campaign samples sites by bit, so
 #: 97 % of it lands in the ring buffer; the control and configuration campaigns give
-#: those few flops a sample of their own (their crash, hang and latent outcomes), and
+#: those few flops a sample of their own (their crash, hang and latent outcomes: the
+#: FSM state bits that crash are a few of the control state's bits, so the control
+#: campaign needs some thousands to meet them, 6 crashes in 3,000 at seed 2), and
 #: the double-bit campaign shows the hardened RAMs (ring buffer and match FIFO) flag
 #: what SECDED cannot correct.
 CAMPAIGNS: list[tuple[str, str, int, list[str]]] = [
     ("base", "base", 600, []),
-    ("base-control", "base", 600, ["--sites", "control"]),
+    ("base-control", "base", 3000, ["--sites", "control"]),
     ("base-configuration", "base", 300, ["--sites", "configuration"]),
     ("hardened", "hardened", 3000, ["--protection", "tmr", "ecc"]),
     (
