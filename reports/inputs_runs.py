@@ -166,6 +166,7 @@ class Step:
     command: str
     seconds: float | None
     status: int | None  #: exit status; None when not recorded
+    start: float | None = None  #: seconds from the job's start (steps run two at once)
 
     @property
     def failed(self) -> bool:
@@ -187,6 +188,7 @@ def steps(value: Any, path: Path) -> list[Step]:
                 command=text(s, "command", where, "") or "",
                 seconds=number(s, "seconds", where),
                 status=None if st is None else integer(s, "status", where),
+                start=number(s, "start", where),
             )
         )
     return out

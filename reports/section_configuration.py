@@ -88,19 +88,21 @@ def build(ctx: Context, sec: Section) -> None:
     if inp.commands:
         c.add(
             Table(
-                ["step", "command", "seconds", "exit"],
+                ["step", "command", "start s", "seconds", "exit"],
                 [
                     [
                         s.step,
                         s.command,
+                        f(s.start, ".0f"),
                         f(s.seconds, ".1f"),
                         "pass" if s.status == 0 else f"fail: {s.status}",
                     ]
                     for s in inp.commands
                 ],
-                caption="The qualify job's steps (commands.json).",
-                status=3,
-                widths=[2, 6, 1, 1],
+                caption="The qualify job's steps (commands.json); two run at once, so "
+                "the start times, not the sum of the seconds, give the job's wall time.",
+                status=4,
+                widths=[2, 6, 1, 1, 1],
             )
         )
     else:

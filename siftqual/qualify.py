@@ -22,18 +22,18 @@ total are printed as the job goes and in a table at its end.
 from __future__ import annotations
 
 import json
-import os
 import shlex
-import subprocess
 import sys
+import threading
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 
 from siftqual.bench import datasets, quality, speed
 from siftqual.ground.paths import REPO_ROOT
+from siftqual.ground.step_pool import Command, Step, StepLog, run_steps
 from siftqual.uvm_env.camera.capture import images_to_pcap
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.demosaic import demosaic_rggb, rgb_to_grey
@@ -105,8 +105,11 @@ def _robustness(root: Path) -> dict:
     }
 
 
-def model_path(out: Path, quick: bool = False) -> int:
-    """The model path on real images; print the summary; 0 when every stage ran."""
+def model_path(out: Path, quick: bool = False, log: StepLog | None = None) -> int:
+    """The model path on real images; print the summary; 0 when every stage ran.
+
+    The summary is printed in one piece (``log``: beside other steps' lines).
+    """
     out.mkdir(parents=True, exist_ok=True)
     photos = QUICK_PHOTOS if quick else datasets.HOMOGRAPHY_PHOTOS
     pairs = []
@@ -126,35 +129,39 @@ def model_path(out: Path, quick: bool = False) -> int:
     )
     robust = _robustness(out)
     timing = speed.measure(repetitions=3)
+    lines: list[str] = []
     summary = {"pairs": pairs, "robustness": robust, "speed": timing.to_dict()}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
-    print("siftqual qualify: camera simulator -> GVSP pcap -> reference model -> matches.jsonl")
+    lines.append(
+        "siftqual qualify: camera simulator -> GVSP pcap -> reference model -> matches.jsonl"
+    )
     hdr = f"{'pair':28s} {'size':>8s} {'kp':>5s} {'model matches':>13s} {'prec':>6s}"
-    print(hdr + f" {'OpenCV matches':>14s} {'prec':>6s} {'model s':>8s}")
+    lines.append(hdr + f" {'OpenCV matches':>14s} {'prec':>6s} {'model s':>8s}")
     for dataset in ("homography", "held-out", "stereo"):
         rows = [p for p in pairs if p["dataset"] == dataset]
         if not rows:
             continue
         for p in rows:
             m, c = p["model"], p["opencv"]
-            print(
+            lines.append(
                 f"{dataset + ':' + p['name']:28s} {p['size'][0]:>4d}x{p['size'][1]:<3d} "
                 f"{p['model_keypoints']:>5d} {m['matches']:>13d} {_f(m['precision'])} "
                 f"{c['matches']:>14d} {_f(c['precision'])} {p['model_seconds']:>8.2f}"
             )
         agg_m = _agg(rows, "model")
         agg_c = _agg(rows, "opencv")
-        print(
+        lines.append(
             f"{dataset + ' (all)':28s} {'':8s} {'':5s} {agg_m[1]:>13d} {_f(agg_m[2])} "
             f"{agg_c[1]:>14d} {_f(agg_c[2])}"
         )
-    print(
+    lines.append(
         f"robustness: {robust['frames_in']} frames in, {robust['frames_out']} out; "
         f"flags {robust['frame_flags']}; counters {robust['counters']}"
     )
-    print(speed.format_table(timing))
-    print(f"summary: {out / 'summary.json'}")
+    lines.append(speed.format_table(timing))
+    lines.append(f"summary: {out / 'summary.json'}")
+    (log or StepLog()).say("\n".join(lines))
     return 0
 
 
@@ -238,45 +245,20 @@ def qualification_pytests() -> list[str]:
     return list(dict.fromkeys(ids))
 
 
-@dataclass
-class Step:
-    step: str
-    command: str
-    seconds: float
-    status: int
-
-
 def _siftqual(*args: str) -> list[str]:
     return [sys.executable, "-m", "siftqual.cli", *args]
 
 
-def _run(
-    steps: list[Step],
-    name: str,
-    argv: list[str],
-    log: Path,
-    env: dict | None = None,
-    shown: str | None = None,
-) -> int:
-    log.parent.mkdir(parents=True, exist_ok=True)
-    if shown is None:
-        shown = shlex.join(["siftqual", *argv[3:]] if argv[:3] == _siftqual() else argv)
-    print(f"qualify: {name}: {shown}", flush=True)
-    t0 = time.perf_counter()
-    with open(log, "w") as f:
-        r = subprocess.run(
-            argv,
-            stdout=f,
-            stderr=subprocess.STDOUT,
-            cwd=REPO_ROOT,
-            env={**os.environ, **(env or {})},
-        )
-    dt = time.perf_counter() - t0
-    steps.append(Step(name, shown, round(dt, 1), r.returncode))
-    so_far = sum(s.seconds for s in steps)
-    print(f"qualify: {name}: exit {r.returncode} in {dt:.0f} s, {so_far:.0f} s so far (log {log})")
-    sys.stdout.flush()
-    return r.returncode
+def _cmd(name: str, argv: list[str], log: Path, **kw: object) -> Command:
+    shown = kw.pop("shown", None) or shlex.join(
+        ["siftqual", *argv[3:]] if argv[:3] == _siftqual() else argv
+    )
+    return Command(name, argv, log, shown=str(shown), **kw)  # type: ignore[arg-type]
+
+
+#: Steps run two at once on the two cores, each with one worker: a step's serial
+#: parts (Verilator front ends, Yosys, golden runs) no longer leave a core idle.
+SLOTS = 2
 
 
 def qualify(out: Path, quick: bool = False) -> int:
@@ -284,195 +266,160 @@ def qualify(out: Path, quick: bool = False) -> int:
     out = out.resolve()
     out.mkdir(parents=True, exist_ok=True)
     logs = out / "logs"
-    steps: list[Step] = []
-    t_all = time.perf_counter()
-
-    t0 = time.perf_counter()
-    print("qualify: model path on real images", flush=True)
-    status = model_path(out / "model", quick)
-    steps.append(
-        Step(
-            "model path",
-            "siftqual qualify (model path)",
-            round(time.perf_counter() - t0, 1),
-            status,
-        )
-    )
-
-    # After the campaigns: the fault-injection tests reuse their builds.
+    log = StepLog()
     pytests = qualification_pytests()
     func_runs = out / "coverage" / "functional-runs"
-    for variant in SMOKE_VARIANTS:
-        _run(
-            steps,
-            f"smoke regression ({variant})",
-            _siftqual(
-                "regress",
-                "--profile",
-                "smoke",
-                "-j",
-                "2",
-                "--coverage",
-                "--variant",
-                variant,
-                "--no-rerun",
-                "--out",
-                str(out / "regress" / variant),
-            ),
-            logs / f"regress-{variant}.log",
-            env={"SIFTQUAL_COVERAGE_DIR": str(func_runs / variant)},
-        )
-    _run(
-        steps,
-        "block regression (base)",
-        _siftqual(
-            "regress",
-            *(a for e in BLOCK_ENTRIES for a in ("--test", e)),
-            "--seeds",
-            "1",
-            "-j",
-            "2",
-            "--coverage",
-            "--no-rerun",
-            "--out",
-            str(out / "regress" / "blocks"),
-        ),
-        logs / "regress-blocks.log",
-    )
     regress_dirs = [out / "regress" / v for v in (*SMOKE_VARIANTS, "blocks")]
     camp = out / "campaigns"
-    dbs: list[Path] = []
-    for name, variant, n, extra in CAMPAIGNS:
-        db = camp / f"{name}.sqlite"
+    dbs = [camp / f"{name}.sqlite" for name, *_ in CAMPAIGNS]
+    for name, *_ in CAMPAIGNS:
         for p in camp.glob(f"{name}.*"):
             p.unlink()
-        _run(
-            steps,
-            f"SEU campaign ({name})",
+    # The longest first: the two slots then end about together.
+    work: list[Command] = [
+        _cmd(
+            "synthesis (quick)",
             _siftqual(
-                "campaign",
-                "--variant",
-                variant,
-                *extra,
-                "--n",
-                str(n),
-                "--seed",
-                str(len(dbs) + 1),
-                *CAMPAIGN_SHAPE,
-                "--db",
-                str(db),
-                "-j",
-                "2",
-                "--quiet",
+                "synth",
+                "--quick",
+                *(a for r in SYNTH_RUNS for a in ("--run", r)),
+                "--jobs",
+                "1",
+                "--json",
+                str(out / "synth" / "synth.json"),
             ),
-            logs / f"campaign-{name}.log",
+            logs / "synth.log",
         )
-        dbs.append(db)
-    _run(
-        steps,
-        f"qualification tests ({len(pytests)} pytest tests of the testplan)",
-        [
-            sys.executable,
-            "-m",
-            "pytest",
-            "-q",
-            "-n",
-            "2",
-            "--dist",
-            "loadgroup",
-            "-p",
-            "no:cacheprovider",
-            f"--junitxml={out / 'pytest' / 'junit.xml'}",
-            *pytests,
-        ],
-        logs / "pytest.log",
-        shown=f"pytest -q -n 2 --dist loadgroup --junitxml={out / 'pytest' / 'junit.xml'} "
-        f"<the {len(pytests)} pytest tests under 'tests:' in coverage/testplan.yaml>",
+    ]
+    for variant in SMOKE_VARIANTS[::-1]:
+        work.append(
+            _cmd(
+                f"smoke regression ({variant})",
+                _siftqual(
+                    *("regress", "--profile", "smoke", "-j", "1", "--coverage"),
+                    *("--variant", variant, "--no-rerun"),
+                    *("--out", str(out / "regress" / variant)),
+                ),
+                logs / f"regress-{variant}.log",
+                env={"SIFTQUAL_COVERAGE_DIR": str(func_runs / variant)},
+            )
+        )
+    work.append(
+        _cmd(
+            "block regression (base)",
+            _siftqual(
+                "regress",
+                *(a for e in BLOCK_ENTRIES for a in ("--test", e)),
+                *("--seeds", "1", "-j", "1", "--coverage", "--no-rerun"),
+                *("--out", str(out / "regress" / "blocks")),
+            ),
+            logs / "regress-blocks.log",
+        )
     )
-    _run(
-        steps,
-        "campaigns side by side",
-        _siftqual("campaign-report", *map(str, dbs), "-o", str(camp)),
-        logs / "campaign-report.log",
+    for k, ((name, variant, n, extra), db) in enumerate(zip(CAMPAIGNS, dbs, strict=True)):
+        work.append(
+            _cmd(
+                f"SEU campaign ({name})",
+                _siftqual(
+                    *("campaign", "--variant", variant, *extra, "--n", str(n)),
+                    *("--seed", str(k + 1), *CAMPAIGN_SHAPE, "--db", str(db), "-j", "1"),
+                    "--quiet",
+                ),
+                logs / f"campaign-{name}.log",
+                # A variant's campaigns one after another: the first builds its harness.
+                after=tuple(f"SEU campaign ({c[0]})" for c in CAMPAIGNS[:k] if c[1] == variant),
+            )
+        )
+    junit = out / "pytest" / "junit.xml"
+    work.append(
+        _cmd(
+            f"qualification tests ({len(pytests)} pytest tests of the testplan)",
+            [
+                *(sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"),
+                *(f"--junitxml={junit}", *pytests),
+            ],
+            logs / "pytest.log",
+            shown=f"pytest -q --junitxml={junit} "
+            f"<the {len(pytests)} pytest tests under 'tests:' in coverage/testplan.yaml>",
+            # The fault-injection tests reuse the campaigns' harness builds.
+            after=tuple(f"SEU campaign ({c[0]})" for c in CAMPAIGNS),
+        )
     )
-    _run(
-        steps,
-        "synthesis (quick)",
-        _siftqual(
-            "synth",
-            "--quick",
-            *(a for r in SYNTH_RUNS for a in ("--run", r)),
-            "--json",
-            str(out / "synth" / "synth.json"),
-        ),
-        logs / "synth.log",
+    work.append(
+        _cmd(
+            "campaigns side by side",
+            _siftqual("campaign-report", *map(str, dbs), "-o", str(camp)),
+            logs / "campaign-report.log",
+            after=tuple(f"SEU campaign ({c[0]})" for c in CAMPAIGNS),
+        )
     )
+    steps: list[Step] = []
+    pool = threading.Thread(
+        target=lambda: steps.extend(run_steps(work, SLOTS, log, REPO_ROOT)), daemon=True
+    )
+    pool.start()
+    # The model path beside the first two steps (numpy and OpenCV, in this process).
+    t0 = log.now()
+    log.say("qualify: model path on real images")
+    status = model_path(out / "model", quick, log)
+    model = Step("model path", "siftqual qualify (model path)", round(log.now() - t0, 1), status)
+    log.say(f"qualify: model path: exit {status} in {model.seconds:.0f} s")
+    pool.join()
+    steps.insert(0, model)
+
     cov = out / "coverage"
-    _run(
-        steps,
-        "functional coverage merge",
-        _siftqual(
-            "coverage",
-            "merge",
-            str(func_runs),
-            "-o",
-            str(cov),
-            *(a for db in dbs for a in ("--campaign", str(db))),
+    closure_step = "coverage closure"
+    merges = [
+        _cmd(
+            "functional coverage merge",
+            _siftqual(
+                *("coverage", "merge", str(func_runs), "-o", str(cov)),
+                *(a for db in dbs for a in ("--campaign", str(db))),
+            ),
+            logs / "coverage-merge.log",
         ),
-        logs / "coverage-merge.log",
-    )
-    _run(
-        steps,
-        "code coverage merge",
-        _siftqual(
-            "coverage",
-            "code",
-            *(str(d / "coverage") for d in regress_dirs),
-            "-o",
-            str(cov / "code"),
+        _cmd(
+            "code coverage merge",
+            _siftqual(
+                *("coverage", "code", *(str(d / "coverage") for d in regress_dirs)),
+                *("-o", str(cov / "code")),
+            ),
+            logs / "coverage-code.log",
         ),
-        logs / "coverage-code.log",
-    )
-    closure = _run(
-        steps,
-        "coverage closure",
-        _siftqual(
-            "coverage",
-            "closure",
-            "--testplan",
-            str(REPO_ROOT / "coverage" / "testplan.yaml"),
-            "--junit",
-            *(str(d / "junit.xml") for d in regress_dirs),
-            str(out / "pytest" / "junit.xml"),
-            "--functional",
-            str(cov / "functional.json"),
-            "--code",
-            str(cov / "code" / "summary.json"),
-            "--waivers",
-            str(REPO_ROOT / "coverage" / "waivers.yaml"),
-            "-o",
-            str(cov / "closure.json"),
+        _cmd(
+            closure_step,
+            _siftqual(
+                *("coverage", "closure"),
+                *("--testplan", str(REPO_ROOT / "coverage" / "testplan.yaml")),
+                *("--junit", *(str(d / "junit.xml") for d in regress_dirs), str(junit)),
+                *("--functional", str(cov / "functional.json")),
+                *("--code", str(cov / "code" / "summary.json")),
+                *("--waivers", str(REPO_ROOT / "coverage" / "waivers.yaml")),
+                *("-o", str(cov / "closure.json")),
+            ),
+            logs / "coverage-closure.log",
+            after=("functional coverage merge", "code coverage merge"),
         ),
-        logs / "coverage-closure.log",
-    )
-    steps.append(Step("total so far", "", round(time.perf_counter() - t_all, 1), 0))
-    (out / "commands.json").write_text(json.dumps([asdict(s) for s in steps[:-1]], indent=1) + "\n")
-    report = _run(
-        steps,
+    ]
+    steps += run_steps(merges, SLOTS, log, REPO_ROOT)
+    closure = next(s.status for s in steps if s.step == closure_step)
+    (out / "commands.json").write_text(json.dumps([asdict(s) for s in steps], indent=1) + "\n")
+    report_cmd = _cmd(
         "certification report",
         _siftqual("report", "-o", str(out / "report"), "--from", str(out)),
         logs / "report.log",
     )
-    (out / "commands.json").write_text(
-        json.dumps([asdict(s) for s in steps if s.step != "total so far"], indent=1) + "\n"
-    )
-    total = time.perf_counter() - t_all
+    steps += run_steps([report_cmd], 1, log, REPO_ROOT)
+    report = steps[-1].status
+    (out / "commands.json").write_text(json.dumps([asdict(s) for s in steps], indent=1) + "\n")
+    total = log.now()
     print()
-    print(f"{'step':36} {'exit':>4} {'s':>7}")
+    print(f"{'step':44} {'exit':>4} {'start s':>8} {'s':>7}")
     for s in steps:
-        if s.step != "total so far":
-            print(f"{s.step:36} {s.status:4d} {s.seconds:7.1f}")
-    print(f"{'total':36} {'':4} {total:7.1f}")
+        print(f"{s.step[:44]:44} {s.status:4d} {s.start:8.0f} {s.seconds:7.1f}")
+    busy = sum(s.seconds for s in steps)
+    print(f"{'total (wall)':44} {'':4} {'':8} {total:7.1f}")
+    print(f"{'sum of the steps (two at once)':44} {'':4} {'':8} {busy:7.1f}")
     verdict = None
     summary = out / "report" / "summary.json"
     if summary.is_file():

@@ -216,10 +216,33 @@ def coverage_args(entry: Entry) -> list[str]:
     return [*jobs.COVERAGE_ARGS, *defines]
 
 
-def _build_dir(job: Job, rtl_root: Path, waves: bool, coverage: bool = False) -> Path:
+def _shape(job: Job) -> tuple[str, tuple[str, ...], str]:
+    """What makes two jobs' builds the same but for the internals control file."""
+    return job.entry.toplevel, job.entry.sources, json.dumps(job.params, sort_keys=True)
+
+
+def open_internals(selected: list[Job]) -> Callable[[Job], bool]:
+    """Whether each job's build opens the internals: its entry asks, or another's does.
+
+    A shape whose upset tests need the internals build gets that one build for
+    all its jobs (the control file only makes the TMR copies and RAM arrays
+    visible, the behaviour is the same), instead of a second build of the same
+    RTL: on the hardened variant that saves match_top's largest compile.
+    """
+    shapes = {_shape(j) for j in selected if j.entry.internals}
+    return lambda job: job.entry.internals or _shape(job) in shapes
+
+
+def _build_dir(
+    job: Job,
+    rtl_root: Path,
+    waves: bool,
+    coverage: bool = False,
+    internals: bool | None = None,
+) -> Path:
     srcs = _sources(job.entry, rtl_root, coverage)
     cov = coverage_args(job.entry) if coverage else None
-    internals = job.entry.internals
+    internals = job.entry.internals if internals is None else internals
     key = jobs.build_key(job.entry.toplevel, srcs, job.params, waves, cov, internals)
     tag = ("-int" if internals else "") + ("-cov" if coverage else "") + ("-waves" if waves else "")
     return BUILD_ROOT / f"{job.entry.toplevel}-{key}{tag}"
@@ -470,8 +493,10 @@ def _run(
 
     # One build per distinct shape; jobs of a failed build become errors.
     builds: dict[Path, list[Job]] = {}
+    opened = open_internals(selected)
     for j in selected:
-        builds.setdefault(_build_dir(j, opt.rtl_root, opt.waves, opt.coverage), []).append(j)
+        bdir = _build_dir(j, opt.rtl_root, opt.waves, opt.coverage, opened(j))
+        builds.setdefault(bdir, []).append(j)
     runnable: list[tuple[Job, Path]] = []
     progress = _Progress(len(selected), title)
     say = progress.line
@@ -486,7 +511,7 @@ def _run(
             out / "builds" / f"{bdir.name}.log",
             waves=opt.waves,
             coverage=coverage_args(j0.entry) if opt.coverage else None,
-            internals=j0.entry.internals,
+            internals=opened(j0),
         )
         say(
             f"build {j0.entry.toplevel} {params_text(j0.params)} -> {bdir.relative_to(REPO)}"

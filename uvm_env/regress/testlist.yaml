@@ -85,13 +85,16 @@ tests:
     timeout: 600
 
   # Upsets struck into the TMR copies and RAM bits (REQ-HARD-1..8): needs the
-  # internals build and a hardened variant.
+  # internals build and a hardened variant.  At P 1 the smoke entries share one
+  # build with top_smoke and uvm_smoke (a shape that some job needs opened is
+  # opened for all its jobs); the P 4 runs (four bank ways flagging in one
+  # cycle) are the *_ways entries of the nightly profile.
   - name: top_upsets
     module: test_match_top
     toplevel: match_top
     sources: match
     testcases: [upsets_repaired]
-    params: [{LimitMax: 64, P: 4}]
+    params: [{LimitMax: 64, P: 1}]
     internals: true
     variants: [tmr, ecc, hardened]
     profiles: [smoke, nightly]
@@ -103,10 +106,30 @@ tests:
     toplevel: match_top
     sources: match
     testcases: [uncorrectable_flagged]
-    params: [{LimitMax: 64, P: 4}]
+    params: [{LimitMax: 64, P: 1}]
     internals: true
     variants: [ecc, hardened]
     profiles: [smoke, nightly]
+    timeout: 900
+
+  - name: top_upsets_ways
+    module: test_match_top
+    toplevel: match_top
+    sources: match
+    testcases: [upsets_repaired]
+    params: [{LimitMax: 64, P: 4}]
+    internals: true
+    variants: [tmr, ecc, hardened]
+    timeout: 900
+
+  - name: top_uncorrectable_ways
+    module: test_match_top
+    toplevel: match_top
+    sources: match
+    testcases: [uncorrectable_flagged]
+    params: [{LimitMax: 64, P: 4}]
+    internals: true
+    variants: [ecc, hardened]
     timeout: 900
 
   # ---- nightly: every block test and match_top on its three builds

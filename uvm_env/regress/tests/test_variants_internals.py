@@ -75,7 +75,7 @@ def test_top_upsets_entry() -> None:
     e = _upsets()
     assert e.internals and e.variants == ("tmr", "ecc", "hardened")
     assert e.testcases == ("upsets_repaired",)
-    assert e.params == ({"LimitMax": 64, "P": 4},)
+    assert e.params == ({"LimitMax": 64, "P": 1},)
     assert set(e.profiles) == {"smoke", "nightly"} and e.timeout == 900 and e.error is None
     entries = testlist.load()
     names = [x.name for x in entries]
@@ -84,6 +84,11 @@ def test_top_upsets_entry() -> None:
     unc = next(x for x in entries if x.name == "top_uncorrectable")
     assert unc.testcases == ("uncorrectable_flagged",) and unc.variants == ("ecc", "hardened")
     assert unc.internals and unc.params == e.params
+    # The four-way runs: the nightly profile's.
+    for name, base in (("top_upsets_ways", e), ("top_uncorrectable_ways", unc)):
+        w = next(x for x in entries if x.name == name)
+        assert w.testcases == base.testcases and w.variants == base.variants and w.internals
+        assert w.params == ({"LimitMax": 64, "P": 4},) and w.profiles == ("nightly",)
 
 
 @pytest.mark.parametrize(
@@ -102,7 +107,7 @@ def test_scheduled_on_its_variants_with_their_parameters(variant: str, shape: di
     up = [j for j in sel if j.entry.name in ("top_upsets", "top_uncorrectable")]
     want = ["upsets_repaired"] + (["uncorrectable_flagged"] if shape["Ecc"] else [])
     assert sorted(j.testcase for j in up) == sorted(want)
-    assert all(j.params == {"LimitMax": 64, "P": 4, **shape} for j in up)
+    assert all(j.params == {"LimitMax": 64, "P": 1, **shape} for j in up)
     left_out = [e.name for e in runner.not_scheduled(entries, opt)]
     assert left_out == ([] if shape["Ecc"] else ["top_uncorrectable"])
 
@@ -116,8 +121,9 @@ def test_not_scheduled_on_base() -> None:
         runner.Options(test=("top_upsets", "top_uncorrectable")),
     ):
         sel, broken = runner.select(entries, opt)
-        assert not [j for j in sel if j.entry.name in upsets] and not broken
-        assert [e.name for e in runner.not_scheduled(entries, opt)] == upsets
+        assert not [j for j in sel if j.entry.name.startswith(tuple(upsets))] and not broken
+        ways = [f"{u}_ways" for u in upsets] if opt.profile == "nightly" else []
+        assert [e.name for e in runner.not_scheduled(entries, opt)] == upsets + ways
     # The other smoke entries are untouched by the new one.
     base, _ = runner.select(entries, runner.Options(profile="smoke"))
     assert {j.entry.name for j in base} == {"kp_filter", "engine", "top_smoke", "uvm_smoke"}
@@ -140,6 +146,20 @@ def test_internals_build_has_its_own_folder_and_key() -> None:
     assert jobs.build_key("match_top", srcs, params, False, None, True) != jobs.build_key(
         "match_top", srcs, params, False
     )
+
+
+def test_a_shape_with_an_internals_job_is_opened_for_all_its_jobs() -> None:
+    """Hardened smoke: match_top's jobs share one internals build; base keeps ports only."""
+    entries = testlist.load()
+    rtl = runner.DEFAULT_RTL_ROOT
+    for variant, want in (("hardened", True), ("base", False)):
+        sel, _ = runner.select(entries, runner.Options(profile="smoke", variant=variant))
+        opened = runner.open_internals(sel)
+        tops = [j for j in sel if j.entry.toplevel == "match_top"]
+        dirs = {runner._build_dir(j, rtl, False, True, opened(j)) for j in tops}
+        assert len(dirs) == 1 and ("-int-cov" in dirs.pop().name) is want
+        others = [j for j in sel if j.entry.toplevel != "match_top"]
+        assert others and not any(opened(j) for j in others)
 
 
 def test_internals_vlt_is_the_one_of_match_dv(
