@@ -185,11 +185,16 @@ async def double_error_flagged_never_written_back(dut) -> None:  # noqa: ANN001
     "shape",
     # The 1800-bit bank shape is a long C++ build: nightly (the hardened match_top and
     # the campaigns exercise its lanes on every run of the suite).
-    [pytest.param(0, id="fifo"), pytest.param(1, id="bank", marks=pytest.mark.slow)],
+    [
+        pytest.param(0, id="fifo"),
+        pytest.param(1, id="bank", marks=pytest.mark.slow),
+        pytest.param(2, id="budget"),
+    ],
 )
 def test_match_ecc_ram(shape: int) -> None:
-    """REQ-HARD-3..6: the FIFO shape (2 x (72, 64), Hold, TMR) and the bank shape
-    (25 x (80, 72)) with injected upsets."""
+    """REQ-HARD-3..6: the FIFO shape (2 x (72, 64), Hold, TMR), the bank shape
+    (25 x (80, 72)) and the feature budget's side RAM (one (21, 15) lane) with
+    injected upsets."""
     build.run(TOP, SRCS, "test_match_ecc_ram", DV, PARAMS[shape], internals=True)
 
 
