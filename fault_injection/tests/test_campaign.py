@@ -101,12 +101,13 @@ def test_replay_a_fault_list(base: Built, tmp_path: Path) -> None:
     """A fault list written outside the project replays with the outcomes its faults
     must have (REQ-FI-2, REQ-FI-4)."""
     ram = next(s for s in base.table.sites if s.structure == "ring_buffer" and s.kind == "mem")
-    state = base.site("u_filter.u_ctrl_reg.g_plain.q_q")
+    # The engine's state (the ctrl struct's low 2 bits): idle 0 -> 3, no state.
+    state = base.site("u_engine.u_ctrl_reg.g_plain.q_q")
     csv = tmp_path / "faults.csv"
     csv.write_text(
         "site,bits,cycle\n"
         f"{ram.path}[{ram.depth - 1}],5,100\n"  # unused word: latent
-        f"{state},0;1;2,0\n"  # illegal filter state: crash
+        f"{state},0;1,0\n"  # illegal engine state: crash
         f"{ram.path}[0],0,0\n"  # overwritten before read: masked
     )
     db = tmp_path / "replay.sqlite"
