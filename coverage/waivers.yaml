@@ -441,6 +441,17 @@ waivers:
       are 0 for any input).
     approved_by: verification lead
 
+  - what:
+      - "code:match_engine:toggle:*:l1_tmr_err"
+    rationale: >-
+      One TMR mismatch flag per bank way: bits 1..3 exist only in a P 4 build.  make
+      qualify's P 4 build is the block regression's engine_all on the base variant
+      (Tmr 0: no copies to disagree, the flags are constant 0); its hardened upset
+      tests run at P 1, where the deck of every TMR register strikes way 0's L1
+      register and toggles bit 0.  The four-way upsets are the nightly profile's
+      top_upsets_ways (siftqual regress --profile nightly --variant hardened).
+    approved_by: verification lead
+
   # ---- functional: outside the qualification's scope ---------------------------------
   - what:
       - "hardened.variant.tmr"

@@ -211,9 +211,12 @@ CAMPAIGNS: list[tuple[str, str, int, list[str]]] = [
 SMOKE_VARIANTS = ("base", "hardened")
 #: The synthesis runs (quick, LimitMax 64): the Kintex-7 base build against the
 #: paper's Table 3, and the NG-Ultra flight target with its hardening overhead.  The
-#: longest run first, so two Yosys processes finish together.  The XC7 hardened run
-#: (abc9 alone takes about 4 minutes on it) is in the README's full table.
+#: XC7 hardened run (abc9 alone takes about 4 minutes on it) is in the README's full
+#: table.  The NG-Ultra hardened run is the job's longest command (abc9, 8 minutes):
+#: it is a step of its own, the two base runs another, and the table step after them
+#: finds both in Yosys's result cache (build/synth) and only writes synth.json.
 SYNTH_RUNS = ("ng-ultra:hardened", "xc7k410t:base", "ng-ultra:base")
+SYNTH_SPLIT = (SYNTH_RUNS[:1], SYNTH_RUNS[1:])
 #: Block-level testlist entries (nightly profile, one seed) run for their code
 #: coverage: they drive each block's inputs beyond what match_top's streams reach
 #: (32-bit counter carries and saturation, the adder tree's widest sums, a full FIFO,
@@ -256,6 +259,25 @@ def _cmd(name: str, argv: list[str], log: Path, **kw: object) -> Command:
     return Command(name, argv, log, shown=str(shown), **kw)  # type: ignore[arg-type]
 
 
+#: The order the step pool takes ready steps in: about the longest first (seconds
+#: of a clean-clone run on two cores), so that the two slots end together.
+LONGEST_FIRST = (
+    "synthesis (ng-ultra:hardened)",  # 700 (abc9 alone 490)
+    "smoke regression (hardened)",  # 550
+    "block regression (base)",  # 530
+    "smoke regression (base)",  # 330
+    "synthesis (xc7k410t:base, ng-ultra:base)",  # 215
+    "qualification tests",  # 200
+    "SEU campaign",  # 550 in all, two chains
+    "synthesis (quick)",  # the table from the cache
+    "campaigns side by side",
+)
+
+
+def _longest_first(cmd: Command) -> int:
+    return next(i for i, p in enumerate(LONGEST_FIRST) if cmd.name.startswith(p))
+
+
 #: Steps run two at once on the two cores, each with one worker: a step's serial
 #: parts (Verilator front ends, Yosys, golden runs) no longer leave a core idle.
 SLOTS = 2
@@ -276,19 +298,12 @@ def qualify(out: Path, quick: bool = False) -> int:
         for p in camp.glob(f"{name}.*"):
             p.unlink()
     # The longest first: the two slots then end about together.
+    synth_parts = [f"synthesis ({', '.join(runs)})" for runs in SYNTH_SPLIT]
     work: list[Command] = [
         _cmd(
-            "synthesis (quick)",
-            _siftqual(
-                "synth",
-                "--quick",
-                *(a for r in SYNTH_RUNS for a in ("--run", r)),
-                "--jobs",
-                "1",
-                "--json",
-                str(out / "synth" / "synth.json"),
-            ),
-            logs / "synth.log",
+            synth_parts[0],
+            _siftqual("synth", "--quick", *(a for r in SYNTH_SPLIT[0] for a in ("--run", r))),
+            logs / "synth-hardened.log",
         )
     ]
     for variant in SMOKE_VARIANTS[::-1]:
@@ -330,6 +345,29 @@ def qualify(out: Path, quick: bool = False) -> int:
                 after=tuple(f"SEU campaign ({c[0]})" for c in CAMPAIGNS[:k] if c[1] == variant),
             )
         )
+    work.append(
+        _cmd(
+            synth_parts[1],
+            _siftqual(
+                *("synth", "--quick", "--jobs", "1"),
+                *(a for r in SYNTH_SPLIT[1] for a in ("--run", r)),
+            ),
+            logs / "synth-base.log",
+        )
+    )
+    work.append(
+        _cmd(
+            "synthesis (quick)",
+            _siftqual(
+                "synth",
+                "--quick",
+                *(a for r in SYNTH_RUNS for a in ("--run", r)),
+                *("--jobs", "1", "--json", str(out / "synth" / "synth.json")),
+            ),
+            logs / "synth.log",
+            after=tuple(synth_parts),
+        )
+    )
     junit = out / "pytest" / "junit.xml"
     work.append(
         _cmd(
@@ -341,8 +379,6 @@ def qualify(out: Path, quick: bool = False) -> int:
             logs / "pytest.log",
             shown=f"pytest -q --junitxml={junit} "
             f"<the {len(pytests)} pytest tests under 'tests:' in coverage/testplan.yaml>",
-            # The fault-injection tests reuse the campaigns' harness builds.
-            after=tuple(f"SEU campaign ({c[0]})" for c in CAMPAIGNS),
         )
     )
     work.append(
@@ -353,6 +389,7 @@ def qualify(out: Path, quick: bool = False) -> int:
             after=tuple(f"SEU campaign ({c[0]})" for c in CAMPAIGNS),
         )
     )
+    work.sort(key=_longest_first)
     steps: list[Step] = []
     pool = threading.Thread(
         target=lambda: steps.extend(run_steps(work, SLOTS, log, REPO_ROOT)), daemon=True

@@ -121,12 +121,14 @@ module match_ecc_ram #(
           .single_o(held_single[l]),
           .double_o(held_double[l])
         );
-      end else begin : g_no_hold
-        assign held_data   = '0;
-        assign held_fix    = '0;
-        assign held_single = '0;
-        assign held_double = '0;
       end
+    end
+    // Once, not per lane: one driver for each whole vector.
+    if (!Hold) begin : g_no_hold
+      assign held_data   = '0;
+      assign held_fix    = '0;
+      assign held_single = '0;
+      assign held_double = '0;
     end
 
     logic scrub, wb, pwe;
