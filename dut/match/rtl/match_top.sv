@@ -181,14 +181,14 @@ module match_top
   logic                  eng_rd_en;
   logic [RowW-1:0]       eng_rd_row;
   logic rec_req, tx_rec_req;
-  logic [SlotW-1:0]      rec_slot, tx_rec_slot;
+  logic [SlotW-1:0] rec_slot, tx_rec_slot;
 
   // Single records of the current bank: the filter's read-back of held
   // slots for the search at EOF, then match_tx's; never both (the filter
   // closes the frame, which starts match_tx, after its last search).
   assign rec_req  = fetch | tx_rec_req;
   assign rec_slot = fetch ? fetch_slot : tx_rec_slot;
-  record_t [P-1:0]       rd_data;
+  record_t [P-1:0] rd_data;
   logic [AddrW-1:0] raddr, waddr;
   logic [WayW-1:0] rec_way_q;
 
