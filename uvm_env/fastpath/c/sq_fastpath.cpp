@@ -18,7 +18,7 @@
 
 namespace {
 
-constexpr int kRecordBytes = 225;             // one 1800-bit kp_data word, MSB first
+constexpr int kRecordBytes = 225;  // one 1800-bit kp_data word, MSB first
 // Kind byte, the KP score (u16, little-endian), then the word.
 constexpr int kBeatBytes = 1 + 2 + kRecordBytes;
 
