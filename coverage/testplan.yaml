@@ -373,6 +373,7 @@ requirements:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:kp_filter.suppression_and_limit
   - regress:kp_filter.select_corners
+  - pytest:uvm_env/model/tests/test_budget.py::test_suppression_history_includes_dropped_candidates
   also:
   - regress:uvm.RandomStreamTest
   coverpoints:
@@ -386,10 +387,14 @@ requirements:
   - regress:kp_filter.select_corners
   - regress:kp_filter.feature_budget
   - regress:uvm_smoke.KeypointFloodTest
+  - pytest:uvm_env/model/tests/test_budget.py::test_band_edges_are_eighths_of_the_rows
+  - pytest:uvm_env/model/tests/test_budget.py::test_held_set_is_each_bands_strongest_then_the_rest
+  - pytest:uvm_env/model/tests/test_budget.py::test_every_band_keeps_its_guarantee
+  - pytest:uvm_env/model/tests/test_budget.py::test_victim_is_the_lowest_score_at_the_highest_slot
+  - pytest:uvm_env/model/tests/test_budget.py::test_a_band_under_its_guarantee_evicts_whatever_its_score
   also:
   - regress:uvm.RandomStreamTest
   - pytest:dut/match/dv/test_match_kp_filter.py::test_match_kp_filter
-  - pytest:uvm_env/model/tests/test_budget.py
   coverpoints:
   - features.count
   - budget.decision

@@ -9,6 +9,10 @@
 // module), so one file serves block builds and match_top builds alike.
 // Hardened-only covers sit under generate guards on the target's Ecc/Tmr
 // parameters: a base build has no such point (and no hole for it).
+//
+// No implicit nets: a bind that names a signal the target no longer has is an
+// error, not a cover of a constant.
+`default_nettype none
 
 // match_kp_filter: framing, banks, suppression and the feature limit
 // (REQ-KPS-1/2, REQ-MATCH-1/2/3).
@@ -18,7 +22,7 @@ module match_kp_filter_cover (
   input logic cur_bank,      // cur_bank_q
   input logic beat_kp,       // a KP beat decided inside a frame
   input logic suppressed,
-  input logic full,
+  input logic dropped,       // the feature budget drops a candidate (REQ-MATCH-3)
   input logic sof_in_frame,  // a SOF decided while a frame is open (no EOF seen)
   input logic limit_reached  // stored count equals the frame's feature limit
 );
@@ -30,8 +34,7 @@ module match_kp_filter_cover (
 
   cov_bank_swap: cover property (@(posedge clk_i) disable iff (!rst_ni) cur_bank != bank_q);
   cov_suppressed: cover property (@(posedge clk_i) disable iff (!rst_ni) beat_kp && suppressed);
-  cov_over_limit: cover property (@(posedge clk_i) disable iff (!rst_ni)
-                                  beat_kp && !suppressed && full);
+  cov_over_limit: cover property (@(posedge clk_i) disable iff (!rst_ni) dropped);
   cov_limit_reached: cover property (@(posedge clk_i) disable iff (!rst_ni) limit_reached);
   cov_sof_without_eof: cover property (@(posedge clk_i) disable iff (!rst_ni) sof_in_frame);
 endmodule
@@ -107,9 +110,9 @@ bind match_kp_filter match_kp_filter_cover u_sq_cover (
   .clk_i,
   .rst_ni,
   .cur_bank     (cur_bank_q),
-  .beat_kp      (beat_kp),
+  .beat_kp      ((state_q == StBeat) && (kind_q == KindKp) && open_q),
   .suppressed   (suppressed),
-  .full         (full),
+  .dropped      (b_done && b_drop),
   .sof_in_frame ((state_q == StBeat) && (kind_q == KindSof) && open_q),
   .limit_reached(open_q && (stored_q == CntW'(cfg_i.feature_limit)))
 );
@@ -146,3 +149,5 @@ bind match_top match_top_cover #(.Tmr(Tmr), .Ecc(Ecc)) u_sq_cover (
   .tmr_err    (tmr_err_any)
 );
 `endif
+
+`default_nettype wire
