@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import json
 import shlex
+import signal
 import sys
 import threading
 import time
@@ -391,17 +392,30 @@ def qualify(out: Path, quick: bool = False) -> int:
     )
     work.sort(key=_longest_first)
     steps: list[Step] = []
+    stop = threading.Event()
+    # SIGTERM (a CI timeout, `kill`) unwinds like Ctrl-C, through the finally below.
+    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
     pool = threading.Thread(
-        target=lambda: steps.extend(run_steps(work, SLOTS, log, REPO_ROOT)), daemon=True
+        target=lambda: steps.extend(run_steps(work, SLOTS, log, REPO_ROOT, stop)), daemon=True
     )
     pool.start()
-    # The model path beside the first two steps (numpy and OpenCV, in this process).
-    t0 = log.now()
-    log.say("qualify: model path on real images")
-    status = model_path(out / "model", quick, log)
-    model = Step("model path", "siftqual qualify (model path)", round(log.now() - t0, 1), status)
-    log.say(f"qualify: model path: exit {status} in {model.seconds:.0f} s")
-    pool.join()
+    try:
+        # The model path beside the first two steps (numpy and OpenCV, in this process).
+        t0 = log.now()
+        log.say("qualify: model path on real images")
+        try:
+            status = model_path(out / "model", quick, log)
+        except Exception as exc:  # a failed step: recorded, shown, the job goes on
+            log.say(f"qualify: model path failed: {type(exc).__name__}: {exc}")
+            status = 1
+        model = Step(
+            "model path", "siftqual qualify (model path)", round(log.now() - t0, 1), status
+        )
+        log.say(f"qualify: model path: exit {status} in {model.seconds:.0f} s")
+        pool.join()
+    finally:  # interrupted (Ctrl-C, SIGTERM): the running steps are killed, not orphaned
+        stop.set()
+        pool.join()
     steps.insert(0, model)
 
     cov = out / "coverage"

@@ -99,7 +99,7 @@ def stage_times(pipe: FramePipeline, bayer: np.ndarray) -> dict[str, float]:
     flagged = np.zeros(len(det), np.int64)
     pack(desc, det.x, det.y, det.octave, theta, det.polarity, flagged)
     t5 = time.perf_counter()
-    pipe.matcher.frame(det.x, det.y, desc)
+    pipe.matcher.frame(det.x, det.y, det.score, cfg.height, desc)
     t6 = time.perf_counter()
     ts = (t0, t1, t2, t3, t4, t5, t6)
     for name, a, b in zip(STAGES, ts[:-1], ts[1:], strict=True):

@@ -48,3 +48,15 @@ def bind_to_parent(parent_pid: int | None = None) -> bool:
     if parent_pid is not None and os.getppid() != parent_pid:
         _kill_own_group(signal.SIGTERM, None)  # the parent is already gone
     return True
+
+
+def die_with_parent() -> None:
+    """``preexec_fn`` of a child that must not outlive the thread that starts it.
+
+    Linux sends the child SIGKILL when its creating thread ends (process crash,
+    kill, or that thread's normal exit); the flag survives the child's exec.
+    Nothing happens where the platform has no ``prctl``.
+    """
+    libc_name = ctypes.util.find_library("c")
+    if sys.platform.startswith("linux") and libc_name is not None:
+        ctypes.CDLL(libc_name).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)

@@ -12,8 +12,10 @@ status: a failed step does not stop the job, the report shows what failed).
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shlex
+import signal
 import subprocess
 import sys
 import threading
@@ -22,6 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from siftqual.ground.errors import SiftqualError
+from siftqual.ground.lifeline import die_with_parent
 
 
 @dataclass
@@ -64,9 +67,18 @@ class StepLog:
 
 
 def run_steps(
-    commands: list[Command], slots: int, log: StepLog, cwd: Path | None = None
+    commands: list[Command],
+    slots: int,
+    log: StepLog,
+    cwd: Path | None = None,
+    stop: threading.Event | None = None,
 ) -> list[Step]:
-    """Run ``commands``, at most ``slots`` at once; the steps in the order they started."""
+    """Run ``commands``, at most ``slots`` at once; the steps in the order they started.
+
+    Each step runs in a process group of its own, killed whole (its simulators and
+    Yosys runs too) when ``stop`` is set or this function is left by an exception;
+    a step also dies when the thread running this function does (the job killed).
+    """
     names = {c.name for c in commands}
     unknown = sorted({a for c in commands for a in c.after} - names)
     if unknown or len(names) != len(commands):
@@ -77,6 +89,9 @@ def run_steps(
     started: list[str] = []
     try:
         while pending or running:
+            if stop is not None and stop.is_set():
+                log.say(f"qualify: stopped; {len(running)} running step(s) killed")
+                break
             while len(running) < max(1, slots):
                 ready = next((c for c in pending if all(a in ended for a in c.after)), None)
                 if ready is None:
@@ -100,7 +115,8 @@ def run_steps(
                 )
     finally:
         for _, proc, _, f in running.values():  # interrupted: take the running steps down
-            proc.kill()
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
             f.close()  # type: ignore[attr-defined]
     return [ended[n] for n in started]
@@ -118,6 +134,12 @@ def _start(
     t0 = log.now()
     log.say(f"qualify: {cmd.name}: {_shown(cmd)} (started at {t0:.0f} s)")
     proc = subprocess.Popen(
-        cmd.argv, stdout=f, stderr=subprocess.STDOUT, cwd=cwd, env={**os.environ, **cmd.env}
+        cmd.argv,
+        stdout=f,
+        stderr=subprocess.STDOUT,
+        cwd=cwd,
+        env={**os.environ, **cmd.env},
+        start_new_session=True,
+        preexec_fn=die_with_parent,  # a prctl only: safe between fork and exec
     )
     return cmd, proc, t0, f

@@ -124,3 +124,17 @@ def test_targets_pass_and_fail():
     assert not quality_table.Target("t", None, 0.9).passed
     assert quality_table.Target("t", None, 30.0, none_passes=True).passed
     assert quality_table.Target("t", 0.5, None).passed
+
+
+def test_stage_times_runs_the_pipelines_stages_on_a_small_frame() -> None:
+    """The speed table's per-stage loop drives the model as FramePipeline.process does."""
+    from siftqual.bench import datasets
+    from siftqual.bench.speed import STAGES, stage_times
+    from siftqual.uvm_env.model.config import PipelineConfig
+    from siftqual.uvm_env.model.pipeline import FramePipeline
+
+    rgb = datasets.fit(datasets.load_photo("astronaut"), 320, 240)
+    pipe = FramePipeline(PipelineConfig(width=320, height=240))
+    for _ in range(2):  # the second frame matches against the first
+        out = stage_times(pipe, datasets.mosaic_rggb(rgb))
+    assert set(out) == set(STAGES) and all(t >= 0 for t in out.values())
