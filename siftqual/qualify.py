@@ -283,21 +283,16 @@ def _longest_first(cmd: Command) -> int:
 SLOTS = 2
 
 
-def qualify(out: Path, quick: bool = False) -> int:
-    """Run the model path and every step into ``out``; print the report's path."""
-    out = out.resolve()
-    out.mkdir(parents=True, exist_ok=True)
+def _campaign_dbs(out: Path) -> list[Path]:
+    return [out / "campaigns" / f"{name}.sqlite" for name, *_ in CAMPAIGNS]
+
+
+def plan(out: Path, pytests: list[str]) -> list[Command]:
+    """The job's independent steps into ``out``, in the order the pool takes them."""
     logs = out / "logs"
-    log = StepLog()
-    pytests = qualification_pytests()
     func_runs = out / "coverage" / "functional-runs"
-    regress_dirs = [out / "regress" / v for v in (*SMOKE_VARIANTS, "blocks")]
     camp = out / "campaigns"
-    dbs = [camp / f"{name}.sqlite" for name, *_ in CAMPAIGNS]
-    for name, *_ in CAMPAIGNS:
-        for p in camp.glob(f"{name}.*"):
-            p.unlink()
-    # The longest first: the two slots then end about together.
+    dbs = _campaign_dbs(out)
     synth_parts = [f"synthesis ({', '.join(runs)})" for runs in SYNTH_SPLIT]
     work: list[Command] = [
         _cmd(
@@ -389,7 +384,25 @@ def qualify(out: Path, quick: bool = False) -> int:
             after=tuple(f"SEU campaign ({c[0]})" for c in CAMPAIGNS),
         )
     )
-    work.sort(key=_longest_first)
+    return sorted(work, key=_longest_first)
+
+
+def qualify(out: Path, quick: bool = False) -> int:
+    """Run the model path and every step into ``out``; print the report's path."""
+    out = out.resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    logs = out / "logs"
+    log = StepLog()
+    pytests = qualification_pytests()
+    func_runs = out / "coverage" / "functional-runs"
+    regress_dirs = [out / "regress" / v for v in (*SMOKE_VARIANTS, "blocks")]
+    camp = out / "campaigns"
+    dbs = _campaign_dbs(out)
+    for name, *_ in CAMPAIGNS:
+        for p in camp.glob(f"{name}.*"):
+            p.unlink()
+    junit = out / "pytest" / "junit.xml"
+    work = plan(out, pytests)
     steps: list[Step] = []
     pool = threading.Thread(
         target=lambda: steps.extend(run_steps(work, SLOTS, log, REPO_ROOT)), daemon=True
