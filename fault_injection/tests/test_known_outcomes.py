@@ -7,6 +7,7 @@ golden run's access trace (REQ-FI-5).
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import pytest
@@ -34,6 +35,21 @@ def _first_write(b: Built, site: int, word: int) -> int:
     return int(writes[0] >> 1)
 
 
+def _write_before_read(b: Built, site: int, word: int) -> int:
+    """The first cycle that writes ``word`` and is followed by a read of it, not a write.
+
+    With the feature budget a stored record may be replaced before anything reads
+    it; the record written here is the one the next read (the search's read-back or
+    match_tx's KP packet) takes.
+    """
+    a = b.golden.accesses
+    keys = sorted(int(k) for k in a[(a["site"] == site) & (a["word"] == word)]["key"])
+    for k, nxt in itertools.pairwise(keys):
+        if k & 1 and not nxt & 1:
+            return k >> 1
+    raise AssertionError("the workload writes the word and then reads it")
+
+
 def _outcomes(
     b: Built, faults: list[tuple[str | int, int, tuple[int, ...], int]], tmp: Path
 ) -> list[Outcome]:
@@ -48,7 +64,7 @@ def _outcomes(
 def test_base_variant_classes(base: Built, tmp_path: Path) -> None:
     """masked, latent, sdc, hang and crash on the base variant (REQ-FI-4, REQ-FI-5, REQ-FI-2)."""
     ram = _ram(base)
-    w5 = _first_write(base, ram, 5)
+    w5 = _write_before_read(base, ram, 5)
     got = _outcomes(
         base,
         [
@@ -67,9 +83,10 @@ def test_base_variant_classes(base: Built, tmp_path: Path) -> None:
             # is bits 1:0 of the top's control register): at the first EOF the
             # filter waits for a done of a transmission that never started.
             ("u_ctrl_reg.g_plain.q_q", 0, (1,), 200),
-            # The filter's StIdle (0) -> 7, no state_e encoding (bits 2:0 of
-            # its control register): the bound checker stops the simulation.
-            (base.site("u_filter.u_ctrl_reg.g_plain.q_q"), 0, (0, 1, 2), 0),
+            # The engine's StIdle (0) -> 3, no state_e encoding (bits 1:0 of
+            # its control register; the filter's eight states fill its 3 bits):
+            # the bound checker stops the simulation.
+            (base.site("u_engine.u_ctrl_reg.g_plain.q_q"), 0, (0, 1), 0),
         ],
         tmp_path,
     )

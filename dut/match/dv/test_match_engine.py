@@ -125,8 +125,10 @@ async def _check_group(
     qrec = match_dv.records(q_desc, qx, qy, rng)
     bench.config(cfg)
     model = Matcher(cfg)
-    model.frame(bx, by, bank_desc)
-    fm = model.frame(qx, qy, q_desc)
+    # The limit holds every keypoint: the budget admits all, in stream order (scores and
+    # bands play no part), so bank slot k is keypoint k as the bench loaded it.
+    model.frame(bx, by, np.zeros(n, np.int64), 2048, bank_desc)
+    fm = model.frame(qx, qy, np.zeros(m, np.int64), 2048, q_desc)
     d1, j1, d2 = search(q_desc, bank_desc)  # the function the Matcher uses, called directly
     assert (d1 == fm.d1).all()
     matched = {int(r[0]): tuple(int(v) for v in r) for r in fm.matches}
