@@ -10,6 +10,12 @@ from .constants import BUDGET_BANDS, GUARANTEE_SHIFT, SUPP_DEPTH
 STORED, SUPPRESSED, OVER_LIMIT = 0, 1, 2
 
 
+def guarantee(limit: int) -> int:
+    """G, the slots each band is guaranteed: feature_limit / 16 rounded up (REQ-MATCH-3)."""
+    step = 1 << GUARANTEE_SHIFT
+    return (limit + step - 1) >> GUARANTEE_SHIFT
+
+
 def band_edges(rows: int) -> np.ndarray:
     """First row of bands 1..7: ``(k * rows) >> 3`` (REQ-MATCH-3)."""
     return (np.arange(1, BUDGET_BANDS, dtype=np.int64) * rows) >> 3
@@ -67,7 +73,7 @@ def admissions(
     fate = np.where(suppressed(x, y, radius), SUPPRESSED, OVER_LIMIT).astype(np.int64)
     band = band_of(y, rows)
     score = np.asarray(score, np.int64)
-    quota = limit >> GUARANTEE_SHIFT
+    quota = guarantee(limit)
     owner = np.full(limit, -1, np.int64)  # keypoint index held by each slot
     s_score = np.zeros(limit, np.int64)
     s_band = np.zeros(limit, np.int64)

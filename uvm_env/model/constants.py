@@ -74,7 +74,7 @@ QUANT_SHIFT = 16
 #: Matcher (REQ-MATCH-2).
 SUPP_DEPTH = 16
 #: Feature budget (REQ-MATCH-3): bands of rows, and each band's guaranteed
-#: share feature_limit >> GUARANTEE_SHIFT.
+#: share, feature_limit / 2^GUARANTEE_SHIFT rounded up (budget.guarantee).
 BUDGET_BANDS = 8
 GUARANTEE_SHIFT = 4
 #: Bits of the keypoint score |v| (REQ-KPS-1): |D| <= 4080 (REQ-DOG-2).

@@ -3,7 +3,7 @@
 // dropped.
 //
 // The frame's rows are cut into 8 bands at (k * rows) >> 3, k = 1..7; each
-// band is guaranteed G = limit >> 4 slots.  A side RAM holds, per slot, the
+// band is guaranteed G = ceil(limit / 16) slots.  A side RAM holds, per slot, the
 // band and score of the keypoint in it (the bank holds its record); eight
 // counters hold how many slots each band has.
 //
@@ -102,7 +102,8 @@ module match_budget
   end
 
   logic [CntW-1:0] guarantee;
-  assign guarantee = limit_i >> 4;
+  // ceil(limit / 16), one bit wider on the way: limit may be the largest CntW value.
+  assign guarantee = CntW'(({1'b0, limit_i} + (CntW + 1)'(15)) >> 4);
 
   logic [CntW-1:0] cand_cnt;
   assign cand_cnt = q.cnt[cand_band];

@@ -30,7 +30,7 @@ def test_band_edges_are_eighths_of_the_rows():
 
 def _expected_set(band: np.ndarray, score: np.ndarray, limit: int) -> set[int]:
     """The SPEC's consequence for distinct scores: each band's G strongest, then the rest's."""
-    g = limit >> 4
+    g = (limit + 15) >> 4
     strongest = np.argsort(-score, kind="stable")
     keep: list[int] = []
     for b in range(8):
@@ -69,13 +69,13 @@ def test_every_band_keeps_its_guarantee():
     score = np.concatenate([np.full(top, 3000), np.full(100, 20)])
     fate, _ = select(x, y, score, rows, limit, radius=0)
     last = band_of(y, rows) == 7
-    assert (fate[last] == STORED).sum() == limit >> 4 == 30
+    assert (fate[last] == STORED).sum() == (limit + 15) >> 4 == 31
     assert (fate == STORED).sum() == limit
 
 
 def test_victim_is_the_lowest_score_at_the_highest_slot():
     """REQ-MATCH-3 step 2: equal lowest scores give up the higher slot; a tie keeps the held."""
-    rows, limit = 0, 4  # one band, G = 0: a plain ranking
+    rows, limit = 0, 4  # one band (G = 1, always met): a plain ranking
     x = np.array([0, 10, 20, 30, 40, 50])
     y = np.zeros(6, np.int64)
     score = np.array([5, 1, 1, 9, 1, 2])

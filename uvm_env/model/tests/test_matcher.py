@@ -30,7 +30,7 @@ class RefMatcher:
         """One frame of ``(X, Y, desc[, score])`` keypoints (score 0 when left out)."""
         cfg = self.cfg
         r2 = cfg.suppress_radius**2
-        guarantee = cfg.feature_limit >> 4
+        guarantee = (cfg.feature_limit + 15) >> 4
         held: list[tuple[int, int, int]] = []  # (keypoint index, band, score) per slot
         history: list[tuple[int, int]] = []
         fate = [OVER_LIMIT] * len(kps)
