@@ -90,6 +90,8 @@ def admissions(
             if count[b] >= quota:
                 eligible |= s_band == b
             cand = np.nonzero(eligible)[0]
+            if cand.size == 0:
+                continue  # no victim (only with limit < 8): dropped
             low = s_score[cand].min()
             slot = int(cand[s_score[cand] == low].max())  # lowest score, highest slot
             if count[b] >= quota and score[i] <= low:

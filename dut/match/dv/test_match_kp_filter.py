@@ -269,13 +269,26 @@ async def feature_budget(dut) -> None:  # noqa: ANN001
     bench = Bench(dut, 7)
     rng = np.random.default_rng(7)
     limit_max = build.params()["LimitMax"]
-    cases = [(1, 0), (16, 192), (17, 1088), (40, 192), (limit_max, 1088), (33, 0), (64, 2048)]
-    for k, (limit, rows) in enumerate(cases):
+    # (limit, rows, spread): spread keypoints cover every band evenly, which
+    # with limit < 8 leaves a full bank with no victim (every band at G = 1).
+    cases = [
+        (1, 0, False),
+        (16, 192, False),
+        (17, 1088, False),
+        (40, 192, False),
+        (limit_max, 1088, False),
+        (33, 0, False),
+        (64, 2048, False),
+        (5, 192, True),
+        (7, 1088, True),
+    ]
+    for k, (limit, rows, spread) in enumerate(cases):
         frames, scores = [], []
         for _ in range(3):
             n = int(rng.integers(limit // 2, 2 * limit + 20))
             # most keypoints in the top rows, a few below, some bands empty
-            y = np.minimum((rng.random(n) ** 2 * max(rows, 64)).astype(np.int64), 2047)
+            u = rng.random(n) ** (1 if spread else 2)
+            y = np.minimum((u * max(rows, 64)).astype(np.int64), 2047)
             x = rng.integers(0, 2048, n)
             frames.append(match_dv.records(match_dv.rand_desc(rng, n), x, y, rng))
             scores.append(match_dv.rand_scores(rng, n, levels=[4096, 16][k % 2]))

@@ -13,8 +13,9 @@
 //   the victim: the lowest score among the slots of the bands over G, and
 //   of the candidate's band when it holds G or more; "<=" keeps the highest
 //   slot among equal scores.  The candidate takes the victim's slot when its
-//   band is under G or its score is higher, else it is dropped: decided
-//   limit + 2 cycles after cand_valid_i.
+//   band is under G or its score is higher, else it is dropped (also when
+//   there is no victim, only possible with limit < 8): decided limit + 2
+//   cycles after cand_valid_i.
 // The decision pulses done_o for one cycle with admit_o (write the record
 // at slot_o) and drop_o (a keypoint, the candidate or the victim, is over
 // the limit).  cand_* are held from cand_valid_i to done_o.
@@ -263,10 +264,11 @@ module match_budget
     end
   end
 
-  // A full bank always has a victim (REQ-MATCH-3: some band is over G, or the
-  // candidate's band holds G or more).
+  // A full bank has a victim (REQ-MATCH-3: some band is over G, or the
+  // candidate's band holds G or more) unless limit < 8, where the eight
+  // guarantees do not fit the bank and the candidate is then dropped.
   Found_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
-      q.state == BDecide |=> q.drop && (q.admit || q.found))
+      q.state == BDecide |=> q.drop && (q.admit || q.found || limit_i < 8))
     else $error("match_budget: no victim in a full bank");
   Stored_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
       q.stored <= limit_i || start_i)

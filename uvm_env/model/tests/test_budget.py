@@ -96,6 +96,20 @@ def test_a_band_under_its_guarantee_evicts_whatever_its_score():
     assert fate[0] == OVER_LIMIT
 
 
+def test_a_full_bank_with_no_victim_drops_the_candidate():
+    """REQ-MATCH-3: limit 5 < 8 bands (G = 1); five bands at G, a sixth band's candidate
+    finds no victim and is dropped, whatever its score."""
+    rows, limit = 800, 5
+    y = np.array([0, 100, 200, 300, 400, 500, 100])
+    x = np.arange(7) * 10
+    score = np.array([10, 20, 30, 40, 50, 999, 60])
+    fate, slot = select(x, y, score, rows, limit, radius=0)
+    # kp 5 (band 5) finds no victim; kp 6 joins band 1 (n = G) and evicts its
+    # weaker keypoint, kp 1, from slot 1
+    assert fate.tolist() == [STORED, OVER_LIMIT, STORED, STORED, STORED, OVER_LIMIT, STORED]
+    assert slot.tolist() == [0, -1, 2, 3, 4, -1, 1]
+
+
 def test_suppression_history_includes_dropped_candidates():
     """REQ-MATCH-2: a candidate the budget drops still suppresses its neighbours."""
     rows, limit = 0, 1
