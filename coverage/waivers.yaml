@@ -21,17 +21,27 @@
 waivers:
   # ---- line and branch holes ---------------------------------------------------------
   - what:
-      - "code:match_kp_filter:line:dut/match/rtl/match_kp_filter.sv:227:case"
       - "code:match_engine:line:dut/match/rtl/match_engine.sv:260:case"
       - "code:match_tx:line:dut/match/rtl/match_tx.sv:281:case"
       - "code:eth_udp_tx:line:dut/eth/rtl/eth_udp_tx.sv:199:case"
-      - "code:match_top:line:dut/match/rtl/match_top.sv:330:case"
+      - "code:match_top:line:dut/match/rtl/match_top.sv:353:case"
     rationale: >-
       The `default` arm of a `unique case` over an FSM state register.  Every state
       transition produces a named state, so only an upset can reach the arm (it
       returns the FSM to idle).  In the SEU campaigns an illegal encoding stops the run
       as a crash (fault_injection/harness/fi_checks.sv), and make qualify's
       control-class campaign records such crashes (campaign.class_x_outcome.control/crash).
+    approved_by: verification lead
+  - what:
+      - "code:match_kp_filter:line:dut/match/rtl/match_kp_filter.sv:302:case"
+      - "code:match_budget:line:dut/match/rtl/match_budget.sv:198:case"
+    rationale: >-
+      The `default` arm of a case over a state register whose states fill its
+      encoding: match_kp_filter has 8 states in 3 bits, match_budget 4 in 2 bits.  No
+      value of the register reaches the arm, not even an upset (a flipped state bit
+      gives another legal state; the SEU campaigns' control class measures what that
+      does).  The arm stays so that the case is complete for lint and a state added
+      later has a safe fallback.
     approved_by: verification lead
   - what:
       - "code:match_l1_dist:line:dut/match/rtl/match_l1_dist.sv:40:block"
@@ -45,7 +55,7 @@ waivers:
       Verilator instruments their lines, but nothing calls them at run time.
     approved_by: verification lead
   - what:
-      - "code:match_kp_filter:branch:dut/match/rtl/match_kp_filter.sv:138:cond_then"
+      - "code:match_kp_filter:branch:dut/match/rtl/match_kp_filter.sv:186:cond_then"
     rationale: >-
       sat_inc() at 2^32 - 1: a frame of 4.3e9 keypoints (34 s of stream at 125 MHz,
       hours of simulation).  Frames within REQ-SYS-1 sizes hold far fewer.  The same
@@ -169,11 +179,13 @@ waivers:
       - "code:match_regs:toggle:*:w_limit"
       - "code:match_regs:toggle:*:written.feature_limit"
       - "code:match_top:toggle:*:cfg.feature_limit"
+      - "code:match_budget:toggle:*:guarantee"
     rationale: >-
       Slot numbers, record and match counts, and feature_limit are bounded by the
       build's LimitMax, which is 64 in every simulation build of the qualification
       (FEATURE_LIMIT saturates to LimitMax, REQ-REG-1).  Their bits above 6 (above 7
-      for the 2 x LimitMax packet indices) are therefore 0.  The slot and count fields
+      for the 2 x LimitMax packet indices) are therefore 0, and so are the bits above
+      2 of the feature budget's guarantee, ceil(feature_limit / 16) <= 4 (REQ-MATCH-3).  The slot and count fields
       are sized for LimitMax 4096 (CntW = 13, u16 on the wire).  Those bits toggle in
       the LimitMax 4096 build: top_default.defaults_modest in the nightly profile, and
       test_match_top[default] in make test.

@@ -13,7 +13,7 @@ from skimage import data
 from siftqual.uvm_env.camera.fit import fit_image
 from siftqual.uvm_env.camera.mosaic import mosaic_rggb
 from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.constants import DESC_BITS, DESC_LEN
+from siftqual.uvm_env.model.constants import DESC_BITS, DESC_LEN, SCORE_BITS
 from siftqual.uvm_env.model.match_core import Beat, Kind
 from siftqual.uvm_env.model.pipeline import FramePipeline
 from siftqual.uvm_env.model.record import pack
@@ -24,10 +24,24 @@ Frames = list[list[Beat]]
 #: The small sensor the environment's tests use (REQ-SYS-1 allows 128x64 upwards).
 SMALL = PipelineConfig(width=160, height=128)
 
+#: Rows of the random frames' SOFs: the keypoints' rows are drawn below it, so the
+#: feature budget's eight bands (REQ-MATCH-3) all hold keypoints.
+RANDOM_ROWS = 2000
 
-def frame_beats(records: np.ndarray, fc: int, bid: int, flags: int = 0) -> list[Beat]:
-    """SOF, one KP per record, EOF (REQ-KPS-1)."""
-    return [Beat.sof(fc, bid, flags), *(Beat.kp(r) for r in records), Beat.eof()]
+
+def frame_beats(
+    records: np.ndarray,
+    fc: int,
+    bid: int,
+    flags: int = 0,
+    scores: np.ndarray | None = None,
+    rows: int = 0,
+) -> list[Beat]:
+    """SOF (with the frame's ``rows``), one KP per record with its score (0 when
+    ``scores`` is left out), EOF (REQ-KPS-1)."""
+    sc = np.zeros(len(records), np.int64) if scores is None else scores
+    kps = (Beat.kp(r, int(v)) for r, v in zip(records, sc, strict=True))
+    return [Beat.sof(fc, bid, flags, rows), *kps, Beat.eof()]
 
 
 def records(desc: np.ndarray, x: np.ndarray, y: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -85,16 +99,19 @@ def random_records(
                 src + rng.integers(-spread, spread + 1, src.shape), 0, (1 << DESC_BITS) - 1
             )
             d = np.where(take[:, None], near, d)
-        frames.append(records(d, rng.integers(0, 2000, n), rng.integers(0, 2000, n), rng))
+        frames.append(records(d, rng.integers(0, 2000, n), rng.integers(0, RANDOM_ROWS, n), rng))
         prev = d
     return frames
 
 
 def random_frames(rng: np.random.Generator, counts: list[int], fc0: int = 0) -> Frames:
-    """Random related frames with the given keypoint counts."""
+    """Random related frames with the given keypoint counts, each keypoint with a random
+    12-bit score (every score bit, and the budget's ranking, at work)."""
+    recs = random_records(rng, counts)
+    scores = [rng.integers(0, 1 << SCORE_BITS, len(r)) for r in recs]
     return [
-        frame_beats(r, (fc0 + k) & 0xFFFF, (fc0 + k + 1) & 0xFFFF, k & 0x1F)
-        for k, r in enumerate(random_records(rng, counts))
+        frame_beats(r, (fc0 + k) & 0xFFFF, (fc0 + k + 1) & 0xFFFF, k & 0x1F, scores[k], RANDOM_ROWS)
+        for k, r in enumerate(recs)
     ]
 
 
@@ -116,7 +133,8 @@ def corner_frames(rng: np.random.Generator, limit: int, threshold: int) -> Frame
     """The SPEC corners in one stream: an empty first frame, one keypoint (a
     one-slot bank: d2 none, REQ-MATCH-7), exactly ``limit`` and ``limit + 3``
     keypoints (REQ-MATCH-3), ``limit - 1``, everything after the first suppressed
-    (REQ-MATCH-2), tied bank slots (REQ-MATCH-5) and queries at threshold-1,
+    (REQ-MATCH-2), exactly one suppressed (two keypoints at one position, the
+    others far apart), tied bank slots (REQ-MATCH-5) and queries at threshold-1,
     threshold, threshold+1 (REQ-MATCH-6), then empty frames again."""
     zero = unit(0)
     far = [unit(threshold * 3 + 3000 * k) for k in range(4)]
@@ -125,12 +143,15 @@ def corner_frames(rng: np.random.Generator, limit: int, threshold: int) -> Frame
     lim_frames = random_records(rng, [limit, limit + 3, limit - 1])
     pile = random_records(rng, [12])[0].copy()
     pile[:, 0:4] = pile[0, 0:4]  # bytes 0..3 hold X, Y and flags: one position for all
+    pair = _recs([unit(1000 * k) for k in range(5)], rng)  # 37 columns apart
+    pair[1, 0:4] = pair[0, 0:4]  # the second on the first: suppressed at any radius > 0
     seq = [
         np.zeros((0, 225), np.uint8),
         _recs([zero], rng),
         _recs([unit(threshold)], rng),
         *lim_frames,
         pile,
+        pair,
         _recs(bank, rng),
         _recs(queries, rng),
         np.zeros((0, 225), np.uint8),

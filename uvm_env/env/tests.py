@@ -21,6 +21,7 @@ from pyuvm import ConfigDB, uvm_test
 
 from siftqual.dut.dv import watchdog
 from siftqual.dut.match.dv.match_dv import stream_cycles
+from siftqual.ground.regmap import RESETS
 from siftqual.uvm_env.agents.transport import Transports
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.constants import DESC_BITS, DESC_LEN
@@ -283,8 +284,10 @@ _ONES = 0xFFFFFFFF
 #: so that every configuration bit rises and falls through registers, filter, engine
 #: and transmitter; out-of-range values are written unclamped for the core to saturate
 #: (REQ-SYS-3).  With the rest, every match_threshold bin (0, below, at and above the
-#: reset value 14000, the largest 2^18-1) runs with the ratio test on and off, and
+#: reset value, the largest 2^18-1) runs with the ratio test on and off, and
 #: feature_limit 1 / small / LimitMax and suppress_radius 0 / 3 / other / 15 all occur.
+_RESET_T = RESETS["match_threshold"]
+_HIGH_T = (_RESET_T + (1 << 18) - 1) // 2  # between the reset value and the largest
 EXTREMES: list[dict[str, object]] = [
     dict(ratio_enable=False, match_threshold=0, feature_limit=0, suppress_radius=0,
          ratio_q8=0, tx_max_payload=0, **_addresses(0x00)),
@@ -297,16 +300,18 @@ EXTREMES: list[dict[str, object]] = [
     dict(ratio_enable=True, match_threshold=0, feature_limit=1, suppress_radius=3),
     dict(ratio_enable=False, match_threshold=6000, feature_limit=12, suppress_radius=1),
     dict(ratio_enable=True, match_threshold=6000, feature_limit=12, suppress_radius=2),
-    dict(ratio_enable=True, match_threshold=14000, feature_limit=9, suppress_radius=15),
+    dict(ratio_enable=True, match_threshold=_RESET_T, feature_limit=9, suppress_radius=15),
     dict(ratio_enable=False, match_threshold=(1 << 18) - 1, feature_limit=9, suppress_radius=3),
-    dict(ratio_enable=False, match_threshold=14000, feature_limit=_ONES, suppress_radius=0,
+    dict(ratio_enable=False, match_threshold=_HIGH_T, feature_limit=12, suppress_radius=3),
+    dict(ratio_enable=True, match_threshold=14000, feature_limit=11, suppress_radius=4),
+    dict(ratio_enable=False, match_threshold=_RESET_T, feature_limit=_ONES, suppress_radius=0,
          tx_max_payload=241),
 ]  # fmt: skip
 #: Keypoints per frame of ConfigExtremesTest (frames 0 and 1 get one more, see
 #: extreme_frames): frame 4 is empty, so frame 5 searches an
 #: empty bank (prev_valid set, prev_count 0); the last frame has more matches than one
 #: packet of tx_max_payload 241 holds.
-EXTREMES_COUNTS = [9, 12, 8, 13, 0, 11, 10, 12, 9, 30]
+EXTREMES_COUNTS = [9, 12, 8, 13, 0, 11, 10, 12, 9, 10, 11, 30]
 
 
 #: SOF fields (frame_count, block_id, flags) of ConfigExtremesTest's frames: the same

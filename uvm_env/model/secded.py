@@ -5,7 +5,8 @@ Bit-exact model of ``dut/prim/rtl/prim_secded_pkg.sv`` (the construction),
 codeword is ``check << k | data``; data bit i has the i-th odd-weight column
 of weight >= 3 (weight 3 first, then 5, ..., each in increasing numeric
 order), check bit b the unit column ``1 << b``.  The core uses (80, 72) for
-the 25 lanes of a bank record and (72, 64) for the 2 lanes of a FIFO entry.
+the 25 lanes of a bank record, (72, 64) for the 2 lanes of a FIFO entry and
+(21, 15) for the feature budget's side RAM word (a band and a score).
 """
 
 from __future__ import annotations
@@ -16,9 +17,11 @@ from functools import cache
 #: (data bits, check bits) of the two lane codes of the core.
 BANK_LANE = (72, 8)
 FIFO_LANE = (64, 8)
-#: Lanes per stored word: 1800 = 25 x 72, 128 = 2 x 64.
+BUDGET_LANE = (15, 6)
+#: Lanes per stored word: 1800 = 25 x 72, 128 = 2 x 64, 15 = 3 + 12 (one lane).
 BANK_LANES = 25
 FIFO_LANES = 2
+BUDGET_LANES = 1
 
 
 @cache

@@ -295,6 +295,18 @@ async def feature_budget(dut) -> None:  # noqa: ANN001
         cfg = PipelineConfig(width=256, height=192, suppress_radius=k % 3, feature_limit=limit)
         beats = match_dv.kp_beats(frames, scores=scores, rows=rows)
         await run_stream(bench, beats, cfg, seed=k)
+    # Each band in turn holds the whole bank: its counter reaches limit_max (and the
+    # next frame's start clears it).
+    frames, scores = [], []
+    rows = 1024
+    for b in [*range(8), 0]:
+        n = limit_max + 9
+        y = rng.integers(b * rows // 8, (b + 1) * rows // 8, n)
+        x = rng.integers(0, 2048, n)
+        frames.append(match_dv.records(match_dv.rand_desc(rng, n), x, y, rng))
+        scores.append(match_dv.rand_scores(rng, n, levels=4096))
+    cfg = PipelineConfig(width=256, height=192, suppress_radius=0, feature_limit=limit_max)
+    await run_stream(bench, match_dv.kp_beats(frames, scores=scores, rows=rows), cfg, seed=99)
 
 
 @watchdog.test()
@@ -324,6 +336,16 @@ async def malformed_streams(dut) -> None:  # noqa: ANN001
         Beat.eof(),  # empty frame
         Beat.sof(8, 9, 0),
         Beat.sof(9, 10, 0),  # closes an empty frame
+        *(Beat.kp(r) for r in a),
+        # SOFs that close a frame with every SOF field bit 1, then 0: the held SOF
+        # (the frame that opens after the close) takes every value of its fields
+        Beat.sof(0xFFFF, 0xFFFF, 0xFFFF, 0xFFF),
+        *(Beat.kp(r) for r in c),
+        Beat.sof(0, 0, 0, 0),
+        *(Beat.kp(r) for r in a),
+        Beat.sof(0x5555, 0xAAAA, 0x5555, 0xAAA),
+        *(Beat.kp(r) for r in c),
+        Beat.sof(0xAAAA, 0x5555, 0xAAAA, 0x555),
         *(Beat.kp(r) for r in a),
         Beat.sof(10, 11, 3),  # stream ends inside a frame: never closed
     ]

@@ -587,7 +587,7 @@ async def sample_hardened(dut: Any) -> FunctionalCoverage:
 class Upsets:
     """Strikes one TMR copy or one stored RAM bit every few cycles while enabled.
 
-    ``ram``: single bits of the ECC-protected bank and FIFO RAMs (needs Ecc);
+    ``ram``: single bits of the ECC-protected bank, FIFO and budget side RAMs (needs Ecc);
     ``tmr``: one bit of one copy of a prim_tmr_reg instance, drawn from a shuffled
     deck of every instance of the design (needs Tmr; found once, by tmr_registers):
     each instance is struck once before any is struck twice, so a short run (one way,
@@ -615,6 +615,7 @@ class Upsets:
         self.ways = p["P"]
         self.bank_depth = 2 * p["LimitMax"] // p["P"]
         self.fifo_depth = p["LimitMax"]
+        self.side_depth = p["LimitMax"]
         self.registers = tmr_registers(dut) if tmr else []
         if tmr:
             n = len(self.registers)
@@ -632,13 +633,17 @@ class Upsets:
 
     def _ram_strike(self) -> None:
         dut, rng = self.dut, self.rng
-        if rng.random() < 0.7:
+        pick = rng.random()
+        if pick < 0.6:
             w = rng.randrange(self.ways)
             key, mem, n = f"way{w}", dut.g_way[w].u_ram.g_ecc.u_ram.mem, self.bank_depth
             bits = secded.BANK_LANES * sum(secded.BANK_LANE)
-        else:
+        elif pick < 0.8:
             key, mem, n = "fifo", dut.u_fifo.u_ram.g_ecc.u_ram.mem, self.fifo_depth
             bits = secded.FIFO_LANES * sum(secded.FIFO_LANE)
+        else:
+            key, mem, n = "side", side_ram(dut), self.side_depth
+            bits = secded.BUDGET_LANES * sum(secded.BUDGET_LANE)
         a = rng.randrange(n)
         if (key, a) in self.hit:  # one upset per word: a second could make it uncorrectable
             return
@@ -717,15 +722,14 @@ async def upsets_repaired(dut) -> None:  # noqa: ANN001
     assert hard["ecc_corrected"] > 0 if ecc else hard["ecc_corrected"] == 0
     assert await reg_read(dut, REG["STATUS"]) & 0x8 == 0
     passes = await reg_read(dut, REG["SCRUB_PASSES"])
-    for _ in range(2 * up.bank_depth + 10):  # idle: a whole bank and FIFO sweep
+    # idle: a whole sweep of the deepest RAM (bank, FIFO, budget side)
+    for _ in range(2 * max(up.bank_depth, up.fifo_depth, up.side_depth) + 10):
         await FallingEdge(dut.clk_i)
     if ecc:
         assert await reg_read(dut, REG["SCRUB_PASSES"]) >= passes + 1
-        for w in range(up.ways):
-            mem = dut.g_way[w].u_ram.g_ecc.u_ram.mem
-            for a in range(up.bank_depth):
-                _, single, double = secded.decode_word(int(mem[a].value), 25)
-                assert not single and not double, f"way {w} word {a} still wrong"
+        for ram in EccRam.all(dut):
+            for a in range(ram.depth):
+                assert not ram.faulty(a), f"{ram.name} word {a} still wrong"
     else:  # no scrubber without Ecc
         assert passes == 0 and await reg_read(dut, REG["SCRUB_PASSES"]) == 0
     await sample_hardened(dut)
@@ -743,7 +747,7 @@ class EccRam:
 
     @staticmethod
     def all(dut: Any) -> list[EccRam]:
-        """Every bank way RAM, then the match FIFO RAM."""
+        """Every bank way RAM, the match FIFO RAM, the feature budget's side RAM."""
         p = build.params()
         bank = [
             EccRam(
@@ -762,7 +766,14 @@ class EccRam:
             secded.FIFO_LANES,
             secded.FIFO_LANE,
         )
-        return [*bank, fifo]
+        side = EccRam(
+            "budget side",
+            side_ram(dut),
+            p["LimitMax"],
+            secded.BUDGET_LANES,
+            secded.BUDGET_LANE,
+        )
+        return [*bank, fifo, side]
 
     def double(self, addr: int, rng: random.Random) -> None:
         """Flips two bits of one lane of word ``addr``: uncorrectable."""
@@ -775,16 +786,27 @@ class EccRam:
     def uncorrectable(self, addr: int) -> bool:
         return secded.decode_word(int(self.mem[addr].value), self.lanes, *self.lane)[2]
 
+    def faulty(self, addr: int) -> bool:
+        """Word ``addr`` holds a correctable or an uncorrectable error."""
+        _, single, double = secded.decode_word(int(self.mem[addr].value), self.lanes, *self.lane)
+        return single or double
+
+
+def side_ram(dut: Any) -> Any:
+    """The physical array of the feature budget's side RAM (REQ-MATCH-3, REQ-HARD-3)."""
+    return dut.u_filter.u_budget.u_side.g_ecc.u_ram.mem
+
 
 @watchdog.test()
 async def uncorrectable_flagged(dut) -> None:  # noqa: ANN001
     """REQ-HARD-6: two upsets in one lane of a stored word are never passed silently, in
-    every bank way RAM and in the match FIFO RAM: ECC_UNCORRECTABLE counts, STATUS bit 3
-    sets and stays set until reset, the word is not written back; reset clears counter
-    and flag.  The idle scrubber finds the words (it reads every address of every RAM
-    once per Depth idle cycles).  First one RAM at a time (each counts on its own), then
-    words of several RAMs at once (the ways scrub in lockstep: several flags in one
-    cycle, all counted).  Needs Ecc: skipped on base and tmr."""
+    every bank way RAM, in the match FIFO RAM and in the budget's side RAM:
+    ECC_UNCORRECTABLE counts, STATUS bit 3 sets and stays set until reset, the word is
+    not written back; reset clears counter and flag.  The idle scrubber finds the words
+    (it reads every address of every RAM once per Depth idle cycles).  First one RAM at
+    a time (each counts on its own), then words of several RAMs at once (the RAMs scrub
+    in lockstep: several flags in one cycle, all counted).  Needs Ecc: skipped on base
+    and tmr."""
     if not _has("Ecc"):
         pytest.skip("uncorrectable_flagged needs ECC RAMs (Ecc = 1)")
     await clock.start(dut)

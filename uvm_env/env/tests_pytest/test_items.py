@@ -43,3 +43,13 @@ def test_corner_stream_has_the_limit_cases() -> None:
     frames = corner_frames(np.random.default_rng(1), 20, 6000)
     counts = [sum(b.kind == Kind.KP for b in f) for f in frames]
     assert {0, 1, 19, 20, 23} <= set(counts)
+
+
+def test_corner_stream_has_no_one_and_several_suppressed() -> None:
+    """REQ-MATCH-2: at CornerCasesTest's radius 2 the stream has frames with no, exactly
+    one and several suppressed keypoints (the bins of coverpoint suppression.frame)."""
+    core = MatchCore(SMALL.replace(feature_limit=20, suppress_radius=2, match_threshold=6000), 64)
+    for beats in corner_frames(np.random.default_rng(1), 20, 6000):
+        core.feed_all(beats)
+    suppressed = {f.tx.kp_suppressed for f in core.frames}
+    assert 0 in suppressed and 1 in suppressed and max(suppressed) > 1
