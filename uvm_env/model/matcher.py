@@ -5,7 +5,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.spatial.distance import cdist
 
 from .budget import OVER_LIMIT, STORED, SUPPRESSED, admissions, select
 from .config import PipelineConfig
@@ -35,6 +34,10 @@ def search(cur: np.ndarray, prev: np.ndarray) -> tuple[np.ndarray, np.ndarray, n
     d2 is -1 where the bank holds a single keypoint.  ``cdist`` works in
     float64, exact for these integer sums (< 2^21).
     """
+    # Imported here: scipy.spatial costs most of a second to import, and every DV
+    # process imports the model while most never search a bank in Python.
+    from scipy.spatial.distance import cdist
+
     n = cur.shape[0]
     if n == 0 or prev.shape[0] == 0:
         empty = np.full(n, -1, np.int64)

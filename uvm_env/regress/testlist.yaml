@@ -45,7 +45,11 @@ sources:
   prim: siftqual:prim:all
 
 tests:
-  # ---- smoke: fast builds and the tests that catch a filter or engine slip
+  # ---- smoke: fast builds and the tests that catch a filter or engine slip.
+  # The block entries smoke the base build; the hardened variants run them in
+  # the nightly profile (the *_hardened entries).  In the smoke profile the
+  # hardened filter and engine are exercised inside match_top (uvm_smoke,
+  # top_smoke, top_upsets), which is where their TMR and ECC logic sits.
   - name: kp_filter
     module: test_match_kp_filter
     toplevel: match_kp_filter
@@ -53,7 +57,19 @@ tests:
     testcases: [suppression_and_limit, select_corners, feature_budget, malformed_streams, reset_mid_frame]
     params: [{LimitMax: 64}]
     seeds: [1, 2]
+    variants: [base]
     profiles: [smoke, nightly]
+    timeout: 300
+
+  - name: kp_filter_hardened
+    module: test_match_kp_filter
+    toplevel: match_kp_filter
+    sources: match
+    testcases: [suppression_and_limit, select_corners, feature_budget, malformed_streams, reset_mid_frame]
+    params: [{LimitMax: 64}]
+    seeds: [1, 2]
+    variants: [tmr, ecc, hardened]
+    profiles: [nightly]
     timeout: 300
 
   - name: engine
@@ -62,7 +78,18 @@ tests:
     sources: match
     testcases: [ties, threshold_and_ratio_corners]
     params: [{LimitMax: 64, P: 1}]
+    variants: [base]
     profiles: [smoke]
+    timeout: 300
+
+  - name: engine_hardened
+    module: test_match_engine
+    toplevel: match_engine
+    sources: match
+    testcases: [ties, threshold_and_ratio_corners]
+    params: [{LimitMax: 64, P: 1}]
+    variants: [tmr, ecc, hardened]
+    profiles: [nightly]
     timeout: 300
 
   - name: engine_all

@@ -109,7 +109,8 @@ def test_scheduled_on_its_variants_with_their_parameters(variant: str, shape: di
     assert sorted(j.testcase for j in up) == sorted(want)
     assert all(j.params == {"LimitMax": 64, "P": 1, **shape} for j in up)
     left_out = [e.name for e in runner.not_scheduled(entries, opt)]
-    assert left_out == ([] if shape["Ecc"] else ["top_uncorrectable"])
+    # The block smoke entries run on base only (their hardened twins are nightly).
+    assert left_out == ["kp_filter", "engine"] + ([] if shape["Ecc"] else ["top_uncorrectable"])
 
 
 def test_not_scheduled_on_base() -> None:
@@ -122,8 +123,10 @@ def test_not_scheduled_on_base() -> None:
     ):
         sel, broken = runner.select(entries, opt)
         assert not [j for j in sel if j.entry.name.startswith(tuple(upsets))] and not broken
-        ways = [f"{u}_ways" for u in upsets] if opt.profile == "nightly" else []
-        assert [e.name for e in runner.not_scheduled(entries, opt)] == upsets + ways
+        nightly = opt.profile == "nightly"
+        ways = [f"{u}_ways" for u in upsets] if nightly else []
+        twins = ["kp_filter_hardened", "engine_hardened"] if nightly else []
+        assert [e.name for e in runner.not_scheduled(entries, opt)] == twins + upsets + ways
     # The other smoke entries are untouched by the new one.
     base, _ = runner.select(entries, runner.Options(profile="smoke"))
     assert {j.entry.name for j in base} == {"kp_filter", "engine", "top_smoke", "uvm_smoke"}
@@ -159,7 +162,8 @@ def test_a_shape_with_an_internals_job_is_opened_for_all_its_jobs() -> None:
         dirs = {runner._build_dir(j, rtl, False, True, opened(j)) for j in tops}
         assert len(dirs) == 1 and ("-int-cov" in dirs.pop().name) is want
         others = [j for j in sel if j.entry.toplevel != "match_top"]
-        assert others and not any(opened(j) for j in others)
+        assert not any(opened(j) for j in others)
+        assert bool(others) is (variant == "base")  # the block entries smoke base only
 
 
 def test_internals_vlt_is_the_one_of_match_dv(
