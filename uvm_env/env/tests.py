@@ -451,12 +451,14 @@ class KeypointFloodTest(MatchBaseTest):
     """REQ-TX-8, REQ-MATCH-3, REQ-STAT-1: a frame of :attr:`FLOOD` keypoints, more than a
     u16 FRAME_END field holds: its kp_in and kp_over_limit saturate at 65,535 while the
     KP_IN and KP_OVER_LIMIT registers count every keypoint; the next frame searches the
-    few stored.  Bit-exact against the model."""
+    one stored.  Bit-exact against the model.  feature_limit 1: once the bank is full
+    every candidate costs a scan of feature_limit slots (REQ-MATCH-3), so the smallest
+    limit keeps the 65,541 candidates at 6 cycles each."""
 
     FLOOD = 65_541
 
     def config(self) -> PipelineConfig:
-        return SMALL.replace(feature_limit=8, suppress_radius=1)
+        return SMALL.replace(feature_limit=1, suppress_radius=1)
 
     def frames(self, rng: np.random.Generator) -> Frames:
         return random_frames(rng, [self.FLOOD, 9])

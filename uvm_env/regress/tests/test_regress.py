@@ -120,7 +120,11 @@ def test_broken_rtl_goes_red_and_the_reproduce_command_reproduces(tmp_path: Path
     filt.write_text(text.replace(good, good.replace("<=", "<")))
 
     out = tmp_path / "red"
-    res = _regress("--test", "kp_filter", "--seed", "1", "--rtl-root", str(rtl), "--out", str(out))
+    # One testcase (the one that meets the boundary): one job, one re-run with waves.
+    res = _regress(
+        *("--test", "kp_filter", "--testcase", "suppression_and_limit", "--seed", "1"),
+        *("--rtl-root", str(rtl), "--out", str(out)),
+    )
     assert res.returncode == 1, res.stdout + res.stderr
     xml = JUnitXml.fromfile(str(out / "junit.xml"))
     assert xml.failures >= 1
