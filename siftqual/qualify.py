@@ -263,13 +263,13 @@ def _cmd(name: str, argv: list[str], log: Path, **kw: object) -> Command:
 #: The order the step pool takes ready steps in: about the longest first (seconds
 #: of a clean-clone run on two cores), so that the two slots end together.
 LONGEST_FIRST = (
-    "synthesis (ng-ultra:hardened)",  # 700 (abc9 alone 490)
-    "smoke regression (hardened)",  # 550
-    "block regression (base)",  # 530
-    "smoke regression (base)",  # 330
-    "synthesis (xc7k410t:base, ng-ultra:base)",  # 215
-    "qualification tests",  # 200
-    "SEU campaign",  # 550 in all, two chains
+    "synthesis (ng-ultra:hardened)",  # 784 (abc9 alone 497)
+    "smoke regression (hardened)",  # 731
+    "block regression (base)",  # 734
+    "smoke regression (base)",  # 655
+    "synthesis (xc7k410t:base, ng-ultra:base)",  # 365
+    "qualification tests",  # 514
+    "SEU campaign",  # 1,150 in all, two chains (base control alone 593)
     "synthesis (quick)",  # the table from the cache
     "campaigns side by side",
 )
