@@ -7,6 +7,7 @@ frame hits it), about 54,000 cycles.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -56,7 +57,12 @@ class Built:
         }
 
 
-def _built(variant: str, tmp: Path) -> Built:
+# Cached per process: an xdist worker tears module and session fixtures down
+# whenever its queue runs dry (nextitem None) and sets them up again for its
+# next batch; the cache keeps the expensive run to one per worker.
+@functools.cache
+def _built(variant: str, factory: pytest.TempPathFactory) -> Built:
+    tmp = factory.mktemp(f"fi-{variant}")
     table = enumerate_sites(variant, LIMIT_MAX)
     binaries = simulator.build_for(table, {s.path for s in table.sites})
     stim = stimulus_file(WORKLOAD)
@@ -68,9 +74,9 @@ def _built(variant: str, tmp: Path) -> Built:
 
 @pytest.fixture(scope="session")
 def base(tmp_path_factory: pytest.TempPathFactory) -> Built:
-    return _built("base", tmp_path_factory.mktemp("fi-base"))
+    return _built("base", tmp_path_factory)
 
 
 @pytest.fixture(scope="session")
 def hardened(tmp_path_factory: pytest.TempPathFactory) -> Built:
-    return _built("hardened", tmp_path_factory.mktemp("fi-hardened"))
+    return _built("hardened", tmp_path_factory)

@@ -6,6 +6,7 @@ Ethernet frame bit-exact against MatchCore and every status counter equal."""
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 from pathlib import Path
@@ -41,7 +42,14 @@ TRANSPORTS = os.environ.get("SIFTQUAL_UVM_TRANSPORTS", "signal,fast").split(",")
 )
 def results(request: pytest.FixtureRequest) -> tuple[Result, Path, str]:
     """One simulator run of every test per transport (one build, one start-up)."""
-    transport = str(request.param)
+    return _run_all(str(request.param))
+
+
+# Cached per process: an xdist worker tears module and session fixtures down
+# whenever its queue runs dry (nextitem None) and sets them up again for its
+# next batch; the cache keeps the expensive run to one per worker.
+@functools.cache
+def _run_all(transport: str) -> tuple[Result, Path, str]:
     cov = build_dir_for(PARAMS) / f"coverage-{transport}-{{test}}.json"
     env = {"SIFTQUAL_UVM_COVERAGE": str(cov)}
     tests = TESTS + (SIGNAL_ONLY if transport == "signal" else [])
