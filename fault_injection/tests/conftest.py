@@ -7,7 +7,6 @@ frame hits it), about 54,000 cycles.
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -60,9 +59,16 @@ class Built:
 # Cached per process: an xdist worker tears module and session fixtures down
 # whenever its queue runs dry (nextitem None) and sets them up again for its
 # next batch; the cache keeps the expensive run to one per worker.
-@functools.cache
+_BUILT: dict[str, Built] = {}
+
+
 def _built(variant: str, factory: pytest.TempPathFactory) -> Built:
-    tmp = factory.mktemp(f"fi-{variant}")
+    if variant not in _BUILT:
+        _BUILT[variant] = _build(variant, factory.mktemp(f"fi-{variant}"))
+    return _BUILT[variant]
+
+
+def _build(variant: str, tmp: Path) -> Built:
     table = enumerate_sites(variant, LIMIT_MAX)
     binaries = simulator.build_for(table, {s.path for s in table.sites})
     stim = stimulus_file(WORKLOAD)

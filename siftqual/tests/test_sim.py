@@ -6,7 +6,6 @@ Verilator C++ harness; the model's own output files are the reference.
 
 from __future__ import annotations
 
-import functools
 import json
 import subprocess
 import sys
@@ -37,13 +36,17 @@ def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[
 @pytest.fixture(scope="module")
 def model_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The model on four frames of two real photographs (each repeated: real matches)."""
-    return _model_dir(tmp_path_factory)
+    if "model" not in _ONCE:
+        _ONCE["model"] = _model_dir(tmp_path_factory)
+    return _ONCE["model"]
 
 
 # Cached per process: an xdist worker tears module and session fixtures down
 # whenever its queue runs dry (nextitem None) and sets them up again for its
 # next batch; the cache keeps the expensive run to one per worker.
-@functools.cache
+_ONCE: dict[str, Path] = {}
+
+
 def _model_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = tmp_path_factory.mktemp("sim")
     cap = root / "cam.pcap"

@@ -14,7 +14,6 @@ scrubber has swept in the ECC builds only.
 
 from __future__ import annotations
 
-import functools
 from pathlib import Path
 
 import numpy as np
@@ -63,15 +62,15 @@ def _run(variant: str, work: Path) -> harness.HarnessResult:
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, harness.HarnessResult]:
-    return _runs(tmp_path_factory)
+    if "runs" not in _ONCE:
+        _ONCE["runs"] = {v: _run(v, tmp_path_factory.mktemp(v)) for v in VARIANTS}
+    return _ONCE["runs"]
 
 
 # Cached per process: an xdist worker tears module and session fixtures down
 # whenever its queue runs dry (nextitem None) and sets them up again for its
 # next batch; the cache keeps the expensive run to one per worker.
-@functools.cache
-def _runs(factory: pytest.TempPathFactory) -> dict[str, harness.HarnessResult]:
-    return {v: _run(v, factory.mktemp(v)) for v in VARIANTS}
+_ONCE: dict[str, dict[str, harness.HarnessResult]] = {}
 
 
 def _equal_model_and_base(

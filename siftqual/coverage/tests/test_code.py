@@ -7,7 +7,6 @@ minute on 2 cores when the build is fresh, 20 s when it is cached.
 
 from __future__ import annotations
 
-import functools
 import json
 from pathlib import Path
 
@@ -29,13 +28,17 @@ TESTCASES = ("suppression_and_limit", "malformed_streams")
 @pytest.fixture(scope="module")
 def kp_runs(tmp_path_factory: pytest.TempPathFactory) -> list[tuple[int, list, Path]]:
     """Two kp_filter testcases at seed 1 on one coverage build, one regression each."""
-    return _kp_runs(tmp_path_factory)
+    if "kp_runs" not in _ONCE:
+        _ONCE["kp_runs"] = _kp_runs(tmp_path_factory)
+    return _ONCE["kp_runs"]
 
 
 # Cached per process: an xdist worker tears module and session fixtures down
 # whenever its queue runs dry (nextitem None) and sets them up again for its
 # next batch; the cache keeps the expensive run to one per worker.
-@functools.cache
+_ONCE: dict[str, list[tuple[int, list, Path]]] = {}
+
+
 def _kp_runs(tmp_path_factory: pytest.TempPathFactory) -> list[tuple[int, list, Path]]:
     done = []
     for tc in TESTCASES:

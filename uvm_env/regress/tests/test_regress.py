@@ -6,7 +6,6 @@ the whole smoke profile is the nightly set's (and ``make qualify``'s).
 
 from __future__ import annotations
 
-import functools
 import json
 import re
 import shlex
@@ -46,17 +45,16 @@ MINI = ["--profile", "smoke", "--test", "kp_filter"]
 
 @pytest.fixture(scope="module")
 def smoke(tmp_path_factory: pytest.TempPathFactory) -> tuple[int, Path]:
-    return _smoke(tmp_path_factory)
+    if "smoke" not in _ONCE:
+        out = tmp_path_factory.mktemp("smoke")
+        _ONCE["smoke"] = (cli.main([*MINI, "-j", "2", "--out", str(out)]), out)
+    return _ONCE["smoke"]
 
 
 # Cached per process: an xdist worker tears module and session fixtures down
 # whenever its queue runs dry (nextitem None) and sets them up again for its
 # next batch; the cache keeps the expensive run to one per worker.
-@functools.cache
-def _smoke(factory: pytest.TempPathFactory) -> tuple[int, Path]:
-    out = factory.mktemp("smoke")
-    status = cli.main([*MINI, "-j", "2", "--out", str(out)])
-    return status, out
+_ONCE: dict[str, tuple[int, Path]] = {}
 
 
 def test_testlist_loads_and_expands() -> None:
