@@ -26,15 +26,15 @@ endef
 ## make test-fast: the inner loop (< 3 min on 2 cores): every test that builds no RTL
 ## (conftest.py lists those that do) and one small RTL build
 test-fast: $(STAMP)
-	$(call and_stop_cache,$(BIN)/python -m pytest -m "(not sim and not slow) or fast_rtl" -n auto --dist loadgroup)
+	$(call and_stop_cache,$(BIN)/python -m pytest -m "(not sim and not slow) or fast_rtl" -n auto --dist loadscope)
 
 ## make test: the regression CI runs (small frames, short streams; < 15 min on 2 cores)
 test: $(STAMP)
-	$(call and_stop_cache,$(BIN)/python -m pytest -m "not slow" -n auto --dist loadgroup --durations=25)
+	$(call and_stop_cache,$(BIN)/python -m pytest -m "not slow" -n auto --dist loadscope --durations=25)
 
 ## make test-slow: the nightly set (full 2048x1088 frames, long streams)
 test-slow: $(STAMP)
-	$(call and_stop_cache,$(BIN)/python -m pytest -m slow -n auto --dist loadgroup)
+	$(call and_stop_cache,$(BIN)/python -m pytest -m slow -n auto --dist loadscope)
 
 ## make qualify: the whole main job (model path, tests, regression and campaigns on both
 ## variants, synthesis, coverage closure) ending in the certification report; prints its path

@@ -15,8 +15,6 @@ from siftqual.fault_injection.faults import Fault, write_csv
 
 from .conftest import SHAPE_ARGS, Built
 
-pytestmark = pytest.mark.xdist_group("fault_injection")
-
 CLI = [sys.executable, "-m", "siftqual.cli"]
 
 

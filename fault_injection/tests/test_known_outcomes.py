@@ -10,15 +10,11 @@ from __future__ import annotations
 import itertools
 from pathlib import Path
 
-import pytest
-
 from siftqual.fault_injection.classify import classify
 from siftqual.fault_injection.simulator import FaultLine
 from siftqual.ground.outcomes import Outcome
 
 from .conftest import LIMIT_MAX, Built
-
-pytestmark = pytest.mark.xdist_group("fault_injection")
 
 
 def _ram(b: Built) -> int:

@@ -19,9 +19,6 @@ from siftqual.cli import main
 from siftqual.ground.errors import SiftqualError
 from siftqual.reports.certification import generate, spec_requirements
 
-# The module fixture runs once: every test of the module on one xdist worker.
-pytestmark = pytest.mark.xdist_group("report")
-
 #: Requirement groups of the matching core (RTL); the others are the model's front end.
 CORE = {"MATCH", "TX", "KPS", "STAT", "REG"}
 SECTIONS = (

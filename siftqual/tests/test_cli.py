@@ -15,9 +15,6 @@ from siftqual.cli import main
 from siftqual.uvm_env.model.record import from_hex, unpack
 from siftqual.uvm_env.net.pcap import read_frames
 
-# The module fixture runs once: every test of the module on one xdist worker.
-pytestmark = pytest.mark.xdist_group("cli")
-
 SIZE = "160x96"
 
 

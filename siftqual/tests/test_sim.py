@@ -15,9 +15,6 @@ import pytest
 
 from siftqual.cli import main
 
-# The module fixture runs once: every test of the module on one xdist worker.
-pytestmark = pytest.mark.xdist_group("sim-cli")
-
 SIZE = "256x192"
 # Limit 32 keeps the run short and makes real frames overflow it (REQ-MATCH-3).
 REGS = ["--feature-limit", "32"]

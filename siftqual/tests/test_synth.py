@@ -30,11 +30,6 @@ from siftqual.synth import (
     top_parameters,
 )
 
-#: One pytest-xdist worker per target (make test: -n auto --dist loadgroup), so
-#: each target's module fixture synthesizes once and the two run side by side.
-XC7 = pytest.mark.xdist_group("synth-xc7k410t")
-NX = pytest.mark.xdist_group("synth-ng-ultra")
-
 LIMIT_MAX = 64
 SHAPE = {"LimitMax": LIMIT_MAX, "P": 1}
 RECORD_W = 1800
@@ -80,7 +75,6 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> _Runs:
 # ---- The bank RAM alone -------------------------------------------------------------
 
 
-@XC7
 def test_bank_ram_maps_to_ramb36(work: Path) -> None:
     """REQ-SYS-2: a 256 x 1800-bit bank way is 25 RAMB36E1 (72 bits each), no fabric."""
     r = synthesize(parameters={"Width": 1800, "Depth": 256}, top="match_bank_ram", work=work)
@@ -89,7 +83,6 @@ def test_bank_ram_maps_to_ramb36(work: Path) -> None:
     assert r.bram == 50 and r.bram18 == 50
 
 
-@NX
 @pytest.mark.slow  # a bank RAM on NG-Ultra: minutes of Yosys
 def test_bank_ram_maps_to_nx_ram_with_read_first_in_fabric(work: Path) -> None:
     """REQ-SYS-2: synth_nanoxplore -family ultra puts the array in NX_RAM blocks
@@ -104,7 +97,6 @@ def test_bank_ram_maps_to_nx_ram_with_read_first_in_fabric(work: Path) -> None:
     assert any("via $__NX_RAM_" in n for n in r.yosys_notes)
 
 
-@XC7
 def test_result_is_reused_only_for_the_same_script_and_rtl(work: Path) -> None:
     """A resources.json made from the same script, RTL and Yosys is returned as
     it is (no Yosys run); another shape runs Yosys again."""
@@ -225,7 +217,7 @@ def test_device_capacities_carry_their_sources() -> None:
 @pytest.mark.slow  # a whole-core synthesis per target: minutes of CPU (make qualify runs its own)
 @pytest.mark.parametrize(
     "target",
-    [pytest.param("xc7k410t", marks=XC7), pytest.param("ng-ultra", marks=NX)],
+    ["xc7k410t", "ng-ultra"],
 )
 def test_core_synthesizes_and_every_cell_is_counted(runs: _Runs, target: str) -> None:
     """REQ-SYS-2: match_top maps to the target's cells; each mapped cell type is
@@ -245,7 +237,6 @@ def test_core_synthesizes_and_every_cell_is_counted(runs: _Runs, target: str) ->
     assert r.tmr["registers"] == 0 and r.tmr["kept_ff"] == 0  # base: no voter
 
 
-@NX
 @pytest.mark.slow  # a whole-core synthesis: minutes of CPU
 def test_ng_ultra_bank_ram_in_nx_ram(runs: _Runs) -> None:
     """REQ-SYS-2: on NG-Ultra the bank (2 x 64 records of 1800 bits) is 75 NX_RAM
@@ -256,7 +247,6 @@ def test_ng_ultra_bank_ram_in_nx_ram(runs: _Runs) -> None:
     assert r.dsp == 0  # synth_nanoxplore (Yosys 0.70) maps no multiplier to NX_DSP_U
 
 
-@NX
 @pytest.mark.slow  # reads the whole-core synthesis runs
 def test_json_report_round_trips(runs: _Runs, tmp_path: Path) -> None:
     """The --json document: results (one SynthResult schema for every target),
@@ -274,8 +264,8 @@ def test_json_report_round_trips(runs: _Runs, tmp_path: Path) -> None:
     "target",
     # Two minutes of Yosys each: nightly (make qualify's syntheses count the voted bits).
     [
-        pytest.param("xc7k410t", marks=[XC7, pytest.mark.slow]),
-        pytest.param("ng-ultra", marks=[NX, pytest.mark.slow]),
+        pytest.param("xc7k410t", marks=pytest.mark.slow),
+        pytest.param("ng-ultra", marks=pytest.mark.slow),
     ],
 )
 def test_tmr_triples_the_control_flops_of_match_regs(work: Path, target: str) -> None:
@@ -292,7 +282,6 @@ def test_tmr_triples_the_control_flops_of_match_regs(work: Path, target: str) ->
     assert tmr.ff == 3 * base.ff == tmr.tmr["kept_ff"]
 
 
-@XC7
 @needs_tmr
 @pytest.mark.slow  # a whole-core tmr synthesis: minutes of CPU
 def test_tmr_core_keeps_three_flops_per_voted_bit_on_xc7(runs: _Runs) -> None:
@@ -311,7 +300,6 @@ def test_tmr_core_keeps_three_flops_per_voted_bit_on_xc7(runs: _Runs) -> None:
     assert tmr.bram == base.bram
 
 
-@NX
 @needs_hardened
 @pytest.mark.slow  # a whole-core hardened synthesis: minutes of CPU
 def test_hardened_on_ng_ultra_keeps_copies_and_widens_the_rams(runs: _Runs) -> None:

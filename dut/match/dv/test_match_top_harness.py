@@ -25,9 +25,6 @@ from siftqual.ground import variants
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import MatchCore
 
-# The module fixture runs once: every test of the module on one xdist worker.
-pytestmark = pytest.mark.xdist_group("match-top-harness")
-
 LIMIT_MAX = 64
 #: The flight candidates (siftqual/variants.py), built by every run of the suite.
 VARIANTS = ("base", "hardened")

@@ -10,9 +10,6 @@ import pytest
 from siftqual.bench import datasets, quality, run, sets
 from siftqual.bench.pairs import PairSpec, Transform
 
-# The module fixture runs once: every test of the module on one xdist worker.
-pytestmark = pytest.mark.xdist_group("bench-run")
-
 
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):

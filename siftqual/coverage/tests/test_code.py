@@ -16,7 +16,6 @@ from siftqual.coverage import code
 from siftqual.uvm_env.regress import jobs, runner, testlist
 
 # Shares the regress tests' build root; one pytest worker builds it.
-pytestmark = pytest.mark.xdist_group("coverage-code")
 
 TOOL = code.tool_path()
 

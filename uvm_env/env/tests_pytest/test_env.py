@@ -34,12 +34,7 @@ SIGNAL_ONLY = ["SparseStreamTest"]
 TRANSPORTS = os.environ.get("SIFTQUAL_UVM_TRANSPORTS", "signal,fast").split(",")
 
 
-# One xdist group per transport: each transport's one simulator run stays on one
-# worker (an ungrouped module fixture runs again on every worker that gets a test).
-@pytest.fixture(
-    scope="module",
-    params=[pytest.param(t, marks=pytest.mark.xdist_group(f"uvm-env-{t}")) for t in TRANSPORTS],
-)
+@pytest.fixture(scope="module", params=TRANSPORTS)
 def results(request: pytest.FixtureRequest) -> tuple[Result, Path, str]:
     """One simulator run of every test per transport (one build, one start-up)."""
     return _run_all(str(request.param))

@@ -20,7 +20,6 @@ from junitparser import Error, Failure, JUnitXml
 from siftqual.uvm_env.regress import cli, runner, testlist
 
 # The tests share one smoke run and its builds: keep them on one pytest worker.
-pytestmark = pytest.mark.xdist_group("regress")
 
 REPO = Path(__file__).resolve().parents[3]
 PY = [sys.executable, "-m", "siftqual.uvm_env.regress"]
