@@ -453,15 +453,22 @@ class KeypointFloodTest(MatchBaseTest):
     KP_IN and KP_OVER_LIMIT registers count every keypoint; the next frame searches the
     one stored.  Bit-exact against the model.  feature_limit 1: once the bank is full
     every candidate costs a scan of feature_limit slots (REQ-MATCH-3), so the smallest
-    limit keeps the 65,541 candidates at 6 cycles each."""
+    limit keeps the 65,560 candidates at 6 cycles each (a margin of 24 over 2^16 for
+    the few the radius suppresses)."""
 
-    FLOOD = 65_541
+    FLOOD = 65_560
 
     def config(self) -> PipelineConfig:
         return SMALL.replace(feature_limit=1, suppress_radius=1)
 
     def frames(self, rng: np.random.Generator) -> Frames:
         return random_frames(rng, [self.FLOOD, 9])
+
+    def check_phase(self) -> None:
+        first = self.env.predictor.core.frames[0].tx
+        assert min(first.kp_in, first.kp_over_limit) > 0xFFFF, (
+            f"{first.kp_in} in, {first.kp_over_limit} over the limit: a u16 field not exceeded"
+        )
 
 
 class FifoFullTest(MatchBaseTest):
