@@ -34,7 +34,7 @@ waivers:
     approved_by: verification lead
   - what:
       - "code:match_kp_filter:line:dut/match/rtl/match_kp_filter.sv:302:case"
-      - "code:match_budget:line:dut/match/rtl/match_budget.sv:198:case"
+      - "code:match_budget:line:dut/match/rtl/match_budget.sv:274:case"
     rationale: >-
       The `default` arm of a case over a state register whose states fill its
       encoding: match_kp_filter has 8 states in 3 bits, match_budget 4 in 2 bits.  No

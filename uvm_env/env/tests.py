@@ -451,10 +451,10 @@ class KeypointFloodTest(MatchBaseTest):
     """REQ-TX-8, REQ-MATCH-3, REQ-STAT-1: a frame of :attr:`FLOOD` keypoints, more than a
     u16 FRAME_END field holds: its kp_in and kp_over_limit saturate at 65,535 while the
     KP_IN and KP_OVER_LIMIT registers count every keypoint; the next frame searches the
-    one stored.  Bit-exact against the model.  feature_limit 1: once the bank is full
-    every candidate costs a scan of feature_limit slots (REQ-MATCH-3), so the smallest
-    limit keeps the 65,560 candidates at 6 cycles each (a margin of 24 over 2^16 for
-    the few the radius suppresses)."""
+    one stored.  Bit-exact against the model.  feature_limit 1: a candidate admitted
+    once the bank is full makes the next wait for a scan of feature_limit slots
+    (REQ-MATCH-3), so the smallest limit keeps the 65,560 candidates (a margin of 24
+    over 2^16 for the few the radius suppresses) at a few cycles each."""
 
     FLOOD = 65_560
 

@@ -24,10 +24,11 @@ from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, cfg_pack, c
 
 # re-exported for the block tests
 __all__ = ["COUNTER_REGS", "HARDENED_REGS", "REG", "config_writes"]
+from siftqual.uvm_env.model import budget
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.constants import DESC_BITS, DESC_LEN
 from siftqual.uvm_env.model.match_core import Beat, MatchCore, beat_data
-from siftqual.uvm_env.model.record import pack
+from siftqual.uvm_env.model.record import pack, unpack
 
 DV = Path(__file__).resolve().parent
 RTL = DV.parent / "rtl"
@@ -153,6 +154,57 @@ async def drive_beats(
     dut.kp_valid_i.value = 0
 
 
+def budget_cycles(
+    records: np.ndarray, scores: np.ndarray, rows: int, cfg: PipelineConfig
+) -> list[int]:
+    """match_budget's cycles for each keypoint of one frame (dut/match/README.md timing).
+
+    0 for a keypoint the radius suppresses, 1 while the bank has room, 2 when
+    the victim comes from the bands' held minima, ``feature_limit + 2`` when a
+    band the victim is chosen from lost its minimum since the last scan (the
+    side RAM is scanned first).  The decisions are the model's
+    (``budget.admissions``); only which band lost its minimum is tracked here.
+    """
+    r = unpack(records)
+    limit = cfg.feature_limit
+    fate, _, log = budget.admissions(r.x, r.y, scores, rows, limit, cfg.suppress_radius)
+    admitted = dict(log)
+    band = budget.band_of(r.y, rows)
+    quota = budget.guarantee(limit)
+    count = np.zeros(8, np.int64)
+    stale = np.zeros(8, bool)
+    slot_band = np.zeros(limit, np.int64)
+    stored = 0
+    out: list[int] = []
+    for i in range(len(records)):
+        b = int(band[i])
+        if fate[i] == budget.SUPPRESSED:
+            out.append(0)
+            continue
+        if stored < limit:
+            out.append(1)
+            slot_band[stored] = b
+            count[b] += 1
+            stored += 1
+            continue
+        eligible = count > quota
+        eligible[b] |= count[b] >= quota
+        if (eligible & stale).any():
+            out.append(limit + 2)
+            stale[:] = False
+        else:
+            out.append(2)
+        if i in admitted:
+            v = int(slot_band[admitted[i]])
+            stale[v] = True
+            if v != b:
+                stale[b] &= count[b] != 0
+                count[b] += 1
+                count[v] -= 1
+            slot_band[admitted[i]] = b
+    return out
+
+
 def stream_cycles(
     beats: list[Beat],
     cfg: PipelineConfig,
@@ -164,11 +216,11 @@ def stream_cycles(
     """Cycles match_top is expected to take for ``beats`` (the base of a watchdog bound).
 
     From the model's run of the stimulus (dut/match/README.md timing): two
-    cycles a beat and one more a candidate, a scan of the feature_limit slots
-    for every candidate once the bank is full, every held keypoint searched
-    over the previous bank after EOF (ceil(prev_count / P) + 10 cycles),
-    input gaps stretching the beats, and every output byte waiting for the
-    sink's ``p_ready``.
+    cycles a beat and one more a candidate, at most a scan of the
+    feature_limit slots (``feature_limit + 1`` cycles more) for every candidate
+    once the bank is full, every held keypoint searched over the previous bank
+    after EOF (ceil(prev_count / P) + 10 cycles), input gaps stretching the
+    beats, and every output byte waiting for the sink's ``p_ready``.
     """
     core = MatchCore(cfg, feature_limit_max=limit_max)
     core.feed_all(beats)

@@ -463,20 +463,24 @@ async def registers_at_sof(dut) -> None:  # noqa: ANN001
 @watchdog.test()
 async def stream_timing(dut) -> None:  # noqa: ANN001
     """REQ-KPS-1, REQ-MATCH-3 (dut/match/README.md timing): a beat that is no candidate
-    takes 2 cycles; a candidate 3 while the bank has room, feature_limit + 3 once it is
-    full (the victim scan); kp_ready_o stays low from EOF until the FRAME_END's last byte
-    has left (then 2 cycles to the next beat), the searches running in between."""
+    takes 2 cycles; a candidate 3 while the bank has room, once it is full 4 when the
+    victim comes from the bands' held minima and feature_limit + 4 when a band lost its
+    minimum since the last scan (frame 0's rising scores admit every candidate, so each
+    after the first waits for a scan; frame 1's zero scores drop every one without);
+    kp_ready_o stays low from EOF until the FRAME_END's last byte has left (then 2
+    cycles to the next beat), the searches running in between."""
     await clock.start(dut)
     mon = EthMonitor(dut, 9)
     rng = np.random.default_rng(9)
     f0, f1 = random_frames(rng, [13, 10])
     f1[4, 0:4] = f1[3, 0:4]  # same coordinates as the keypoint before: suppressed
+    scores = [np.arange(1, len(f0) + 1) * 3, np.zeros(len(f1), np.int64)]
     limit = 8
     cfg = SMALL.replace(suppress_radius=1, feature_limit=limit)
     await reset(dut, mon)
     mon.frames, mon.ends = [], []
     await program(dut, cfg)
-    beats = match_dv.kp_beats([f0, f1])
+    beats = match_dv.kp_beats([f0, f1], scores=scores)
     stamps: list[int] = []
     expect_stream(beats, cfg)
     await match_dv.drive_beats(dut, beats, stamps=stamps)
@@ -486,16 +490,14 @@ async def stream_timing(dut) -> None:  # noqa: ANN001
     assert first_mismatch(mon.frames, pred) is None
     d = np.diff(stamps).tolist()
     n0 = len(f0)
-    # SOF, then the candidates: room for `limit`, a scan for the rest.
-    want0 = [2] + [3 if k < limit else limit + 3 for k in range(n0)]
+    want0 = [2] + [2 + c for c in match_dv.budget_cycles(f0, scores[0], 0, cfg)]
+    assert want0[1:] == [3] * limit + [4] + [limit + 4] * (n0 - limit - 1), want0
     assert d[: n0 + 1] == want0, f"frame 0: {d[: n0 + 1]}, expected {want0}"
     # The EOF of frame 0 holds the stream until frame 0's FRAME_END has left.
     end0 = mon.ends[len(pred.core.frames[0].packets) - 1]
     assert stamps[n0 + 2] - end0 == 2, f"SOF 1 {stamps[n0 + 2] - end0} cycles after FRAME_END"
-    cand = [k for k in range(len(f1)) if k != 4]  # kp 4 is suppressed: 2 cycles
-    want1 = [2] + [
-        2 if k == 4 else 3 if cand.index(k) < limit else limit + 3 for k in range(len(f1))
-    ]
+    want1 = [2] + [2 + c for c in match_dv.budget_cycles(f1, scores[1], 0, cfg)]
+    assert want1[1:] == [3] * 4 + [2] + [3] * 4 + [4], want1  # kp 4 is suppressed
     got = d[n0 + 2 : n0 + 3 + len(f1)]
     assert got == want1, f"frame 1: {got}, expected {want1}"
 
