@@ -308,7 +308,7 @@ def plan(out: Path, pytests: list[str]) -> list[Command]:
                 f"smoke regression ({variant})",
                 _siftqual(
                     *("regress", "--profile", "smoke", "-j", "1", "--coverage"),
-                    *("--variant", variant, "--no-rerun"),
+                    *("--variant", variant, "--no-rerun", "--batch"),
                     *("--out", str(out / "regress" / variant)),
                 ),
                 logs / f"regress-{variant}.log",
@@ -321,7 +321,7 @@ def plan(out: Path, pytests: list[str]) -> list[Command]:
             _siftqual(
                 "regress",
                 *(a for e in BLOCK_ENTRIES for a in ("--test", e)),
-                *("--seeds", "1", "-j", "1", "--coverage", "--no-rerun"),
+                *("--seeds", "1", "-j", "1", "--coverage", "--no-rerun", "--batch"),
                 *("--out", str(out / "regress" / "blocks")),
             ),
             logs / "regress-blocks.log",

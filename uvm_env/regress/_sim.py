@@ -1,4 +1,4 @@
-"""Child process of one regression job: one cocotb testcase at one seed.
+"""Child process of one regression job: one cocotb testcase (or a batch) at one seed.
 
 Run as ``python -m siftqual.uvm_env.regress._sim SPEC_JSON`` by
 :func:`siftqual.uvm_env.regress.jobs.run_job`; stdout and stderr are the
@@ -23,6 +23,7 @@ def main(argv: list[str]) -> int:
     # it to the regression so that killing the regression ends it too.
     bind_to_parent()
     spec = json.loads(argv[0])
+    testcases = spec.get("testcases") or [spec["testcase"]]
     # The cocotb side imports the module (and its helpers) from test_dir; the
     # runner hands sys.path to the simulator as PYTHONPATH.
     sys.path.insert(0, spec["test_dir"])
@@ -35,8 +36,8 @@ def main(argv: list[str]) -> int:
         # Run in the job's own folder: waves, results and cocotb's scratch
         # files of parallel jobs never collide, and the source tree stays clean.
         test_dir=spec["work_dir"],
-        # An exact name: the runner's own testcase filter also matches suffixes.
-        test_filter=rf"\.{re.escape(spec['testcase'])}$",
+        # Exact names: the runner's own testcase filter also matches suffixes.
+        test_filter=rf"\.({'|'.join(map(re.escape, testcases))})$",
         seed=spec["seed"],
         waves=bool(spec.get("waves")),
         extra_env={"MATCH_DV_PARAMS": json.dumps(spec["params"])},

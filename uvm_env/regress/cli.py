@@ -78,9 +78,15 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--testlist", type=Path, help="another testlist YAML (the bundled one)")
     p.add_argument("--no-rerun", action="store_true", help="do not re-run failures with waves")
     p.add_argument(
+        "--batch",
+        action="store_true",
+        help="run the testcases of one entry, shape and seed in one simulator (a result each);"
+        " a testcase that ends the simulator leaves the rest of its batch unrun",
+    )
+    p.add_argument(
         "--coverage",
         action="store_true",
-        help="Verilator code coverage builds (line/branch, toggle, expression, SVA covers);"
+        help="Verilator code coverage builds (line/branch, toggle, SVA covers);"
         " each job's coverage.dat goes to OUT/coverage/<job-id>.dat",
     )
     from siftqual.ground.variants import VARIANTS
@@ -121,6 +127,7 @@ def run(args: argparse.Namespace) -> int:
             rtl_root=(args.rtl_root or runner.DEFAULT_RTL_ROOT).resolve(),
             variant=args.variant,
             rerun_failures=not args.no_rerun,
+            batch=args.batch,
             coverage=args.coverage,
         )
         status, _, _ = runner.run(entries, opt)

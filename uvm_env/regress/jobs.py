@@ -6,7 +6,9 @@ a local thread pool and on a ``dask.distributed`` worker (which imports it
 by name).  The simulation itself runs in a child process
 (``python -m siftqual.uvm_env.regress._sim``): a crash or a hang of the
 simulator then costs one job, never the worker, and a timeout can kill the
-child's whole process group.
+child's whole process group.  A spec may carry a *batch*: several testcases
+of one entry, shape and seed (``ids``/``testcases``) run in one simulator,
+one result each (``siftqual regress --batch``).
 """
 
 from __future__ import annotations
@@ -35,10 +37,13 @@ PARAMS_ENV = "MATCH_DV_PARAMS"
 BUILD_ARGS = ["--no-public-flat-rw", "-Wno-fatal", "-O3"]
 #: A waves build adds FST tracing; cocotb's verilator.cpp opens dump.fst when VM_TRACE_FST.
 WAVES_ARGS = ["--trace-fst", "--trace-structs"]
-#: A coverage build: line (with branch points), toggle, expression and user
-#: (SVA ``cover property``) coverage.  The model writes coverage.dat into
-#: its working directory (the job's work folder) when the simulation ends.
-COVERAGE_ARGS = ["--coverage-line", "--coverage-toggle", "--coverage-expr", "--coverage-user"]
+#: A coverage build: line (with branch points), toggle and user (SVA ``cover
+#: property``) coverage, the types siftqual.coverage.code reports.  Expression
+#: coverage is left out: no figure uses it, and at match_top hardened it adds
+#: 70 % more counters and 12 % more C++ to compile.  The model writes
+#: coverage.dat into its working directory (the job's work folder) when the
+#: simulation ends.
+COVERAGE_ARGS = ["--coverage-line", "--coverage-toggle", "--coverage-user"]
 #: Name of the file a coverage build's simulator writes in its working directory.
 COVERAGE_FILE = "coverage.dat"
 #: The control file of an internals build (testlist ``internals: true``): the TMR
@@ -180,30 +185,31 @@ def _sim_time_ns(case: ET.Element) -> float | None:
     return None
 
 
-def _parse_results(path: Path, testcase: str) -> tuple[str, float | None, str]:
-    """(status, sim time, message) of ``testcase`` in a cocotb results file."""
+def _parse_results(path: Path, testcase: str) -> tuple[str, float | None, str, float | None]:
+    """(status, sim time, message, wall seconds) of ``testcase`` in a cocotb results file."""
     try:
         root = ET.parse(path).getroot()
     except (OSError, ET.ParseError):
-        return "error", None, "no cocotb results (the simulator did not finish)"
+        return "error", None, "no cocotb results (the simulator did not finish)", None
     cases = [c for c in root.iter("testcase") if c.get("name") == testcase]
     if not cases:
-        return "error", None, f"testcase {testcase} did not run"
+        return "error", None, f"testcase {testcase} did not run", None
     case = cases[0]
     sim = _sim_time_ns(case)
+    seconds = float(case.attrib["time"]) if "time" in case.attrib else None
     for tag, status in (("failure", "fail"), ("error", "error")):
         el = case.find(tag)
         if el is not None:
             msg = (el.get("message") or el.text or tag).strip().splitlines()
-            return status, sim, msg[0][:300] if msg else tag
+            return status, sim, msg[0][:300] if msg else tag, seconds
     el = case.find("skipped")
     if el is not None:
         # Only a test's own run-time skip (pytest.skip(reason), which cocotb 2.1
         # scores as skipped) gets here: a testcase named in the filter ignores
         # a decorator's skip=True.  Reported with its reason, never as a pass.
         msg = (el.get("message") or el.text or "").strip().splitlines()
-        return "skip", sim, msg[0][:300] if msg else "testcase skipped"
-    return "pass", sim, ""
+        return "skip", sim, msg[0][:300] if msg else "testcase skipped", seconds
+    return "pass", sim, "", seconds
 
 
 def _skip_reason(log: Path, testcase: str) -> str | None:
@@ -225,15 +231,45 @@ def _kill_group(proc: subprocess.Popen[bytes]) -> None:
         os.killpg(proc.pid, signal.SIGKILL)
 
 
-def run_job(spec: dict[str, Any]) -> dict[str, Any]:
-    """Run one testcase at one seed on a finished build; the result as a dict.
+def _failed(spec: dict[str, Any], status: str, message: str, t0: float) -> list[dict[str, Any]]:
+    """The same non-result for every testcase of ``spec`` (a timeout, a lost runner)."""
+    return [
+        {
+            "id": i,
+            "status": status,
+            "duration": time.monotonic() - t0,
+            "sim_time_ns": None,
+            "message": message,
+            "waves": None,
+            "coverage": None,
+            "log": spec["log"],
+        }
+        for i in batch_ids(spec)
+    ]
+
+
+def batch_ids(spec: dict[str, Any]) -> list[str]:
+    """The job ids a spec runs: its batch, or its one job."""
+    return list(spec.get("ids") or [spec["id"]])
+
+
+def batch_testcases(spec: dict[str, Any]) -> list[str]:
+    """The testcases a spec runs, in the order of :func:`batch_ids`."""
+    return list(spec.get("testcases") or [spec["testcase"]])
+
+
+def run_job(spec: dict[str, Any]) -> list[dict[str, Any]]:
+    """Run the spec's testcases at its seed on a finished build; one result dict each.
 
     ``spec`` keys: id, module, test_dir, testcase, toplevel, build_dir,
     params, seed, timeout, log, work_dir, waves, and optionally coverage
-    (where to copy the coverage build's coverage.dat).  The result holds id,
-    status (pass/skip/fail/error/timeout), duration (s), sim_time_ns, message,
-    waves (the FST path when recorded) and coverage (the copied .dat, or
-    None).
+    (where to copy the coverage build's coverage.dat) and a batch (``ids``
+    and ``testcases``, run in one simulator; ``timeout`` is then the
+    batch's).  A result holds id, status (pass/skip/fail/error/timeout),
+    duration (s), sim_time_ns, message, waves (the FST path when recorded),
+    coverage (the copied .dat, or None; a batch's one file for each of its
+    testcases) and log.  A testcase that a batch's simulator did not reach
+    (an earlier one ended it) is an error.
     """
     work = Path(spec["work_dir"])
     work.mkdir(parents=True, exist_ok=True)
@@ -271,30 +307,32 @@ def run_job(spec: dict[str, Any]) -> dict[str, Any]:
         except subprocess.TimeoutExpired:
             _kill_group(proc)
             proc.wait()
-            return {
-                "id": spec["id"],
-                "status": "timeout",
-                "duration": time.monotonic() - t0,
-                "sim_time_ns": None,
-                "message": f"timed out after {spec['timeout']:g} s",
-                "waves": None,
-                "coverage": None,
-            }
-    status, sim, msg = _parse_results(results, spec["testcase"])
-    if status == "pass" and proc.returncode != 0:
-        status, msg = "error", f"simulator exited with status {proc.returncode}"
-    if status == "skip":
-        msg = _skip_reason(log, spec["testcase"]) or msg
+            return _failed(spec, "timeout", f"timed out after {spec['timeout']:g} s", t0)
+    wall = time.monotonic() - t0
     fst = work / "dump.fst"
-    return {
-        "coverage": _collect_coverage(spec, work),
-        "id": spec["id"],
-        "status": status,
-        "duration": time.monotonic() - t0,
-        "sim_time_ns": sim,
-        "message": msg,
-        "waves": str(fst) if spec.get("waves") and fst.exists() else None,
-    }
+    cov = _collect_coverage(spec, work)
+    cases = batch_testcases(spec)
+    out_rows = []
+    for job_id, testcase in zip(batch_ids(spec), cases, strict=True):
+        status, sim, msg, seconds = _parse_results(results, testcase)
+        if status == "pass" and proc.returncode != 0:
+            status, msg = "error", f"simulator exited with status {proc.returncode}"
+        if status == "skip":
+            msg = _skip_reason(log, testcase) or msg
+        out_rows.append(
+            {
+                "coverage": cov,
+                "id": job_id,
+                "status": status,
+                # One testcase: the job's wall time; in a batch, cocotb's own per test.
+                "duration": wall if len(cases) == 1 or seconds is None else seconds,
+                "sim_time_ns": sim,
+                "message": msg,
+                "waves": str(fst) if spec.get("waves") and fst.exists() else None,
+                "log": str(log),
+            }
+        )
+    return out_rows
 
 
 def _collect_coverage(spec: dict[str, Any], work: Path) -> str | None:

@@ -96,6 +96,10 @@ class Options:
     rerun_failures: bool = True
     variant: str = "base"  #: siftqual.ground.variants name, merged into every build that takes it
     coverage: bool = False  #: coverage builds; each job's coverage.dat to <out>/coverage/
+    #: The testcases of one entry, shape and seed in one simulator (a result each):
+    #: no simulator start-up per testcase, but a testcase that ends the simulator
+    #: leaves the rest of its batch unrun (errors).  make qualify batches.
+    batch: bool = False
 
 
 def _chosen(entries: list[Entry], opt: Options) -> list[Entry]:
@@ -347,17 +351,52 @@ def _spec(
     }
 
 
-def _crashed(spec: dict[str, Any], exc: BaseException) -> dict[str, Any]:
-    """The result of a job whose runner itself raised (a worker lost, a full disk)."""
-    return {
-        "id": spec["id"],
-        "status": "error",
-        "duration": 0.0,
-        "sim_time_ns": None,
-        "message": f"job runner failed: {type(exc).__name__}: {exc}",
-        "waves": None,
-        "coverage": None,
-    }
+def _batch_spec(group: list[Job], build_dir: Path, out: Path, coverage: bool) -> dict[str, Any]:
+    """One spec for the testcases of one entry, shape and seed (``--batch``)."""
+    j0 = group[0]
+    if len(group) == 1:
+        return _spec(j0, build_dir, out, False, coverage)
+    p = params_text(j0.params).replace(",", "_").replace("=", "")
+    name = f"{j0.entry.name}.batch.{p}.s{j0.seed}"
+    spec = _spec(j0, build_dir, out, False, coverage)
+    spec.update(
+        id=name,
+        ids=[j.id for j in group],
+        testcases=[j.testcase for j in group],
+        timeout=sum(j.entry.timeout for j in group),
+        log=str(out / "logs" / f"{name}.log"),
+        work_dir=str(out / "work" / name),
+    )
+    if coverage:
+        spec["coverage"] = str(out / "coverage" / f"{name}.dat")
+    return spec
+
+
+def _specs(runnable: list[tuple[Job, Path]], out: Path, opt: Options) -> list[dict[str, Any]]:
+    """A spec per job, or per batch of one entry, shape and seed with ``opt.batch``."""
+    if not opt.batch or opt.waves:
+        return [_spec(j, b, out, opt.waves, opt.coverage) for j, b in runnable]
+    groups: dict[tuple[str, Path, str, int], list[Job]] = {}
+    for j, b in runnable:
+        groups.setdefault((j.entry.name, b, params_text(j.params), j.seed), []).append(j)
+    return [_batch_spec(g, key[1], out, opt.coverage) for key, g in groups.items()]
+
+
+def _crashed(spec: dict[str, Any], exc: BaseException) -> list[dict[str, Any]]:
+    """The results of a spec whose runner itself raised (a worker lost, a full disk)."""
+    return [
+        {
+            "id": i,
+            "status": "error",
+            "duration": 0.0,
+            "sim_time_ns": None,
+            "message": f"job runner failed: {type(exc).__name__}: {exc}",
+            "waves": None,
+            "coverage": None,
+            "log": spec["log"],
+        }
+        for i in jobs.batch_ids(spec)
+    ]
 
 
 def _run_local(specs: list[dict[str, Any]], n: int) -> Iterator[dict[str, Any]]:
@@ -366,9 +405,9 @@ def _run_local(specs: list[dict[str, Any]], n: int) -> Iterator[dict[str, Any]]:
         futures = {pool.submit(jobs.run_job, s): s for s in specs}
         for f in as_completed(futures):
             try:
-                yield f.result()
+                yield from f.result()
             except Exception as exc:
-                yield _crashed(futures[f], exc)
+                yield from _crashed(futures[f], exc)
 
 
 def connect(address: str) -> Any:
@@ -392,9 +431,9 @@ def _run_dask(specs: list[dict[str, Any]], client: Any) -> Iterator[dict[str, An
     }
     for f in dask_completed(list(futures)):
         try:
-            yield f.result()
+            yield from f.result()
         except Exception as exc:  # a killed worker, or run_job raising on it
-            yield _crashed(futures[f], exc)
+            yield from _crashed(futures[f], exc)
 
 
 def run_specs(
@@ -529,7 +568,7 @@ def _run(
                 progress.advance(r)
 
     by_id = {j.id: j for j, _ in runnable}
-    specs = [_spec(j, b, out, opt.waves, opt.coverage) for j, b in runnable]
+    specs = _specs(runnable, out, opt)
     try:
         for raw in run_specs(specs, opt, client):
             j = by_id[raw["id"]]
@@ -543,7 +582,7 @@ def _run(
                 duration=raw["duration"],
                 sim_time_ns=raw["sim_time_ns"],
                 message=raw["message"],
-                log=str(out / "logs" / f"{j.id}.log"),
+                log=raw.get("log") or str(out / "logs" / f"{j.id}.log"),
                 waves=raw.get("waves"),
                 coverage=raw.get("coverage"),
             )
@@ -589,7 +628,7 @@ def _run(
         if r.status == "skip":
             print(f"SKIP {r.id}: {r.message}")
     if opt.coverage:
-        dats = sum(r.coverage is not None for r in results)
+        dats = len({r.coverage for r in results if r.coverage is not None})
         print(f"coverage: {dats} coverage.dat file(s) in {out / 'coverage'}")
     if opt.waves:
         for r in results:

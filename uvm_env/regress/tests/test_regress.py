@@ -114,6 +114,21 @@ def test_dask_local_cluster_gives_the_same_results(smoke: tuple[int, Path], tmp_
     assert summary["executor"].startswith("dask tcp://127.0.0.1:")
 
 
+def test_batches_give_the_same_results(smoke: tuple[int, Path], tmp_path: Path) -> None:
+    """--batch: one simulator per entry, shape and seed, still one result per testcase."""
+    status = cli.main([*MINI, "--batch", "-j", "2", "--out", str(tmp_path)])
+    _green(status, tmp_path)
+    assert _statuses(tmp_path) == _statuses(smoke[1])
+    rows = json.loads((tmp_path / "summary.json").read_text())["results"]
+    entry = next(e for e in testlist.load() if e.name == "kp_filter")
+    # One log (one simulator) per seed, naming every testcase of its batch.
+    logs = {row["log"] for row in rows}
+    assert len(logs) == len(entry.seeds) < len(rows)
+    for log in logs:
+        text = Path(log).read_text(errors="replace")
+        assert all(t in text for t in entry.testcases), log
+
+
 def test_broken_rtl_goes_red_and_the_reproduce_command_reproduces(tmp_path: Path) -> None:
     rtl = tmp_path / "dut"
     shutil.copytree(REPO / "dut", rtl, ignore=shutil.ignore_patterns("__pycache__"))
