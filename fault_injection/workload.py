@@ -12,6 +12,7 @@ cached as harness stimulus files under build/fault_injection/workloads/.
 from __future__ import annotations
 
 import hashlib
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -89,13 +90,30 @@ def stimulus(spec: WorkloadSpec) -> harness.Stimulus:
     return harness.stimulus_for(beats(spec), spec.config(), stall_percent=spec.stall_percent)
 
 
+def _maker_digest() -> str:
+    """Digest of the code a stimulus file is made by: the model, the camera, the writer.
+
+    Part of the cached file's name, so a change of the model's keypoints or of
+    the stimulus format never replays a stale file.
+    """
+    here = Path(__file__).resolve()
+    files = [here, Path(harness.__file__).resolve()]
+    for pkg in ("model", "camera"):
+        files += sorted((REPO_ROOT / "uvm_env" / pkg).glob("*.py"))
+    h = hashlib.sha1()
+    for f in files:
+        h.update(f.read_bytes())
+    return h.hexdigest()[:8]
+
+
 def stimulus_file(spec: WorkloadSpec, root: Path | None = None) -> Path:
     """The workload's stimulus file, made once and cached."""
     root = root or REPO_ROOT / "build" / "fault_injection" / "workloads"
-    path = root / f"{spec.photo}-{spec.width}x{spec.height}-{spec.frames}f-{spec.key()}.bin"
+    name = f"{spec.photo}-{spec.width}x{spec.height}-{spec.frames}f-{spec.key()}"
+    path = root / f"{name}-{_maker_digest()}.bin"
     if not path.is_file():
         root.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(".tmp")
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")  # concurrent makers never share it
         stimulus(spec).write(tmp)
         tmp.replace(path)
     return path
