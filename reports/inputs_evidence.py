@@ -34,6 +34,7 @@ class SynthResult:
     percent: dict[str, float]
     parameters: JSON
     tmr: dict[str, int]
+    lut_mapper: str = "abc9"  #: siftqual.synth.LUT_MAPPERS
 
 
 @dataclass
@@ -65,6 +66,7 @@ def synthesis(value: Any, path: Path) -> Synthesis:
                 percent={k: number(pct, k, f"{w}: percent", 0.0) or 0.0 for k in pct},
                 parameters=obj(r, "parameters", w),
                 tmr=counts(r, "tmr", w),
+                lut_mapper=text(r, "lut_mapper", w, "abc9") or "abc9",
             )
         )
     return Synthesis(

@@ -73,7 +73,7 @@ def build(ctx: Context, sec: Section) -> None:
             [
                 r.target,
                 r.variant,
-                ", ".join(f"{k}={v}" for k, v in r.parameters.items()),
+                ", ".join([*(f"{k}={v}" for k, v in r.parameters.items()), r.lut_mapper]),
                 f"{r.lut:,} ({p.get('lut', 0):.2f} %)",
                 f"{r.ff:,} ({p.get('ff', 0):.2f} %)",
                 f"{r.bram:,} ({p.get('bram', 0):.2f} %)",

@@ -218,7 +218,10 @@ def cmd_synth(args: argparse.Namespace) -> int:
         f"siftqual synth: {len(runs)} run(s), LimitMax={args.limit_max} P={args.ways}",
         file=sys.stderr,
     )
-    results = synthesize_many(runs, shape, jobs=args.jobs, cache=not args.no_cache)
+    mapper = args.lut_mapper or ("abc" if args.quick else "abc9")
+    results = synthesize_many(
+        runs, shape, jobs=args.jobs, cache=not args.no_cache, lut_mapper=mapper
+    )
     print(format_table(results))
     if "base" not in variants:
         print("(add --variant base for the overhead ratios)")
@@ -326,7 +329,14 @@ def build_parser() -> argparse.ArgumentParser:
     y.add_argument("--limit-max", type=int, help="slots per bank (512: the paper's 490 features)")
     y.add_argument("-P", "--ways", type=int, default=1, help="descriptors compared per clock (1)")
     y.add_argument(
-        "--quick", action="store_true", help="LimitMax 64 unless --limit-max is given (fast)"
+        "--quick",
+        action="store_true",
+        help="LimitMax 64 unless --limit-max is given, ABC's area LUT mapper on NG-Ultra (fast)",
+    )
+    y.add_argument(
+        "--lut-mapper",
+        choices=("abc9", "abc"),
+        help="abc9 (the flows' own) or abc (area, NG-Ultra only); --quick takes abc",
     )
     y.add_argument("-j", "--jobs", type=int, help="Yosys runs at once (default: CPU count)")
     y.add_argument(

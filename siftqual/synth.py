@@ -139,6 +139,9 @@ class _Flow:
     dsp: re.Pattern
     carry: re.Pattern
     regfile: re.Pattern  #: small hard RAM blocks outside the BRAM count
+    #: Commands that replace the flow's ``map_luts`` label with ABC's area
+    #: mapper (:data:`LUT_MAPPERS`); empty when the flow keeps its own.
+    area_luts: str = ""
 
 
 FLOWS: dict[str, _Flow] = {
@@ -163,8 +166,19 @@ FLOWS: dict[str, _Flow] = {
         dsp=re.compile(r"^NX_DSP"),
         carry=re.compile(r"^NX_CY(_1BIT)?$"),
         regfile=re.compile(r"^NX_(X?RFB|RFB)"),
+        area_luts=("abc -lut 4\ntechmap -map +/nanoxplore/cells_map.v t:$lut\nopt -fast\nclean\n"),
     ),
 }
+
+#: LUT mappers: ``abc9``, the flow's own (synth_nanoxplore's ``abc9 -lut 4
+#: -W 300``, delay-driven), and ``abc``, ABC's area mapper (``abc -lut 4``)
+#: in its place, which ``--quick`` takes on NG-Ultra.  Measured on match_top
+#: hardened at LimitMax 64 (Yosys 0.70, one core): abc9 497 s and 45,384
+#: NX_LUT, abc 132 s and 44,356 (2.3 % fewer; FF, carry and RAM counts equal).
+#: The hardened run was make qualify's longest command; a figure of the quick
+#: flow is a resource estimate either way, and the full table (no --quick)
+#: keeps abc9.  On XC7 synth_xilinx's abc9 takes 30 s: the flow keeps it.
+LUT_MAPPERS = ("abc9", "abc")
 
 TARGETS = tuple(DEVICES)
 
@@ -196,6 +210,7 @@ class SynthResult:
     rtl_dirty: bool | None = None
     seconds: float = 0.0
     cache_key: str = ""  #: script, RTL and Yosys version this result was made from
+    lut_mapper: str = "abc9"  #: :data:`LUT_MAPPERS`: the one this run used
 
     @property
     def bram18(self) -> int:
@@ -364,8 +379,9 @@ def _tag(params: dict[str, int]) -> str:
     return "-".join(f"{k}{v}" for k, v in params.items()) or "default"
 
 
-def _work_dir(target: str, top: str, params: dict[str, int]) -> Path:
-    return REPO_ROOT / "build" / "synth" / f"{target}-{top}-{_tag(params)}"
+def _work_dir(target: str, top: str, params: dict[str, int], lut_mapper: str = "abc9") -> Path:
+    suffix = "" if lut_mapper == "abc9" else f"-{lut_mapper}"
+    return REPO_ROOT / "build" / "synth" / f"{target}-{top}-{_tag(params)}{suffix}"
 
 
 def _yosys_version() -> str:
@@ -404,6 +420,7 @@ def synthesize(
     work: Path | None = None,
     variant: str = "base",
     cache: bool = True,
+    lut_mapper: str = "abc9",
 ) -> SynthResult:
     """Run Yosys on the core for ``target``; count the mapped cells.
 
@@ -411,24 +428,35 @@ def synthesize(
     ``variant`` adds its parameters from :mod:`siftqual.ground.variants`.  With
     ``cache``, a ``resources.json`` in ``work`` made from the same script,
     RTL sources and Yosys version is returned instead of a new run.
+    ``lut_mapper`` ``abc`` takes ABC's area mapper where the target's flow has
+    one (:data:`LUT_MAPPERS`); elsewhere the flow's own is used and recorded.
     """
     if target not in DEVICES:
         raise SiftqualError(f"unknown target {target!r} (choose from {', '.join(DEVICES)})")
+    if lut_mapper not in LUT_MAPPERS:
+        raise SiftqualError(f"unknown LUT mapper {lut_mapper!r} (choose from abc9, abc)")
     params = {"LimitMax": 512, "P": 1} if parameters is None else dict(parameters)
     params.update(variant_parameters(variant))
     check_parameters(params, top, variant)
     flow, cap = FLOWS[target], DEVICES[target]
+    if lut_mapper == "abc" and not flow.area_luts:
+        lut_mapper = "abc9"
     if work is None:
-        work = _work_dir(target, top, params)
+        work = _work_dir(target, top, params, lut_mapper)
     gparams = " ".join(f"-G {k}={v}" for k, v in params.items())
     synth = f"{flow.command} -top {top}"
+    tail = (
+        f"{synth} -run map_ffram:map_luts\n{flow.area_luts}{synth} -run check:\n"
+        if lut_mapper == "abc"
+        else f"{synth} -run map_ffram:\n"
+    )
     script = (
         f"read_slang --threads 1 {gparams} --top {top} {{sources}}\n"
         f"{synth} -run :{flow.ram_label}\n"
         "tee -q -o pre_ram.json stat -width -json\n"
         f"{synth} -run {flow.ram_label}:map_ffram\n"
         "tee -q -o post_ram.json stat -width -json\n"
-        f"{synth} -run map_ffram:\n"
+        f"{tail}"
         "tee -q -o stat.json stat -json\n"
         "select -write kept_ff.txt t:FD*E t:NX_DFF t:NX_DFR %u %u a:keep %i\n"
     )
@@ -483,6 +511,7 @@ def synthesize(
         rtl_dirty=dirty,
         seconds=seconds,
         cache_key=key,
+        lut_mapper=lut_mapper,
     )
     (work / "resources.json").write_text(json.dumps(res.to_dict(), indent=2) + "\n")
     return res
@@ -493,13 +522,17 @@ def synthesize_many(
     shape: dict[str, int],
     jobs: int | None = None,
     cache: bool = True,
+    lut_mapper: str = "abc9",
 ) -> list[SynthResult]:
     """``synthesize`` for each (target, variant), ``jobs`` Yosys processes at once."""
     for _, variant in runs:  # fail before any run starts
         check_parameters({**shape, **variant_parameters(variant)}, "match_top", variant)
     jobs = max(1, min(jobs or os.cpu_count() or 1, len(runs)))
     with ThreadPoolExecutor(jobs) as pool:
-        futs = [pool.submit(synthesize, t, dict(shape), variant=v, cache=cache) for t, v in runs]
+        futs = [
+            pool.submit(synthesize, t, dict(shape), variant=v, cache=cache, lut_mapper=lut_mapper)
+            for t, v in runs
+        ]
         return [f.result() for f in futs]
 
 
