@@ -110,6 +110,25 @@ def test_result_is_reused_only_for_the_same_script_and_rtl(work: Path) -> None:
     assert other.cache_key != first.cache_key and log.stat().st_mtime_ns != stamp
 
 
+@pytest.mark.slow  # three Yosys flows, two minutes; make qualify's synthesis takes this path
+def test_area_lut_mapper_replaces_abc9_on_ng_ultra_only(work: Path) -> None:
+    """--quick's LUT mapper: on NG-Ultra ABC's area mapper runs in place of abc9 (the
+    log shows which), the same flops and carries come out and the LUTs stay close;
+    XC7 keeps its own mapper and records it."""
+    shape = {"K": 21, "R": 6}  # the feature budget's side RAM lane
+    own = synthesize("ng-ultra", shape, top="prim_secded_dec", work=work / "abc9")
+    area = synthesize("ng-ultra", shape, top="prim_secded_dec", work=work / "abc", lut_mapper="abc")
+    assert (own.lut_mapper, area.lut_mapper) == ("abc9", "abc")
+    assert "Executing ABC9 pass" in (work / "abc9" / "yosys.log").read_text()
+    log = (work / "abc" / "yosys.log").read_text()
+    assert "Executing ABC pass" in log and "Executing ABC9" not in log
+    assert (area.ff, area.carry, area.bram) == (own.ff, own.carry, own.bram)
+    assert 0.8 * own.lut <= area.lut <= 1.2 * own.lut and area.lut > 0
+    assert area.cache_key != own.cache_key
+    xc7 = synthesize("xc7k410t", shape, top="prim_secded_dec", work=work / "x", lut_mapper="abc")
+    assert xc7.lut_mapper == "abc9"
+
+
 # ---- Parameters and the command line (no Yosys) ---------------------------------------
 
 
