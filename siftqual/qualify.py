@@ -210,11 +210,11 @@ CAMPAIGNS: list[tuple[str, str, int, list[str]]] = [
 #: (`siftqual regress --profile nightly --variant tmr|ecc`): leaving them out keeps
 #: the job within its 20 minutes on two cores.
 SMOKE_VARIANTS = ("base", "hardened")
-#: The synthesis runs (quick, LimitMax 64): the Kintex-7 base build against the
-#: paper's Table 3, and the NG-Ultra flight target with its hardening overhead.  The
-#: XC7 hardened run (abc9 alone takes about 4 minutes on it) is in the README's full
-#: table.  The NG-Ultra hardened run is the job's longest command (abc9, 8 minutes):
-#: it is a step of its own, the two base runs another, and the table step after them
+#: The synthesis runs (quick: LimitMax 64, ABC's area LUT mapper on NG-Ultra): the
+#: Kintex-7 base build against the paper's Table 3, and the NG-Ultra flight target
+#: with its hardening overhead.  The XC7 hardened run (abc9 alone takes about 4
+#: minutes on it) is in the README's full table.  The NG-Ultra hardened run is a step
+#: of its own (6 minutes), the two base runs another, and the table step after them
 #: finds both in Yosys's result cache (build/synth) and only writes synth.json.
 SYNTH_RUNS = ("ng-ultra:hardened", "xc7k410t:base", "ng-ultra:base")
 SYNTH_SPLIT = (SYNTH_RUNS[:1], SYNTH_RUNS[1:])
@@ -263,13 +263,13 @@ def _cmd(name: str, argv: list[str], log: Path, **kw: object) -> Command:
 #: The order the step pool takes ready steps in: about the longest first (seconds
 #: of a clean-clone run on two cores), so that the two slots end together.
 LONGEST_FIRST = (
-    "synthesis (ng-ultra:hardened)",  # 784 (abc9 alone 497)
-    "smoke regression (hardened)",  # 731
-    "block regression (base)",  # 734
-    "smoke regression (base)",  # 655
-    "synthesis (xc7k410t:base, ng-ultra:base)",  # 365
-    "qualification tests",  # 514
-    "SEU campaign",  # 1,150 in all, two chains (base control alone 593)
+    "synthesis (ng-ultra:hardened)",  # 372 (ABC's area mapper; abc9 took 784)
+    "smoke regression (hardened)",  # 415 (its coverage build alone 170)
+    "block regression (base)",  # 435 (18 coverage builds 395, simulation 38)
+    "smoke regression (base)",  # 296
+    "synthesis (xc7k410t:base, ng-ultra:base)",  # 367
+    "qualification tests",  # 478 (the hardened fault-injection harness build in it)
+    "SEU campaign",  # 677 in all, two chains (base, control, configuration: 521)
     "synthesis (quick)",  # the table from the cache
     "campaigns side by side",
 )
