@@ -231,13 +231,15 @@ def _kill_group(proc: subprocess.Popen[bytes]) -> None:
         os.killpg(proc.pid, signal.SIGKILL)
 
 
-def _failed(spec: dict[str, Any], status: str, message: str, t0: float) -> list[dict[str, Any]]:
+def failed_results(
+    spec: dict[str, Any], status: str, message: str, duration: float = 0.0
+) -> list[dict[str, Any]]:
     """The same non-result for every testcase of ``spec`` (a timeout, a lost runner)."""
     return [
         {
             "id": i,
             "status": status,
-            "duration": time.monotonic() - t0,
+            "duration": duration,
             "sim_time_ns": None,
             "message": message,
             "waves": None,
@@ -307,7 +309,8 @@ def run_job(spec: dict[str, Any]) -> list[dict[str, Any]]:
         except subprocess.TimeoutExpired:
             _kill_group(proc)
             proc.wait()
-            return _failed(spec, "timeout", f"timed out after {spec['timeout']:g} s", t0)
+            msg = f"timed out after {spec['timeout']:g} s"
+            return failed_results(spec, "timeout", msg, time.monotonic() - t0)
     wall = time.monotonic() - t0
     fst = work / "dump.fst"
     cov = _collect_coverage(spec, work)

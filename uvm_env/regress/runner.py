@@ -384,19 +384,7 @@ def _specs(runnable: list[tuple[Job, Path]], out: Path, opt: Options) -> list[di
 
 def _crashed(spec: dict[str, Any], exc: BaseException) -> list[dict[str, Any]]:
     """The results of a spec whose runner itself raised (a worker lost, a full disk)."""
-    return [
-        {
-            "id": i,
-            "status": "error",
-            "duration": 0.0,
-            "sim_time_ns": None,
-            "message": f"job runner failed: {type(exc).__name__}: {exc}",
-            "waves": None,
-            "coverage": None,
-            "log": spec["log"],
-        }
-        for i in jobs.batch_ids(spec)
-    ]
+    return jobs.failed_results(spec, "error", f"job runner failed: {type(exc).__name__}: {exc}")
 
 
 def _run_local(specs: list[dict[str, Any]], n: int) -> Iterator[dict[str, Any]]:
