@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import fcntl
 import shutil
+import threading
 from pathlib import Path
 
+import pytest
+
+from siftqual.ground import toolchain
 from siftqual.ground.toolchain import (
     MIN_VERILATOR,
     run_verilator,
@@ -55,3 +60,31 @@ def test_lint_clean_module(tmp_path: Path) -> None:
     )
     r = run_verilator(["--lint-only", "-Wall", str(bad)])
     assert r.returncode != 0 and "WIDTH" in r.stderr
+
+
+def test_first_yosys_run_waits_for_the_compile_lock(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A process's first Yosys run waits while another holds YoWASP's compile lock.
+
+    Two first runs at once on a cold cache made one Yosys die of SIGBUS (one
+    truncated the machine-code file the other had mapped); the lock serializes
+    them.  The cache here links to the warm one, so the run itself is quick.
+    """
+    toolchain.yosys_ready()  # warms the real cache (compiles it on a new machine)
+    real = toolchain._yowasp_cache_dir()
+    for entry in real.iterdir():
+        if entry.is_dir():
+            (tmp_path / entry.name).symlink_to(entry)
+    monkeypatch.setenv("YOWASP_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(toolchain, "_YOSYS_READY", [])
+    done: list[str] = []
+    with open(tmp_path / "siftqual-compile.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        t = threading.Thread(target=lambda: done.append(toolchain.yosys_ready()))
+        t.start()
+        t.join(timeout=2.0)
+        assert t.is_alive() and not done, "the first run did not wait for the lock"
+        fcntl.flock(lock, fcntl.LOCK_UN)
+    t.join(timeout=60)
+    assert done == [toolchain.yosys_executable()]
