@@ -58,29 +58,31 @@ def sccache_executable() -> Path | None:
     return exe if exe.is_file() else None
 
 
+#: The OBJCACHE of every build: sccache for the runtime objects, the compiler
+#: itself for the model's objects and their precompiled header (why: in it).
+OBJCACHE_SCRIPT = Path(__file__).with_name("objcache.sh")
+
+
 def compiler_cache_env(base: dict[str, str]) -> dict[str, str]:
-    """Variables that put ``sccache`` in front of every C++ compile of a Verilator build.
+    """Variables that put ``sccache`` in front of a Verilator build's runtime compiles.
 
     Every Verilator model compiles the same runtime (verilated.cpp, the VPI,
-    coverage and thread libraries, cocotb's main): about a minute of CPU per
+    coverage and thread libraries, cocotb's main): about 10 s of CPU per
     build on this machine, identical across builds of one flag set.  The
-    wheel's ``verilated.mk`` prefixes each compile with ``$(OBJCACHE)``; the
-    cache lives under ``build/sccache`` (``make clean`` removes it).
+    wheel's ``verilated.mk`` prefixes each compile with ``$(OBJCACHE)``;
+    :data:`OBJCACHE_SCRIPT` sends those to sccache and compiles the model's
+    own objects with its precompiled header (which sccache cannot take): a
+    small coverage build (match_l1_dist) takes 21 s with the header against
+    30 to 35 s with every object through sccache and no header.  The cache
+    lives under ``build/sccache`` (``make clean`` removes it).
     ``SIFTQUAL_NO_CCACHE=1`` turns it off (for the benchmark of its gain).
     """
     exe = sccache_executable()
     if exe is None or base.get("SIFTQUAL_NO_CCACHE") == "1":
         return {}
-    # sccache hashes each compile's preprocessed source, and the preprocessor
-    # cannot read a precompiled header: a model compiled with "-include
-    # Vtop__pch.h.fast" (only its .gch exists) fails.  The models here have a
-    # few files each, so the header's saving is small; it is not included.
-    makeflags = base.get("MAKEFLAGS", "")
-    if "VK_PCH_I_FAST" not in makeflags:
-        makeflags = f"{makeflags} VK_PCH_I_FAST= VK_PCH_I_SLOW=".strip()
     return {
-        "MAKEFLAGS": makeflags,
-        "OBJCACHE": str(exe),
+        "OBJCACHE": str(OBJCACHE_SCRIPT),
+        "SIFTQUAL_SCCACHE": str(exe),
         "SCCACHE_DIR": base.get("SCCACHE_DIR", str(REPO_ROOT / "build" / "sccache")),
         "SCCACHE_IDLE_TIMEOUT": base.get("SCCACHE_IDLE_TIMEOUT", str(SCCACHE_IDLE_SECONDS)),
         "SCCACHE_CACHE_SIZE": base.get("SCCACHE_CACHE_SIZE", "2G"),
