@@ -263,16 +263,15 @@ def _cmd(name: str, argv: list[str], log: Path, **kw: object) -> Command:
 #: The order the step pool takes ready steps in: about the longest first (seconds
 #: of a clean-clone run on two cores), so that the two slots end together.
 LONGEST_FIRST = (
-    "synthesis (ng-ultra:hardened)",  # 372 (ABC's area mapper; abc9 took 784)
-    "smoke regression (hardened)",  # 415 (its coverage build alone 170)
-    "block regression (base)",  # 435 (18 coverage builds 395, simulation 38)
-    "smoke regression (base)",  # 296
-    "synthesis (xc7k410t:base, ng-ultra:base)",  # 367
-    "qualification tests",  # 478 (the hardened fault-injection harness build in it)
-    "SEU campaign",  # 677 in all, two chains (base, control, configuration: 521)
+    "synthesis (ng-ultra:hardened)",  # 247 (ABC's area mapper; YoWASP's first compile in it)
+    "smoke regression (hardened)",  # 217
+    "block regression (base)",  # 203 (14 coverage builds)
+    "smoke regression (base)",  # 135
+    "synthesis (xc7k410t:base, ng-ultra:base)",  # 156
+    "qualification tests",  # 200 (the fault-injection harness builds in it)
+    "SEU campaign",  # 298 in all, two chains (base, control, configuration: 212)
     "synthesis (quick)",  # the table from the cache
-    "campaigns side by side",
-)
+    "campaigns side by side",)
 
 
 def _longest_first(cmd: Command) -> int:
