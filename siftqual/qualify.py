@@ -271,7 +271,8 @@ LONGEST_FIRST = (
     "qualification tests",  # 200 (the fault-injection harness builds in it)
     "SEU campaign",  # 298 in all, two chains (base, control, configuration: 212)
     "synthesis (quick)",  # the table from the cache
-    "campaigns side by side",)
+    "campaigns side by side",
+)
 
 
 def _longest_first(cmd: Command) -> int:
