@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import fcntl
 import shutil
+import subprocess
 import threading
 from pathlib import Path
 
@@ -88,3 +89,33 @@ def test_first_yosys_run_waits_for_the_compile_lock(
         fcntl.flock(lock, fcntl.LOCK_UN)
     t.join(timeout=60)
     assert done == [toolchain.yosys_executable()]
+
+
+def test_objcache_sends_only_header_free_compiles_to_sccache(tmp_path: Path) -> None:
+    """The runtime's compiles go through sccache; the precompiled header and the
+    model objects that read it (which sccache cannot hash) go to the compiler."""
+    fake = tmp_path / "fake-sccache"
+    fake.write_text('#!/bin/sh\necho "sccache $*"\n')
+    fake.chmod(0o755)
+    env = {"PATH": "/usr/bin:/bin", "SIFTQUAL_SCCACHE": str(fake)}
+
+    def route(*args: str) -> str:
+        r = subprocess.run(
+            [str(toolchain.OBJCACHE_SCRIPT), "echo", *args],
+            env=env,
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        return r.stdout.strip()
+
+    assert route("-Os", "-c", "-o", "verilated.o", "verilated.cpp").startswith("sccache echo")
+    assert route("-x", "c++-header", "Vtop__pch.h", "-o", "Vtop__pch.h.fast.gch") == (
+        "-x c++-header Vtop__pch.h -o Vtop__pch.h.fast.gch"
+    )
+    assert route("-include", "Vtop__pch.h.slow", "-c", "Vtop__Slow.cpp") == (
+        "-include Vtop__pch.h.slow -c Vtop__Slow.cpp"
+    )
+    env_vars = toolchain.compiler_cache_env({})
+    assert env_vars["OBJCACHE"] == str(toolchain.OBJCACHE_SCRIPT)
+    assert Path(env_vars["SIFTQUAL_SCCACHE"]).name == "sccache"
