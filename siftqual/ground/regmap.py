@@ -572,7 +572,7 @@ REGISTERS = {
         "RW",
         False,
         True,
-        (Field("value", 0, 13, 16, True, model_name="contrast_threshold", sat=(0, 8191)),),
+        (Field("value", 0, 13, 8, True, model_name="contrast_threshold", sat=(0, 8191)),),
     ),
     "KP_DETECTED_O0": Register(
         "KP_DETECTED_O0",
@@ -699,7 +699,7 @@ RESETS = {
     "tx_max_payload": 1472,
     "rx_udp_port": 20202,
     "rx_max_payload": 8964,
-    "contrast_threshold": 16,
+    "contrast_threshold": 8,
 }
 #: The packed cfg_t of match_reg_pkg: (model name, width), MSB first.
 CFG_FIELDS = (

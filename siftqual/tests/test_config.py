@@ -38,7 +38,7 @@ def test_reset_values() -> None:
     assert (c.width, c.height) == (2048, 1088)
     assert (c.rx_udp_port, c.rx_max_payload) == (20202, 8964)
     assert (c.feature_limit, c.suppress_radius, c.ratio_enable, c.ratio_q8) == (490, 3, True, 192)
-    assert (c.contrast_threshold, c.match_threshold) == (16, 131072)
+    assert (c.contrast_threshold, c.match_threshold) == (8, 131072)
     assert c.tx_max_payload == 1472 and (c.tx_src_port, c.tx_dst_port) == (20203, 20204)
 
 

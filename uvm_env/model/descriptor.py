@@ -68,19 +68,36 @@ _WINDOWS = {i: layer_window(i) for i in DESC_GEOMETRY}
 def raw_histogram(
     mag: np.ndarray, theta: np.ndarray, theta_k: np.ndarray, win: LayerWindow
 ) -> np.ndarray:
-    """(N, 136) int64 unnormalised histograms h (REQ-DESC-2, REQ-DESC-3)."""
+    """(N, 136) int64 unnormalised histograms h (REQ-DESC-2, REQ-DESC-3).
+
+    Every sample updates four bins: its two nearest sectors (the centre disc
+    has one bin, taking both sector weights) by its two orientation bins.
+    """
     n = mag.shape[0]
     tk = theta_k[:, None]
-    sector = ((win.phi[None, :] - tk) & 255) >> 5
-    sb = np.where(win.ring[None, :] == 0, 0, np.where(win.ring[None, :] == 1, 1, 9) + sector)
+    rs = (win.phi[None, :] - tk - 16) & 255
+    s0, g = rs >> 5, rs & 31
+    disc = win.ring[None, :] == 0
+    first = np.where(win.ring[None, :] == 1, 1, 9)
+    sb0 = np.where(disc, 0, first + s0)
+    sb1 = np.where(disc, 0, first + ((s0 + 1) & 7))
+    ws0, ws1 = 32 - g, g
     rel = (theta - tk) & 255
     o = rel >> 5
+    o1 = (o + 1) & 7
     f = rel & 31
     v = win.wd[None, :] * mag
-    base = np.arange(n)[:, None] * DESC_LEN + N_ORIENT * sb
-    idx = np.concatenate([(base + o).ravel(), (base + ((o + 1) & 7)).ravel()])
-    w = np.concatenate([(v * (32 - f)).ravel(), (v * f).ravel()]).astype(np.float64)
-    h = np.bincount(idx, weights=w, minlength=n * DESC_LEN)
+    row = np.arange(n)[:, None] * DESC_LEN
+    idx, w = [], []
+    for sb, ws in ((sb0, ws0), (sb1, ws1)):
+        base = row + N_ORIENT * sb
+        idx += [(base + o).ravel(), (base + o1).ravel()]
+        w += [(v * ws * (32 - f)).ravel(), (v * ws * f).ravel()]
+    # float64 sums are exact here: a bin's total stays below 2^41 (at most
+    # 805 samples of 255 * 5770 * 32 * 32), far under 2^53.
+    h = np.bincount(
+        np.concatenate(idx), weights=np.concatenate(w).astype(np.float64), minlength=n * DESC_LEN
+    )
     return np.rint(h).astype(np.int64).reshape(n, DESC_LEN)
 
 

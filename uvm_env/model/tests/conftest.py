@@ -289,18 +289,20 @@ def descriptor_raw(
                 continue
             m, th = gradient(L, r + dy, c + dx)
             phi = atan2q(dy, dx)
-            s = ((phi - theta_k) & 255) >> 5
+            rs = (phi - theta_k - 16) & 255
+            s, g = rs >> 5, rs & 31
             if rho2 <= r0 * r0:
-                sb = 0
+                shares = [(0, 32)]
             elif rho2 <= r1 * r1:
-                sb = 1 + s
+                shares = [(1 + s, 32 - g), (1 + ((s + 1) & 7), g)]
             else:
-                sb = 9 + s
+                shares = [(9 + s, 32 - g), (9 + ((s + 1) & 7), g)]
             rel = (th - theta_k) & 255
             o, f = rel >> 5, rel & 31
             v = wd[rho2] * m
-            h[8 * sb + o] += v * (32 - f)
-            h[8 * sb + ((o + 1) & 7)] += v * f
+            for sb, ws in shares:
+                h[8 * sb + o] += v * ws * (32 - f)
+                h[8 * sb + ((o + 1) & 7)] += v * ws * f
     return h
 
 

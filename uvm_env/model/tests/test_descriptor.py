@@ -184,7 +184,8 @@ def test_constant_gradient_layout(spec, gx, gy):
     On L = (gx x + gy y) / 2 every central difference is (gx, gy); the
     orientation histogram is a single spike, so theta_k = 8 (theta >> 3) and
     rel = theta & 7: only orientation bins 0 and 1 of each spatial bin are
-    filled, in the ratio (32 - f) : f, weighted by the sum of wd * m per bin.
+    filled, in the ratio (32 - f) : f, weighted by the sum of ws * wd * m per
+    bin (ws: the sample's sector share).
     """
     yy, xx = np.mgrid[0:40, 0:40]
     L = ((gx * xx + gy * yy) // 1 + 3000).astype(np.int16)  # differences are 2 gx, 2 gy
@@ -202,9 +203,14 @@ def test_constant_gradient_layout(spec, gx, gy):
             rho2 = dy * dy + dx * dx
             if rho2 > R * R:
                 continue
-            s = ((spec.atan2q(dy, dx) - 8 * (theta >> 3)) & 255) >> 5
-            sb = 0 if rho2 <= r0 * r0 else (1 + s if rho2 <= r1 * r1 else 9 + s)
-            per_sb[sb] += wd[rho2] * m
+            rs = (spec.atan2q(dy, dx) - 8 * (theta >> 3) - 16) & 255
+            s, g = rs >> 5, rs & 31
+            if rho2 <= r0 * r0:
+                per_sb[0] += 32 * wd[rho2] * m
+                continue
+            first = 1 if rho2 <= r1 * r1 else 9
+            per_sb[first + s] += (32 - g) * wd[rho2] * m
+            per_sb[first + ((s + 1) & 7)] += g * wd[rho2] * m
     want = np.zeros(DESC_LEN, np.int64)
     for sb in range(17):
         want[8 * sb] = per_sb[sb] * (32 - f)
