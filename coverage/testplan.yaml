@@ -279,6 +279,13 @@ requirements:
   - pytest:uvm_env/model/tests/test_descriptor.py::test_dominant_orientation_random_histograms
   - pytest:uvm_env/model/tests/test_descriptor.py::test_dominant_orientation_by_hand
   - pytest:uvm_env/model/tests/test_descriptor.py::test_rotation_by_90_degrees
+- id: REQ-ORI-5
+  tests:
+  - pytest:uvm_env/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
+  - pytest:uvm_env/model/tests/test_descriptor.py::test_second_orientation_random_histograms
+  - pytest:uvm_env/model/tests/test_descriptor.py::test_second_orientation_by_hand
+  - pytest:uvm_env/model/tests/test_pipeline.py::test_chain_against_independent_oracles
+  - regress:kp_filter.second_orientations
 - id: REQ-DESC-1
   tests:
   - pytest:uvm_env/model/tests/test_descriptor.py::test_window_tables
@@ -373,7 +380,11 @@ requirements:
   - regress:uvm_smoke.SmokeRealImagesTest
   - regress:kp_filter.suppression_and_limit
   - regress:kp_filter.select_corners
+  - regress:kp_filter.second_orientations
   - pytest:uvm_env/model/tests/test_budget.py::test_suppression_history_includes_dropped_candidates
+  - pytest:uvm_env/model/tests/test_budget.py::test_second_orientation_shares_its_firsts_fate
+  - pytest:uvm_env/model/tests/test_budget.py::test_second_orientation_as_a_frames_first_kp_is_compared
+  - pytest:uvm_env/model/tests/test_budget.py::test_second_orientations_stay_out_of_the_history
   also:
   - regress:uvm.RandomStreamTest
   coverpoints:

@@ -33,7 +33,7 @@ waivers:
       control-class campaign records such crashes (campaign.class_x_outcome.control/crash).
     approved_by: verification lead
   - what:
-      - "code:match_kp_filter:line:dut/match/rtl/match_kp_filter.sv:302:case"
+      - "code:match_kp_filter:line:dut/match/rtl/match_kp_filter.sv:314:case"
       - "code:match_budget:line:dut/match/rtl/match_budget.sv:274:case"
     rationale: >-
       The `default` arm of a case over a state register whose states fill its
@@ -55,7 +55,7 @@ waivers:
       Verilator instruments their lines, but nothing calls them at run time.
     approved_by: verification lead
   - what:
-      - "code:match_kp_filter:branch:dut/match/rtl/match_kp_filter.sv:186:cond_then"
+      - "code:match_kp_filter:branch:dut/match/rtl/match_kp_filter.sv:194:cond_then"
     rationale: >-
       sat_inc() at 2^32 - 1: a frame of 4.3e9 keypoints (34 s of stream at 125 MHz,
       hours of simulation).  Frames within REQ-SYS-1 sizes hold far fewer.  The same

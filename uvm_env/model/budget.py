@@ -27,16 +27,26 @@ def band_of(y: np.ndarray, rows: int) -> np.ndarray:
     return (y[:, None] >= band_edges(rows)[None, :]).sum(axis=1)
 
 
-def suppressed(x: np.ndarray, y: np.ndarray, radius: int) -> np.ndarray:
-    """REQ-MATCH-2: each keypoint against the last SUPP_DEPTH keypoints not suppressed."""
+def suppressed(
+    x: np.ndarray, y: np.ndarray, radius: int, second: np.ndarray | None = None
+) -> np.ndarray:
+    """REQ-MATCH-2: each keypoint against the last SUPP_DEPTH keypoints not suppressed.
+
+    A second orientation (``second`` set) that follows a keypoint takes that
+    keypoint's decision and does not enter the history.
+    """
     n = int(x.shape[0])
     out = np.zeros(n, bool)
     if radius == 0:
         return out
+    sec = np.zeros(n, bool) if second is None else np.asarray(second, bool)
     r2 = radius * radius
     hx: list[int] = []
     hy: list[int] = []
     for i, (xi, yi) in enumerate(zip(x.tolist(), y.tolist(), strict=True)):
+        if i > 0 and sec[i]:
+            out[i] = out[i - 1]
+            continue
         if any(
             (xi - a) * (xi - a) + (yi - b) * (yi - b) <= r2 for a, b in zip(hx, hy, strict=True)
         ):
@@ -50,19 +60,31 @@ def suppressed(x: np.ndarray, y: np.ndarray, radius: int) -> np.ndarray:
 
 
 def select(
-    x: np.ndarray, y: np.ndarray, score: np.ndarray, rows: int, limit: int, radius: int
+    x: np.ndarray,
+    y: np.ndarray,
+    score: np.ndarray,
+    rows: int,
+    limit: int,
+    radius: int,
+    second: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """(fate, slot) per keypoint in stream order (REQ-MATCH-2, REQ-MATCH-3).
 
     ``slot`` is the keypoint's slot at the end of the frame, -1 when it is not
     stored.
     """
-    fate, slot, _ = admissions(x, y, score, rows, limit, radius)
+    fate, slot, _ = admissions(x, y, score, rows, limit, radius, second)
     return fate, slot
 
 
 def admissions(
-    x: np.ndarray, y: np.ndarray, score: np.ndarray, rows: int, limit: int, radius: int
+    x: np.ndarray,
+    y: np.ndarray,
+    score: np.ndarray,
+    rows: int,
+    limit: int,
+    radius: int,
+    second: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
     """``select`` and the writes it makes: (keypoint, slot) per admission, in order.
 
@@ -70,7 +92,7 @@ def admissions(
     step over the ``limit`` slots per candidate (the victim search).
     """
     n = int(x.shape[0])
-    fate = np.where(suppressed(x, y, radius), SUPPRESSED, OVER_LIMIT).astype(np.int64)
+    fate = np.where(suppressed(x, y, radius, second), SUPPRESSED, OVER_LIMIT).astype(np.int64)
     band = band_of(y, rows)
     score = np.asarray(score, np.int64)
     quota = guarantee(limit)

@@ -59,6 +59,8 @@ ATAN_T = np.array(
 #: Orientation window radius per layer (REQ-ORI-3).
 ORI_RADIUS = {1: 9, 2: 11, 3: 14}
 ORI_BINS = 32
+#: A second orientation needs 8 * Hs[b2] >= SECOND_PEAK_Q3 * Hs[b*] (REQ-ORI-5).
+SECOND_PEAK_Q3 = 5
 
 #: Descriptor geometry per layer: (R, r0, r1) (REQ-DESC-1).
 DESC_GEOMETRY = {1: (10, 4, 7), 2: (13, 5, 9), 3: (16, 6, 12)}

@@ -23,7 +23,7 @@ from .constants import (
     ori_weights,
 )
 from .gradient import atan2q, window_gradients
-from .orientation import dominant_orientation, orientation_histogram
+from .orientation import dominant_orientation, orientation_histogram, second_orientation
 
 
 @dataclass(frozen=True)
@@ -113,19 +113,39 @@ def normalise(h: np.ndarray) -> np.ndarray:
 
 @dataclass
 class Described:
-    """Orientation and descriptor of N keypoints of one layer."""
+    """Orientations and descriptors of N keypoints of one layer."""
 
     theta_k: np.ndarray  #: (N,) 0..255
     ori_hist: np.ndarray  #: (N, 32)
     raw: np.ndarray  #: (N, 136) h before normalisation
     desc: np.ndarray  #: (N, 136) uint16
+    has2: np.ndarray  #: (N,) bool: a second orientation (REQ-ORI-5)
+    theta2: np.ndarray  #: (N,) its theta_2, 0 where not has2
+    desc2: np.ndarray  #: (N, 136) uint16 its descriptor, 0 where not has2
 
 
 def describe(gauss_layer: np.ndarray, layer: int, r: np.ndarray, c: np.ndarray) -> Described:
-    """Orientation and descriptor of keypoints at (r, c) of one Gaussian layer."""
+    """Orientations and descriptors of keypoints at (r, c) of one Gaussian layer.
+
+    The second orientation's descriptor is the same window's samples under
+    theta_2 (REQ-ORI-5): a second pass over the gradients already held.
+    """
     win = _WINDOWS[layer]
     mag, theta = window_gradients(gauss_layer, r, c, win.dy, win.dx)
     ori_hist = orientation_histogram(mag, theta, win.wo)
     theta_k = dominant_orientation(ori_hist)
     raw = raw_histogram(mag, theta, theta_k, win)
-    return Described(theta_k=theta_k, ori_hist=ori_hist, raw=raw, desc=normalise(raw))
+    has2, theta2 = second_orientation(ori_hist)
+    desc2 = np.zeros((r.shape[0], DESC_LEN), np.uint16)
+    sel = np.nonzero(has2)[0]
+    if sel.size:
+        desc2[sel] = normalise(raw_histogram(mag[sel], theta[sel], theta2[sel], win))
+    return Described(
+        theta_k=theta_k,
+        ori_hist=ori_hist,
+        raw=raw,
+        desc=normalise(raw),
+        has2=has2,
+        theta2=theta2,
+        desc2=desc2,
+    )

@@ -27,6 +27,8 @@ class Detections:
     y: np.ndarray  #: refined full-resolution row Y
     value: np.ndarray  #: DoG value v
     polarity: np.ndarray  #: 1 for a minimum
+    #: 1 for a keypoint's second orientation, right after its first (REQ-ORI-5)
+    second: np.ndarray
 
     def __len__(self) -> int:
         return int(self.octave.shape[0])
@@ -126,6 +128,7 @@ def detect(octaves: list[Octave], threshold: int, width: int, height: int) -> De
                     "y": y,
                     "value": d[r, c].astype(np.int64),
                     "polarity": pol,
+                    "second": np.zeros(n, np.int64),
                 }
             )
     det = Detections(**{f: np.concatenate([p[f] for p in parts]) for f in parts[0]})

@@ -166,7 +166,7 @@ class MatchCore:
         )
         dec = unpack(recs)
         score = np.array(fr.scores, np.int64)
-        fm = self.matcher.frame(dec.x, dec.y, score, fr.rows, dec.desc)
+        fm = self.matcher.frame(dec.x, dec.y, score, fr.rows, dec.desc, dec.second)
         tx = TxFrame(
             frame_count=fr.frame_count,
             block_id=fr.block_id,

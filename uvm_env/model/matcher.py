@@ -64,11 +64,22 @@ class Matcher:
         self.prev_valid = False
 
     def frame(
-        self, x: np.ndarray, y: np.ndarray, score: np.ndarray, rows: int, desc: np.ndarray
+        self,
+        x: np.ndarray,
+        y: np.ndarray,
+        score: np.ndarray,
+        rows: int,
+        desc: np.ndarray,
+        second: np.ndarray | None = None,
     ) -> FrameMatch:
-        """Process the keypoints of one frame (stream order) of ``rows`` rows."""
+        """Process the keypoints of one frame (stream order) of ``rows`` rows.
+
+        ``second`` marks second orientations (record bit 1799, REQ-MATCH-2).
+        """
         cfg = self.cfg
-        fate, slot, admitted = admissions(x, y, score, rows, cfg.feature_limit, cfg.suppress_radius)
+        fate, slot, admitted = admissions(
+            x, y, score, rows, cfg.feature_limit, cfg.suppress_radius, second
+        )
         held = np.nonzero(slot >= 0)[0]
         stored_idx = held[np.argsort(slot[held])]
         cur = {"x": x[stored_idx], "y": y[stored_idx], "desc": desc[stored_idx]}

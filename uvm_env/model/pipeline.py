@@ -31,10 +31,10 @@ class FrameResult:
     rx: RxFrame
     rgb: np.ndarray  #: (H, W, 3) uint8 (REQ-BAYER-4)
     grey: np.ndarray  #: (H, W) uint8
-    det: Detections  #: detector output in stream order (REQ-KP-6)
-    theta_k: np.ndarray  #: per detection (REQ-ORI-4)
-    desc: np.ndarray  #: (N, 136) uint16 per detection (REQ-DESC-4)
-    records: np.ndarray  #: (N, 225) uint8 per detection (REQ-REC)
+    det: Detections  #: the keypoint stream in order (REQ-KP-6), second orientations included
+    theta_k: np.ndarray  #: per keypoint (REQ-ORI-4, REQ-ORI-5)
+    desc: np.ndarray  #: (N, 136) uint16 per keypoint (REQ-DESC-4)
+    records: np.ndarray  #: (N, 225) uint8 per keypoint (REQ-REC)
     match: FrameMatch  #: matcher decisions (REQ-MATCH)
     tx: TxFrame  #: what goes to the transmitter (REQ-TX-1)
     octaves: list[Octave] | None = field(default=None, repr=False)
@@ -49,23 +49,40 @@ class FrameResult:
 
     @property
     def kp_detected(self) -> list[int]:
-        """Detections per octave (REQ-STAT-1)."""
+        """Keypoints sent per octave, second orientations included (REQ-STAT-1)."""
         return np.bincount(self.det.octave, minlength=N_OCTAVES).tolist()
 
 
-def describe_all(octaves: list[Octave], det: Detections) -> tuple[np.ndarray, np.ndarray]:
-    """theta_k and descriptors for every detection, in detection order."""
+def describe_all(
+    octaves: list[Octave], det: Detections
+) -> tuple[Detections, np.ndarray, np.ndarray]:
+    """The keypoint stream: every detection with its orientation and descriptor,
+    each followed by its second orientation where it has one (REQ-ORI-5, REQ-KP-6).
+
+    Returns the stream's detections (``second`` set on the added entries),
+    theta_k and the descriptors, one row per keypoint of the stream.
+    """
     n = len(det)
     theta = np.zeros(n, np.int64)
     desc = np.zeros((n, DESC_LEN), np.uint16)
+    has2 = np.zeros(n, bool)
+    theta2 = np.zeros(n, np.int64)
+    desc2 = np.zeros((n, DESC_LEN), np.uint16)
     for k in range(len(octaves)):
         for i in (1, 2, 3):
             sel = np.nonzero((det.octave == k) & (det.layer == i))[0]
             if sel.size:
                 d = describe(octaves[k].gauss[i], i, det.r[sel], det.c[sel])
-                theta[sel] = d.theta_k
-                desc[sel] = d.desc
-    return theta, desc
+                theta[sel], desc[sel] = d.theta_k, d.desc
+                has2[sel], theta2[sel], desc2[sel] = d.has2, d.theta2, d.desc2
+    idx = np.repeat(np.arange(n), 1 + has2.astype(np.int64))
+    second = np.zeros(idx.shape[0], bool)
+    second[1:] = idx[1:] == idx[:-1]
+    stream = det.take(idx)
+    stream.second = second.astype(np.int64)
+    theta_s = np.where(second, theta2[idx], theta[idx])
+    desc_s = np.where(second[:, None], desc2[idx], desc[idx]).astype(np.uint16)
+    return stream, theta_s, desc_s
 
 
 class FramePipeline:
@@ -79,12 +96,12 @@ class FramePipeline:
     def detect_frame(
         self, bayer: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, list[Octave], Detections, np.ndarray, np.ndarray]:
-        """Front end only: rgb, grey, pyramid, detections, theta_k, descriptors."""
+        """Front end only: rgb, grey, pyramid, the keypoint stream, theta_k, descriptors."""
         rgb = demosaic_rggb(bayer)
         grey = rgb_to_grey(rgb)
         octaves = build_pyramid(grey)
-        det = detect(octaves, self.cfg.contrast_threshold, self.cfg.width, self.cfg.height)
-        theta, desc = describe_all(octaves, det)
+        found = detect(octaves, self.cfg.contrast_threshold, self.cfg.width, self.cfg.height)
+        det, theta, desc = describe_all(octaves, found)
         return rgb, grey, octaves, det, theta, desc
 
     def process(self, rx: RxFrame) -> FrameResult:
@@ -96,8 +113,8 @@ class FramePipeline:
             )
         rgb, grey, octaves, det, theta, desc = self.detect_frame(rx.bayer)
         flagged = np.full(len(det), int(rx.flags != 0), np.int64)
-        records = pack(desc, det.x, det.y, det.octave, theta, det.polarity, flagged)
-        fm = self.matcher.frame(det.x, det.y, det.score, self.cfg.height, desc)
+        records = pack(desc, det.x, det.y, det.octave, theta, det.polarity, flagged, det.second)
+        fm = self.matcher.frame(det.x, det.y, det.score, self.cfg.height, desc, det.second)
         tx = TxFrame(
             frame_count=rx.frame_count,
             block_id=rx.block_id,

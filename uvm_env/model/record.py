@@ -19,7 +19,7 @@ _FIELDS = {
     "orient": (1792, 5),
     "polarity": (1797, 1),
     "flagged": (1798, 1),
-    "reserved": (1799, 1),
+    "second": (1799, 1),
 }
 
 
@@ -34,7 +34,7 @@ class Records:
     orient: np.ndarray  #: theta_k >> 3
     polarity: np.ndarray
     flagged: np.ndarray
-    reserved: np.ndarray
+    second: np.ndarray  #: the keypoint's second orientation (REQ-ORI-5)
 
     def __len__(self) -> int:
         return int(self.desc.shape[0])
@@ -54,8 +54,12 @@ def pack(
     theta_k: np.ndarray,
     polarity: np.ndarray,
     flagged: np.ndarray,
+    second: np.ndarray | None = None,
 ) -> np.ndarray:
-    """(N, 225) uint8 records, most significant byte first (REQ-REC-2)."""
+    """(N, 225) uint8 records, most significant byte first (REQ-REC-2).
+
+    ``second`` (default all 0) marks the second orientations (REQ-ORI-5).
+    """
     n = desc.shape[0]
     d = np.asarray(desc, dtype=np.int64)
     if d.shape != (n, DESC_LEN) or (d < 0).any() or (d >= 1 << DESC_BITS).any():
@@ -69,7 +73,7 @@ def pack(
         "orient": np.asarray(theta_k, dtype=np.int64) >> 3,
         "polarity": polarity,
         "flagged": flagged,
-        "reserved": np.zeros(n, np.int64),
+        "second": np.zeros(n, np.int64) if second is None else second,
     }
     for name, (pos, width) in _FIELDS.items():
         v = np.asarray(values[name], dtype=np.int64)

@@ -51,7 +51,7 @@ _FRAME_END = [
 
 
 _RECORD_FIELDS = (
-    (1799, "reserved"),
+    (1799, "second orientation"),
     (1798, "frame flagged"),
     (1797, "polarity"),
     (1792, "orientation"),

@@ -54,7 +54,7 @@ tests:
     module: test_match_kp_filter
     toplevel: match_kp_filter
     sources: match
-    testcases: [suppression_and_limit, select_corners, feature_budget, malformed_streams, reset_mid_frame]
+    testcases: [suppression_and_limit, select_corners, second_orientations, feature_budget, malformed_streams, reset_mid_frame]
     params: [{LimitMax: 64}]
     seeds: [1, 2]
     variants: [base]
@@ -65,7 +65,7 @@ tests:
     module: test_match_kp_filter
     toplevel: match_kp_filter
     sources: match
-    testcases: [suppression_and_limit, select_corners, feature_budget, malformed_streams, reset_mid_frame]
+    testcases: [suppression_and_limit, select_corners, second_orientations, feature_budget, malformed_streams, reset_mid_frame]
     params: [{LimitMax: 64}]
     seeds: [1, 2]
     variants: [tmr, ecc, hardened]

@@ -51,12 +51,18 @@ def internals_vlt(toplevel: str, parameters: dict[str, int]) -> Path:
 
 
 def records(
-    desc: np.ndarray, x: np.ndarray, y: np.ndarray, rng: np.random.Generator | None = None
+    desc: np.ndarray,
+    x: np.ndarray,
+    y: np.ndarray,
+    rng: np.random.Generator | None = None,
+    second: np.ndarray | None = None,
 ) -> np.ndarray:
     """(N, 225) uint8 records (REQ-REC-1) through the model's packer.
 
     With ``rng`` the fields the matcher ignores (octave, orientation, polarity,
     flag) are random, so a test also shows they are carried and ignored.
+    ``second`` sets bit 1799, the second-orientation mark the suppression reads
+    (REQ-MATCH-2); 0 by default.
     """
     n = desc.shape[0]
     r = rng if rng is not None else np.random.default_rng(0)
@@ -69,6 +75,7 @@ def records(
         (r.integers(0, 32, n) << 3) if rng is not None else z,
         r.integers(0, 2, n) if rng is not None else z,
         r.integers(0, 2, n) if rng is not None else z,
+        z if second is None else np.asarray(second, np.int64),
     )
 
 
@@ -167,7 +174,7 @@ def budget_cycles(
     """
     r = unpack(records)
     limit = cfg.feature_limit
-    fate, _, log = budget.admissions(r.x, r.y, scores, rows, limit, cfg.suppress_radius)
+    fate, _, log = budget.admissions(r.x, r.y, scores, rows, limit, cfg.suppress_radius, r.second)
     admitted = dict(log)
     band = budget.band_of(r.y, rows)
     quota = budget.guarantee(limit)

@@ -261,6 +261,45 @@ async def select_corners(dut) -> None:  # noqa: ANN001
 
 
 @watchdog.test()
+async def second_orientations(dut) -> None:  # noqa: ANN001
+    """REQ-MATCH-2, REQ-ORI-5: a KP with bit 1799 set takes the decision of the KP
+    before it and stays out of the history: after a candidate, after a suppressed
+    KP, as the frame's first KP (compared), in a run of seconds, with 16 places and
+    their seconds in the history; random marks on clustered streams at every radius."""
+    await clock.start(dut)
+    bench = Bench(dut, 11)
+    rng = np.random.default_rng(11)
+    # kp 1 follows a candidate at its own place; kp 3 follows kp 2, which kp 0
+    # suppresses; kp 5 is a second in a run of seconds.
+    x = np.array([10, 10, 12, 500, 900, 900, 901])
+    y = np.array([10, 10, 11, 500, 900, 900, 900])
+    sec = np.array([0, 1, 0, 1, 0, 1, 1])
+    frame = match_dv.records(match_dv.rand_desc(rng, x.size), x, y, rng, sec)
+    first = match_dv.records(match_dv.rand_desc(rng, 2), [5, 6], [5, 5], rng, [1, 1])
+    fate, _ = select(x, y, np.zeros(x.size, np.int64), 0, 64, 3, sec)
+    assert fate.tolist() == [0, 0, 1, 1, 0, 0, 0]
+    # 16 places each with its second, then one next to the first place: suppressed.
+    hx = np.append(np.repeat(np.arange(16) * 100, 2), 1)
+    hsec = np.append(np.tile([0, 1], 16), 0)
+    hist = match_dv.records(
+        match_dv.rand_desc(rng, hx.size), hx, np.full(hx.size, 1500), rng, hsec
+    )
+    cfg = PipelineConfig(width=256, height=192, suppress_radius=3, feature_limit=64)
+    await run_stream(bench, match_dv.kp_beats([frame, first, hist]), cfg, seed=11)
+    # Random marks (a third of the KPs) on clustered streams, every radius, small limits.
+    for radius in range(0, 16, 3):
+        frames = []
+        for _ in range(3):
+            n = int(rng.integers(1, 40))
+            cx, cy = clustered(rng, n, 10 + 4 * radius)
+            marks = (rng.random(n) < 0.35).astype(np.int64)
+            frames.append(match_dv.records(match_dv.rand_desc(rng, n), cx, cy, rng, marks))
+        limit = [64, 7, 20][radius % 3]
+        cfg = PipelineConfig(width=256, height=192, suppress_radius=radius, feature_limit=limit)
+        await run_stream(bench, match_dv.kp_beats(frames), cfg, seed=100 + radius)
+
+
+@watchdog.test()
 async def feature_budget(dut) -> None:  # noqa: ANN001
     """REQ-MATCH-3, REQ-KPS-1: random scores (with ties) over 8 bands of rows; every
     limit from 1 to LimitMax; bands starved, crowded and empty; the victim, the

@@ -8,6 +8,9 @@
 //   keypoints not suppressed) of this frame.  With r <= 15, |dx| > r already
 //   gives dx^2 > r^2, so each comparator only squares 4-bit magnitudes; the
 //   result is the exact (X-Xs)^2 + (Y-Ys)^2 <= r^2 of the SPEC.
+//   A second orientation (record bit 1799) after a KP of the frame is not
+//   compared: it repeats that KP's decision (last_sup) and stays out of the
+//   history, which so holds 16 distinct places.
 // * Feature budget, REQ-MATCH-3: match_budget decides each candidate's
 //   slot (or its drop); an admitted record is written into the current bank.
 // * Search, REQ-MATCH-5..8: at EOF, when there is a previous frame, every
@@ -124,6 +127,11 @@ module match_kp_filter
   assign x = rec_x(data_q);
   assign y = rec_y(data_q);
 
+  // The frame's last KP and whether it was suppressed (REQ-MATCH-2).
+  logic kp_seen_q, kp_seen_d, last_sup_q, last_sup_d;
+  logic follows;
+  assign follows = rec_second(data_q) & kp_seen_q;
+
   logic [7:0] r2;
   assign r2 = {4'd0, cfg_i.suppress_radius} * {4'd0, cfg_i.suppress_radius};
 
@@ -142,7 +150,7 @@ module match_kp_filter
   end
 
   logic suppressed, search;
-  assign suppressed = (cfg_i.suppress_radius != '0) & (|near);
+  assign suppressed = follows ? last_sup_q : (cfg_i.suppress_radius != '0) & (|near);
   assign search     = prev_valid_q & (prev_count_q != '0);
 
   logic accept, candidate, open_now, open_after;
@@ -219,6 +227,8 @@ module match_kp_filter
     hist_v_d     = hist_v_q;
     hist_x_d     = hist_x_q;
     hist_y_d     = hist_y_q;
+    kp_seen_d    = kp_seen_q;
+    last_sup_d   = last_sup_q;
     stream_err_d = 1'b0;
 
     unique case (state_q)
@@ -236,7 +246,9 @@ module match_kp_filter
             if (!open_q) begin
               stream_err_d = 1'b1;
             end else begin
-              kp_in_d = sat_inc(kp_in_q);
+              kp_in_d    = sat_inc(kp_in_q);
+              kp_seen_d  = 1'b1;
+              last_sup_d = suppressed;
               if (suppressed) begin
                 kp_sup_d = sat_inc(kp_sup_q);
               end else begin
@@ -302,7 +314,7 @@ module match_kp_filter
       default: state_d = StIdle;
     endcase
 
-    if (candidate) begin
+    if (candidate && !follows) begin
       hist_v_d    = {hist_v_q[SuppDepth-2:0], 1'b1};
       hist_x_d[0] = x;
       hist_y_d[0] = y;
@@ -319,6 +331,7 @@ module match_kp_filter
       kp_sup_d  = '0;
       kp_over_d = '0;
       hist_v_d  = '0;
+      kp_seen_d = 1'b0;
     end
   end
 
@@ -330,6 +343,8 @@ module match_kp_filter
   // history; the budget's own state is in match_budget.
 
   typedef struct packed {
+    logic            last_sup;
+    logic            kp_seen;
     logic            stream_err;
     logic [CntW-1:0] prev_count;
     logic            prev_valid;
@@ -350,6 +365,8 @@ module match_kp_filter
   ctrl_t ctrl_d, ctrl_q;
   logic ctrl_mm;
 
+  assign ctrl_d.last_sup   = last_sup_d;
+  assign ctrl_d.kp_seen    = kp_seen_d;
   assign ctrl_d.stream_err = stream_err_d;
   assign ctrl_d.prev_count = prev_count_d;
   assign ctrl_d.prev_valid = prev_valid_d;
@@ -377,6 +394,8 @@ module match_kp_filter
     .mismatch_o(ctrl_mm)
   );
 
+  assign last_sup_q   = ctrl_q.last_sup;
+  assign kp_seen_q    = ctrl_q.kp_seen;
   assign stream_err_o = ctrl_q.stream_err;
   assign prev_count_q = ctrl_q.prev_count;
   assign prev_valid_q = ctrl_q.prev_valid;

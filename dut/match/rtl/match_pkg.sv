@@ -11,6 +11,7 @@ package match_pkg;
   localparam int unsigned CoordW = 11;
   localparam int unsigned XLsb = 1768;
   localparam int unsigned YLsb = 1779;
+  localparam int unsigned SecondBit = 1799;  // REQ-REC-1: a second orientation
   // L1 distance of two descriptors: at most 136 * 8191 < 2^21.
   localparam int unsigned DistW = 21;
   localparam int unsigned SuppDepth = 16;  // REQ-MATCH-2
@@ -70,6 +71,10 @@ package match_pkg;
 
   function automatic logic [CoordW-1:0] rec_y(record_t r);
     return r[YLsb+:CoordW];
+  endfunction
+
+  function automatic logic rec_second(record_t r);
+    return r[SecondBit];
   endfunction
   /* verilator lint_on UNUSEDSIGNAL */
 

@@ -262,18 +262,40 @@ def orientation(L: np.ndarray, r: int, c: int, layer: int, ro: int) -> tuple[lis
     return H, ori_peak(H)
 
 
-def ori_peak(H: list[int]) -> int:
-    """theta_k of REQ-ORI-4 from a 32-bin histogram."""
-    Hs = [
+def _smooth(H: list[int]) -> list[int]:
+    return [
         H[(b - 2) % 32] + 4 * H[(b - 1) % 32] + 6 * H[b] + 4 * H[(b + 1) % 32] + H[(b + 2) % 32]
         for b in range(32)
     ]
-    best = max(Hs)
-    bstar = Hs.index(best)
-    lo, hi, up = Hs[(bstar - 1) % 32], Hs[bstar], Hs[(bstar + 1) % 32]
+
+
+def _vertex(Hs: list[int], b: int) -> int:
+    lo, hi, up = Hs[(b - 1) % 32], Hs[b], Hs[(b + 1) % 32]
     den = lo - 2 * hi + up
     off = 0 if den == 0 else div_round(4 * (lo - up), den)
-    return (8 * bstar + off) & 255
+    return (8 * b + off) & 255
+
+
+def ori_peak(H: list[int]) -> int:
+    """theta_k of REQ-ORI-4 from a 32-bin histogram."""
+    Hs = _smooth(H)
+    return _vertex(Hs, Hs.index(max(Hs)))
+
+
+def ori_second(H: list[int]) -> int | None:
+    """theta_2 of REQ-ORI-5 from a 32-bin histogram, None without a second orientation."""
+    Hs = _smooth(H)
+    bstar = Hs.index(max(Hs))
+    best: int | None = None
+    for b in range(32):
+        if (b - bstar) % 32 in (31, 0, 1):
+            continue
+        is_peak = Hs[b] > Hs[(b - 1) % 32] and Hs[b] >= Hs[(b + 1) % 32]
+        if is_peak and (best is None or Hs[b] > Hs[best]):
+            best = b
+    if best is None or 8 * Hs[best] < 5 * Hs[bstar]:
+        return None
+    return _vertex(Hs, best)
 
 
 def descriptor_raw(
@@ -333,6 +355,7 @@ _HELPERS = SimpleNamespace(
     window_scale=window_scale,
     orientation=orientation,
     ori_peak=ori_peak,
+    ori_second=ori_second,
     descriptor_raw=descriptor_raw,
     normalise=normalise,
 )

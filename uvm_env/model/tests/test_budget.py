@@ -119,3 +119,40 @@ def test_suppression_history_includes_dropped_candidates():
     fate, _ = select(x, y, score, rows, limit, radius=2)
     # kp 1 is dropped (weaker than kp 0) but is in the history: kp 2 is suppressed
     assert fate.tolist() == [STORED, OVER_LIMIT, SUPPRESSED]
+
+
+def test_second_orientation_shares_its_firsts_fate():
+    """REQ-MATCH-2: a second orientation takes the decision of the KP before it."""
+    rows, limit, r = 0, 64, 3
+    # kp 1 is kp 0's second orientation (same place): a candidate like kp 0;
+    # kp 3 follows kp 2, which kp 0 suppresses: suppressed too, although nothing
+    # in the history is near kp 3's own place.
+    x = np.array([10, 10, 12, 500, 900])
+    y = np.array([10, 10, 11, 500, 900])
+    second = np.array([0, 1, 0, 1, 0])
+    fate, slot = select(x, y, np.arange(5), rows, limit, r, second)
+    assert fate.tolist() == [STORED, STORED, SUPPRESSED, SUPPRESSED, STORED]
+    assert slot.tolist() == [0, 1, -1, -1, 2]
+    # Without the flag kp 1 would be suppressed by kp 0.
+    fate, _ = select(x, y, np.arange(5), rows, limit, r)
+    assert fate.tolist() == [STORED, SUPPRESSED, SUPPRESSED, STORED, STORED]
+
+
+def test_second_orientation_as_a_frames_first_kp_is_compared():
+    """REQ-MATCH-2: a set bit 1799 on the frame's first KP has no KP to follow."""
+    fate, _ = select(np.array([5, 6]), np.array([5, 5]), np.array([1, 2]), 0, 8, 3,
+                     np.array([1, 1]))  # fmt: skip
+    # kp 0 is compared (a candidate: the history is empty); kp 1 follows it.
+    assert fate.tolist() == [STORED, STORED]
+
+
+def test_second_orientations_stay_out_of_the_history():
+    """REQ-MATCH-2: the history counts places: 16 keypoints with their seconds keep the first."""
+    for n, last in ((16, SUPPRESSED), (17, STORED)):
+        x = np.repeat(np.arange(n) * 100, 2)
+        second = np.tile([0, 1], n)
+        # one more keypoint next to the first: in the history 16 places back, not 17
+        x, second = np.append(x, 1), np.append(second, 0)
+        y = np.zeros(x.size, np.int64)
+        fate, _ = select(x, y, np.zeros(x.size, np.int64), 0, 64, 3, second)
+        assert fate[-1] == last and (fate[:-1] == STORED).all(), n

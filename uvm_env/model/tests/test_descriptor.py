@@ -23,7 +23,7 @@ from siftqual.uvm_env.model.constants import (
 )
 from siftqual.uvm_env.model.descriptor import describe, layer_window, normalise
 from siftqual.uvm_env.model.keypoints import detect
-from siftqual.uvm_env.model.orientation import dominant_orientation
+from siftqual.uvm_env.model.orientation import dominant_orientation, second_orientation
 from siftqual.uvm_env.model.pyramid import build_pyramid
 
 T = PipelineConfig().contrast_threshold
@@ -87,19 +87,21 @@ def test_window_tables(spec, layer):
 
 
 # ---------------------------------------------------------------------------
-# Orientation (REQ-ORI-3, REQ-ORI-4)
+# Orientation (REQ-ORI-3..5)
 # ---------------------------------------------------------------------------
 
 
 def test_orientation_and_descriptor_equal_loop_oracle(spec):
-    """REQ-ORI-1, REQ-ORI-3, REQ-ORI-4, REQ-DESC-1, REQ-DESC-2, REQ-DESC-3, REQ-DESC-4.
+    """REQ-ORI-1, REQ-ORI-3..5, REQ-DESC-1, REQ-DESC-2, REQ-DESC-3, REQ-DESC-4.
 
     A few keypoints of every octave and layer of a real image, recomputed with
-    plain loops over the SPEC formulas: H, theta_k, h and q all equal exactly.
+    plain loops over the SPEC formulas: H, theta_k, h and q all equal exactly,
+    and so do the second orientation and its descriptor where there is one.
     """
     octs, det = _detections(spec)
     idx = _sample(det)
     layers_seen = set()
+    seconds = 0
     for n in idx:
         k, i, r, c = (int(a[n]) for a in (det.octave, det.layer, det.r, det.c))
         L = octs[k].gauss[i]
@@ -111,8 +113,18 @@ def test_orientation_and_descriptor_equal_loop_oracle(spec):
         h = spec.descriptor_raw(L.astype(np.int64), r, c, theta_k, R, r0, r1)
         assert got.raw[0].tolist() == h, (k, i, r, c)
         assert got.desc[0].tolist() == spec.normalise(h, CLIP_SHIFT), (k, i, r, c)
+        theta_2 = spec.ori_second(H)
+        assert bool(got.has2[0]) == (theta_2 is not None), (k, i, r, c)
+        if theta_2 is not None:
+            seconds += 1
+            assert int(got.theta2[0]) == theta_2, (k, i, r, c)
+            h2 = spec.descriptor_raw(L.astype(np.int64), r, c, theta_2, R, r0, r1)
+            assert got.desc2[0].tolist() == spec.normalise(h2, CLIP_SHIFT), (k, i, r, c)
+        else:
+            assert int(got.theta2[0]) == 0 and not got.desc2[0].any()
         layers_seen.add((k, i))
     assert len(idx) >= 12 and {i for _, i in layers_seen} == {1, 2, 3}
+    assert 0 < seconds < len(idx)
 
 
 def test_orientation_oracle_on_random_layers(spec):
@@ -170,6 +182,48 @@ def test_dominant_orientation_by_hand():
     # negative offset below bin 0 wraps to 255 and below: bins 31, 0 equal -> Hs[0] first max?
     # Hs[31] = Hs[0]; lowest index is 0; l = Hs[31] = 100, u = Hs[1] = 50 -> off = -4 -> 252
     assert dominant_orientation(h(b31=10, b0=10)[None]).tolist() == [252]
+
+
+def test_second_orientation_random_histograms(spec):
+    """REQ-ORI-5: peaks, the three bins around b* left out, the 5/8 bound, ties, wrap."""
+    rng = np.random.default_rng(5)
+    hists = [rng.integers(0, 1000, 32) for _ in range(3000)]
+    hists += [rng.integers(0, 3, 32) for _ in range(2000)]  # plateaus and ties
+    two = np.zeros((1000, 32), np.int64)  # two spikes: the bound decides
+    rows = np.arange(1000)
+    two[rows, rng.integers(0, 32, 1000)] = 80
+    two[rows, rng.integers(0, 32, 1000)] += rng.integers(30, 80, 1000)
+    arr = np.vstack([np.array(hists, np.int64), two, np.zeros((1, 32), np.int64)])
+    has, theta = second_orientation(arr)
+    want = [spec.ori_second(h.tolist()) for h in arr]
+    assert has.tolist() == [w is not None for w in want]
+    assert theta.tolist() == [0 if w is None else w for w in want]
+    assert 0.05 < has.mean() < 0.95
+
+
+def test_second_orientation_by_hand():
+    """REQ-ORI-5: hand-worked histograms on both sides of 8 Hs[b2] >= 5 Hs[b*]."""
+
+    def h(**bins):
+        a = np.zeros(32, np.int64)
+        for b, v in bins.items():
+            a[int(b[1:])] = v
+        return a
+
+    # spikes 16 in bin 5 and 10 in bin 20: Hs = 6 * spike at the peaks, 8 * 60 >= 5 * 96
+    has, theta = second_orientation(h(b5=16, b20=10)[None])
+    assert has.tolist() == [True] and theta.tolist() == [160]
+    # 9 instead of 10: 8 * 54 = 432 < 480, no second orientation
+    has, theta = second_orientation(h(b5=16, b20=9)[None])
+    assert has.tolist() == [False] and theta.tolist() == [0]
+    # a neighbour of b* is never the second peak, however strong
+    has, _ = second_orientation(h(b5=16, b6=15)[None])
+    assert has.tolist() == [False]
+    # wrap: spikes in bins 0 and 31 are neighbours (Hs 156, 154); bin 16 (Hs 120) is second
+    has, theta = second_orientation(h(b0=16, b31=15, b16=20)[None])
+    assert has.tolist() == [True] and theta.tolist() == [128]
+    # a single spike has no second orientation
+    assert second_orientation(h(b9=10)[None])[0].tolist() == [False]
 
 
 # ---------------------------------------------------------------------------

@@ -82,7 +82,7 @@ def test_records_decode_to_detections(spec):
         assert np.array_equal(u.polarity, det.polarity)
         assert np.array_equal(u.desc, res.desc)
         assert (u.flagged == (1 if flags else 0)).all()
-        assert not u.reserved.any()
+        assert np.array_equal(u.second, det.second)
         # the transmitter gets the stored records, in slot (= stream) order
         assert np.array_equal(res.tx.records, res.records[res.match.stored_idx])
         assert (np.diff(res.match.stored_idx) > 0).all()
@@ -132,7 +132,7 @@ def test_matches_consistent_with_records(spec):
 
 
 def test_chain_against_independent_oracles(spec):
-    """REQ-BAYER-4, REQ-GREY-1, REQ-DOG-4, REQ-KP-6, REQ-ORI-4, REQ-DESC-4: the whole front end.
+    """REQ-BAYER-4, REQ-GREY-1, REQ-DOG-4, REQ-KP-6, REQ-ORI-4/5, REQ-DESC-4: the whole front end.
 
     OpenCV demosaic and grey, the scipy pyramid, the brute-force detector and
     the loop descriptor, chained independently of the model, reproduce the
@@ -148,7 +148,9 @@ def test_chain_against_independent_oracles(spec):
     want = spec.keypoints(
         [o["dog"] for o in octs], CFG.contrast_threshold, W, H, MARGIN, EDGE_R, EMIT_LAG
     )
-    det = res.det
+    stream = res.det
+    first = np.nonzero(stream.second == 0)[0]
+    det = stream.take(first)
     got = list(
         zip(
             ((det.r + EMIT_LAG) << det.octave).tolist(),
@@ -164,11 +166,22 @@ def test_chain_against_independent_oracles(spec):
         )
     )
     assert got == want
-    assert res.kp_detected == np.bincount(det.octave, minlength=4).tolist()
-    for n in range(0, len(det), max(1, len(det) // 8)):
-        k, i, r, c = (int(a[n]) for a in (det.octave, det.layer, det.r, det.c))
+    assert res.kp_detected == np.bincount(stream.octave, minlength=4).tolist()
+    # REQ-ORI-5: each second orientation follows its first, at the same place.
+    sec = np.nonzero(stream.second)[0]
+    assert sec.size and sec[0] > 0 and not np.isin(sec - 1, sec).any()
+    for f in ("octave", "layer", "r", "c", "x", "y", "value", "polarity"):
+        assert np.array_equal(getattr(stream, f)[sec], getattr(stream, f)[sec - 1]), f
+    for n in [*first[:: max(1, len(first) // 8)], *sec[:: max(1, len(sec) // 4)]]:
+        k, i, r, c = (int(a[n]) for a in (stream.octave, stream.layer, stream.r, stream.c))
         L = octs[k]["gauss"][i]
-        _, theta_k = spec.orientation(L, r, c, i, ORI_RADIUS[i])
+        hist, theta_k = spec.orientation(L, r, c, i, ORI_RADIUS[i])
+        theta_2 = spec.ori_second(hist)
+        has_next = n + 1 < len(stream) and stream.second[n + 1] == 1
+        if stream.second[n]:
+            theta_k = theta_2
+        else:
+            assert has_next == (theta_2 is not None)
         assert int(res.theta_k[n]) == theta_k
         R, r0, r1 = DESC_GEOMETRY[i]
         q = spec.normalise(spec.descriptor_raw(L, r, c, theta_k, R, r0, r1), CLIP_SHIFT)

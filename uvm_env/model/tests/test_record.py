@@ -22,10 +22,11 @@ FIELDS = {
     "orient": (1792, 5),
     "polarity": (1797, 1),
     "flagged": (1798, 1),
+    "second": (1799, 1),
 }
 
 
-def _pack_one(desc=None, x=0, y=0, octave=0, theta_k=0, polarity=0, flagged=0):
+def _pack_one(desc=None, x=0, y=0, octave=0, theta_k=0, polarity=0, flagged=0, second=0):
     d = np.zeros((1, 136), np.int64) if desc is None else np.asarray(desc, np.int64)[None]
     return pack(
         d,
@@ -35,6 +36,7 @@ def _pack_one(desc=None, x=0, y=0, octave=0, theta_k=0, polarity=0, flagged=0):
         np.array([theta_k]),
         np.array([polarity]),
         np.array([flagged]),
+        np.array([second]),
     )
 
 
@@ -91,13 +93,16 @@ def test_all_fields_at_once_read_back_from_integer():
         "theta_k": rng.integers(0, 256, n),
         "polarity": rng.integers(0, 2, n),
         "flagged": rng.integers(0, 2, n),
+        "second": rng.integers(0, 2, n),
     }
     for key, hi in (("x", 2047), ("y", 2047), ("octave", 3), ("theta_k", 255)):
         f[key][0], f[key][1] = 0, hi
-    recs = pack(desc, f["x"], f["y"], f["octave"], f["theta_k"], f["polarity"], f["flagged"])
+    recs = pack(
+        desc, f["x"], f["y"], f["octave"], f["theta_k"], f["polarity"], f["flagged"], f["second"]
+    )
     for r in range(n):
         v = _as_int(recs[r])
-        assert v >> 1799 == 0  # reserved
+        assert v >> 1799 == f["second"][r]
         for j in range(136):
             assert (v >> (13 * j)) & 0x1FFF == desc[r, j]
         for name, (pos, width) in FIELDS.items():
@@ -107,19 +112,19 @@ def test_all_fields_at_once_read_back_from_integer():
     u = unpack(recs)
     assert len(u) == n
     assert np.array_equal(u.desc, desc)
-    for name in ("x", "y", "octave", "polarity", "flagged"):
+    for name in ("x", "y", "octave", "polarity", "flagged", "second"):
         assert np.array_equal(getattr(u, name), f[name]), name
     assert np.array_equal(u.orient, f["theta_k"] >> 3)
-    assert not u.reserved.any()
     # and pack(unpack(.)) gives the same bytes
-    again = pack(u.desc, u.x, u.y, u.octave, u.orient << 3, u.polarity, u.flagged)
+    again = pack(u.desc, u.x, u.y, u.octave, u.orient << 3, u.polarity, u.flagged, u.second)
     assert np.array_equal(again, recs)
 
 
 def test_byte_zero_holds_top_bits():
-    """REQ-REC-2: byte 0 = bits 1799..1792: reserved, flagged, polarity, orientation."""
+    """REQ-REC-2: byte 0 = bits 1799..1792: second, flagged, polarity, orientation."""
     rec = _pack_one(theta_k=0b10110 << 3, polarity=1, flagged=1)[0]
     assert rec[0] == 0b0111_0110
+    assert _pack_one(second=1)[0][0] == 0b1000_0000
     rec = _pack_one(x=1)[0]  # bit 1768 = bit 0 of byte 224 - 1768 // 8 = byte 3
     assert rec[224 - 1768 // 8] == 1 and rec.sum() == 1
     rec = _pack_one(desc=np.eye(136, dtype=np.int64)[0])[0]  # bit 0: last byte

@@ -240,7 +240,7 @@ def test_record_field_table(spec):
     )
     spec_fields["polarity"] = (single["polarity"], single["polarity"])
     spec_fields["flagged"] = (single["frame"], single["frame"])
-    spec_fields["reserved"] = (single["reserved"], single["reserved"])
+    spec_fields["second"] = (single["second"], single["second"])
     for name, (msb, lsb) in spec_fields.items():
         pos, width = record._FIELDS[name]
         assert (pos, pos + width - 1) == (lsb, msb), name
