@@ -281,9 +281,7 @@ async def second_orientations(dut) -> None:  # noqa: ANN001
     # 16 places each with its second, then one next to the first place: suppressed.
     hx = np.append(np.repeat(np.arange(16) * 100, 2), 1)
     hsec = np.append(np.tile([0, 1], 16), 0)
-    hist = match_dv.records(
-        match_dv.rand_desc(rng, hx.size), hx, np.full(hx.size, 1500), rng, hsec
-    )
+    hist = match_dv.records(match_dv.rand_desc(rng, hx.size), hx, np.full(hx.size, 1500), rng, hsec)
     cfg = PipelineConfig(width=256, height=192, suppress_radius=3, feature_limit=64)
     await run_stream(bench, match_dv.kp_beats([frame, first, hist]), cfg, seed=11)
     # Random marks (a third of the KPs) on clustered streams, every radius, small limits.
