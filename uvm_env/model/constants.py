@@ -46,8 +46,7 @@ K_LAYER = {
 #: Fractional bits of the U8.4 Gaussian layers (REQ-DOG-2).
 FRAC_BITS = 4
 
-#: Keypoint detection (REQ-KP).
-MARGIN = 17
+#: Keypoint detection (REQ-KP); the margins follow the descriptor geometry below.
 EMIT_LAG = 80
 EDGE_R = 10
 
@@ -64,6 +63,8 @@ SECOND_PEAK_Q3 = 5
 
 #: Descriptor geometry per layer: (R, r0, r1) (REQ-DESC-1).
 DESC_GEOMETRY = {1: (10, 4, 7), 2: (13, 5, 9), 3: (16, 6, 12)}
+#: Detector margin per layer, M_i = R_i + 1 (REQ-KP-1).
+MARGIN = {i: geometry[0] + 1 for i, geometry in DESC_GEOMETRY.items()}
 N_SPATIAL = 17
 N_ORIENT = 8
 DESC_LEN = N_SPATIAL * N_ORIENT

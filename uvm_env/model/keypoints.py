@@ -52,17 +52,17 @@ def div_round(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def _extrema(
-    dm: np.ndarray, d: np.ndarray, dp: np.ndarray, threshold: int
+    dm: np.ndarray, d: np.ndarray, dp: np.ndarray, threshold: int, margin: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Rows, columns and polarity of strict 26-neighbour extrema (REQ-KP-1..3)."""
     h, w = d.shape
-    if h - 2 * MARGIN <= 0 or w - 2 * MARGIN <= 0:
+    if h - 2 * margin <= 0 or w - 2 * margin <= 0:
         empty = np.empty(0, np.int64)
         return empty, empty, empty
     # Morphology over the whole layer, then the margin window: the 3x3
     # neighbourhood of every pixel in the window lies inside the layer, so the
     # filter's own border rule never matters.
-    win = (slice(MARGIN, h - MARGIN), slice(MARGIN, w - MARGIN))
+    win = (slice(margin, h - margin), slice(margin, w - margin))
     v = d[win]
     is_max = (
         (v >= threshold)
@@ -78,7 +78,7 @@ def _extrema(
     )
     rr, cc = np.nonzero(is_max | is_min)
     pol = is_min[rr, cc].astype(np.int64)
-    return rr.astype(np.int64) + MARGIN, cc.astype(np.int64) + MARGIN, pol
+    return rr.astype(np.int64) + margin, cc.astype(np.int64) + margin, pol
 
 
 def _passes_edge_test(d: np.ndarray, r: np.ndarray, c: np.ndarray) -> np.ndarray:
@@ -113,7 +113,7 @@ def detect(octaves: list[Octave], threshold: int, width: int, height: int) -> De
         k = octv.index
         for i in DETECT_LAYERS:
             d = octv.dog[i]
-            r, c, pol = _extrema(octv.dog[i - 1], d, octv.dog[i + 1], threshold)
+            r, c, pol = _extrema(octv.dog[i - 1], d, octv.dog[i + 1], threshold, MARGIN[i])
             keep = _passes_edge_test(d, r, c)
             r, c, pol = r[keep], c[keep], pol[keep]
             x, y = _refine(d, r, c, k, width, height)

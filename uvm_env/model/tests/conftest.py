@@ -143,17 +143,21 @@ def spec_keypoints(
     threshold: int,
     width: int,
     height: int,
-    margin: int = 17,
+    margins: dict[int, int] | None = None,
     edge_r: int = 10,
     emit_lag: int = 80,
 ) -> list[tuple]:
     """Every (E, k, c, i, r, X, Y, v, polarity) satisfying REQ-KP-1..5, sorted per REQ-KP-6.
 
     Vectorised over pixels with 26 explicit shifted comparisons (no morphology).
+    ``margins`` is M_i per layer, by default R_i + 1 of the SPEC's window table.
     """
+    if margins is None:
+        margins = {1: 11, 2: 14, 3: 17}
     out = []
     for k, dog in enumerate(dogs):
         for i in (1, 2, 3):
+            margin = margins[i]
             D = np.asarray(dog[i], dtype=np.int64)
             hk, wk = D.shape
             if hk - 2 * margin <= 0 or wk - 2 * margin <= 0:

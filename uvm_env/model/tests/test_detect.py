@@ -209,39 +209,44 @@ def test_all_26_neighbours_are_compared():
 
 
 @pytest.mark.parametrize("k", [0, 1, 2])
-def test_margin(k):
-    """REQ-KP-1: M <= r < H_k - M and M <= c < W_k - M, M = 17 octave pixels."""
+@pytest.mark.parametrize("i", [1, 2, 3])
+def test_margin(k, i):
+    """REQ-KP-1: M_i <= r < H_k - M_i and M_i <= c < W_k - M_i, M_i = 11, 14, 17."""
     w, h = 256, 192
     hk, wk = h >> k, w >> k
+    m = MARGIN[i]
     v = T_DEFAULT + 5
     mid_r, mid_c = hk // 2, wk // 2
-    inside = [(MARGIN, mid_c), (hk - MARGIN - 1, mid_c), (mid_r, MARGIN), (mid_r, wk - MARGIN - 1)]
-    outside = [(MARGIN - 1, mid_c), (hk - MARGIN, mid_c), (mid_r, MARGIN - 1), (mid_r, wk - MARGIN)]
+    inside = [(m, mid_c), (hk - m - 1, mid_c), (mid_r, m), (mid_r, wk - m - 1)]
+    outside = [(m - 1, mid_c), (hk - m, mid_c), (mid_r, m - 1), (mid_r, wk - m)]
     for (r, c), expect in [(p, 1) for p in inside] + [(p, 0) for p in outside]:
         octs = _blank(w, h)
-        _peak(octs, k, 1, r, c, v)
+        _peak(octs, k, i, r, c, v)
         got = _run(octs, T_DEFAULT, w, h)
-        assert len(got) == expect, (k, r, c)
+        assert len(got) == expect, (k, i, r, c)
         if expect:
-            assert (got[0][4], got[0][2]) == (r, c)
+            assert (got[0][3], got[0][4], got[0][2]) == (i, r, c)
 
 
 def test_octave_smaller_than_margin_has_no_keypoints():
-    """REQ-KP-1: 128x64 -> octave 1 is 64x32 < 2M rows: nothing can be detected there."""
+    """REQ-KP-1: 128x64 -> octave 1 is 64x32: more than 2 M_2 = 28 rows, fewer than
+    2 M_3 = 34; octaves 2 and 3 (16 and 8 rows) are below 2 M_1 = 22."""
     octs = _blank(128, 64)
     for k in range(1, 4):
-        d = octs[k].dog[2]
-        d[d.shape[0] // 2, d.shape[1] // 2] = 1000
+        for i in (1, 2, 3):
+            d = octs[k].dog[i]
+            d[d.shape[0] // 2, d.shape[1] // 2 + 2 * i] = 1000
     octs[0].dog[2][32, 64] = 1000
     got = _run(octs, T_DEFAULT, 128, 64)
-    assert [(g[1], g[4], g[2]) for g in got] == [(0, 32, 64)]
+    want = [(0, 2, 32, 64), (1, 1, 16, 34), (1, 2, 16, 36)]
+    assert [(g[1], g[3], g[4], g[2]) for g in got] == want
 
 
-def test_margin_is_17():
-    """REQ-KP-1: M = 17, the largest descriptor radius 16 plus the gradient's pixel."""
+def test_margin_is_descriptor_radius_plus_one():
+    """REQ-KP-1: M_i = R_i + 1, the layer's descriptor radius plus the gradient's pixel."""
     from siftqual.uvm_env.model.constants import DESC_GEOMETRY
 
-    assert max(g[0] for g in DESC_GEOMETRY.values()) + 1 == MARGIN
+    assert {i: g[0] + 1 for i, g in DESC_GEOMETRY.items()} == MARGIN == {1: 11, 2: 14, 3: 17}
 
 
 # ---------------------------------------------------------------------------
@@ -446,7 +451,8 @@ def test_real_image_keypoints_loop_check(spec):
         k, i, r, c = (int(a[n]) for a in (det.octave, det.layer, det.r, det.c))
         D = [o.astype(int) for o in octs[k].dog]
         hk, wk = D[i].shape
-        assert MARGIN <= r < hk - MARGIN and MARGIN <= c < wk - MARGIN
+        m = MARGIN[i]
+        assert m <= r < hk - m and m <= c < wk - m
         v = int(D[i][r, c])
         assert abs(v) >= T_DEFAULT
         nbrs = [

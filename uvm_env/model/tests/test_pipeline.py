@@ -250,7 +250,9 @@ def test_smallest_sensor_runs(spec):
     p = FramePipeline(cfg)
     r1 = p.process(RxFrame(0, 1, 0, m))
     r2 = p.process(RxFrame(1, 2, 0, m))
-    assert len(r1.det) > 0 and (r1.det.octave == 0).all()  # octave 1 is 64x32 < 2M rows
+    # octave 1 is 64x32: layers 1 and 2 only (32 rows > 2 M_2 = 28, < 2 M_3 = 34)
+    assert len(r1.det) > 0 and (r1.det.octave <= 1).all()
+    assert not ((r1.det.octave == 1) & (r1.det.layer == 3)).any()
     assert r2.tx.matches.shape[0] == r2.tx.kp_stored  # identical frames: every slot matches
     assert (r2.tx.matches[:, 6] == 0).all()
     assert (r2.match.fate[r2.match.stored_idx] == STORED).all()

@@ -147,9 +147,10 @@ def test_grey_coefficients(spec):
 
 
 def test_detector_constants(spec):
-    """REQ-KP-1, REQ-KP-4, REQ-KP-6: M = 17, edge r = 10 (160 / 121), E = (r + 80) << k."""
+    """REQ-KP-1, REQ-KP-4, REQ-KP-6: M_i 11, 14, 17; edge r = 10 (160 / 121); E = (r + 80) << k."""
     text = spec.text()
-    assert int(_one(r"with `M = (\d+)`", text).group(1)) == C.MARGIN
+    got = _one(r"`M_i = R_i \+ 1`: (\d+), (\d+), (\d+) for layers 1, 2, 3", text).groups()
+    assert dict(zip((1, 2, 3), map(int, got), strict=True)) == C.MARGIN
     r = int(_one(r"with `r = (\d+)`, both sides times 16", text).group(1))
     assert r == C.EDGE_R
     lhs, rhs = (int(v) for v in _one(r"`(\d+) \* tr\^2 >= (\d+) \* det16`", text).groups())
@@ -199,7 +200,7 @@ def test_descriptor_geometry_table(spec):
         assert abs(float(scale) - 1.6 * 2 ** (int(layer) / 3)) < 5e-4
         assert C.window_scale(int(layer)) == 1.6 * 2 ** (int(layer) / 3)
     # the descriptor window plus the gradient pixel is the detector margin (REQ-KP-1)
-    assert max(R for R, _, _ in got.values()) + 1 == C.MARGIN
+    assert {i: R + 1 for i, (R, _, _) in got.items()} == C.MARGIN
 
 
 def test_descriptor_layout_and_quantisation(spec):
