@@ -213,7 +213,7 @@ requirements:
   tests:
   - pytest:uvm_env/model/tests/test_detect.py::test_margin
   - pytest:uvm_env/model/tests/test_detect.py::test_octave_smaller_than_margin_has_no_keypoints
-  - pytest:uvm_env/model/tests/test_detect.py::test_margin_is_17
+  - pytest:uvm_env/model/tests/test_detect.py::test_margin_is_descriptor_radius_plus_one
   - pytest:uvm_env/model/tests/test_detect.py::test_real_image_exhaustive
   - pytest:uvm_env/model/tests/test_detect.py::test_real_image_keypoints_loop_check
 - id: REQ-KP-2
