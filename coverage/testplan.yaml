@@ -243,6 +243,8 @@ requirements:
   - pytest:uvm_env/model/tests/test_detect.py::test_refinement_half_rounds_away_from_zero
   - pytest:uvm_env/model/tests/test_detect.py::test_refinement_independent_formula_random
   - pytest:uvm_env/model/tests/test_detect.py::test_div_round_convention
+  - pytest:uvm_env/model/tests/test_detect.py::test_scale_step_by_hand
+  - pytest:uvm_env/model/tests/test_detect.py::test_scale_step_is_within_one
   - pytest:uvm_env/model/tests/test_detect.py::test_real_image_exhaustive
 - id: REQ-KP-6
   tests:
@@ -288,6 +290,7 @@ requirements:
   - regress:kp_filter.second_orientations
 - id: REQ-DESC-1
   tests:
+  - pytest:uvm_env/model/tests/test_descriptor.py::test_window_geometry_rule
   - pytest:uvm_env/model/tests/test_descriptor.py::test_window_tables
   - pytest:uvm_env/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
   - pytest:uvm_env/model/tests/test_descriptor.py::test_rotation_by_90_degrees

@@ -28,9 +28,13 @@ def layer_sigma(i: int) -> float:
     return SIGMA0 * 2.0 ** (i / 3.0)
 
 
-def window_scale(i: int) -> float:
-    """Scale the windows of detection layer ``i`` are drawn for (REQ-DESC-1)."""
-    return WINDOW_SCALE0 * 2.0 ** (i / 3.0)
+#: Scale steps per layer: a keypoint's step t is -1, 0 or +1 (REQ-KP-5).
+SCALE_STEPS = (-1, 0, 1)
+
+
+def window_scale(i: int, t: int = 0) -> float:
+    """Scale ``s_{i,t}`` the windows of layer ``i``, step ``t`` are drawn for (REQ-DESC-1)."""
+    return WINDOW_SCALE0 * 2.0 ** ((3 * i + t) / 9.0)
 
 
 #: Gaussian kernels, taps summing to 1024 (REQ-DOG-3).
@@ -55,16 +59,30 @@ ATAN_T = np.array(
     [round(65536 * math.tan((n - 0.5) * math.pi / 128)) for n in range(1, 33)], dtype=np.int64
 )
 
-#: Orientation window radius per layer (REQ-ORI-3).
-ORI_RADIUS = {1: 9, 2: 11, 3: 14}
+#: Window radii per (layer, scale step): (R, r0, r1, Ro), REQ-DESC-1 and
+#: REQ-ORI-3; each is round(n * 2^((3i + t - 3)/9)) with n = 10, 4, 7, 9.
+WINDOW_GEOMETRY = {
+    (1, -1): (9, 4, 6, 8),
+    (1, 0): (10, 4, 7, 9),
+    (1, 1): (11, 4, 8, 10),
+    (2, -1): (12, 5, 8, 10),
+    (2, 0): (13, 5, 9, 11),
+    (2, 1): (14, 5, 10, 12),
+    (3, -1): (15, 6, 10, 13),
+    (3, 0): (16, 6, 11, 14),
+    (3, 1): (17, 7, 12, 15),
+}
+#: Orientation window radius per (layer, step) (REQ-ORI-3).
+ORI_RADIUS = {key: g[3] for key, g in WINDOW_GEOMETRY.items()}
 ORI_BINS = 32
 #: A second orientation needs 8 * Hs[b2] >= SECOND_PEAK_Q3 * Hs[b*] (REQ-ORI-5).
 SECOND_PEAK_Q3 = 5
 
-#: Descriptor geometry per layer: (R, r0, r1) (REQ-DESC-1).
-DESC_GEOMETRY = {1: (10, 4, 7), 2: (13, 5, 9), 3: (16, 6, 12)}
-#: Detector margin per layer, M_i = R_i + 1 (REQ-KP-1).
-MARGIN = {i: geometry[0] + 1 for i, geometry in DESC_GEOMETRY.items()}
+#: Descriptor geometry per (layer, step): (R, r0, r1) (REQ-DESC-1).
+DESC_GEOMETRY = {key: g[:3] for key, g in WINDOW_GEOMETRY.items()}
+#: Detector margin per layer, the widest window of the layer plus the
+#: gradient pixel: M_i = R_{i,+1} + 1 (REQ-KP-1).
+MARGIN = {i: DESC_GEOMETRY[(i, max(SCALE_STEPS))][0] + 1 for i in DETECT_LAYERS}
 N_SPATIAL = 17
 N_ORIENT = 8
 DESC_LEN = N_SPATIAL * N_ORIENT
@@ -90,14 +108,14 @@ def gauss_weights(radius: int, sigma_w: float) -> np.ndarray:
     return np.round(255.0 * np.exp(-rho2 / (2.0 * sigma_w * sigma_w))).astype(np.int64)
 
 
-def ori_weights(layer: int) -> np.ndarray:
-    """``wo`` of REQ-ORI-3 for a detection layer."""
-    return gauss_weights(ORI_RADIUS[layer], 1.5 * window_scale(layer))
+def ori_weights(layer: int, t: int) -> np.ndarray:
+    """``wo`` of REQ-ORI-3 for a detection layer and scale step."""
+    return gauss_weights(ORI_RADIUS[(layer, t)], 1.5 * window_scale(layer, t))
 
 
-def desc_weights(layer: int) -> np.ndarray:
-    """``wd`` of REQ-DESC-3 for a detection layer."""
-    radius = DESC_GEOMETRY[layer][0]
+def desc_weights(layer: int, t: int) -> np.ndarray:
+    """``wd`` of REQ-DESC-3 for a detection layer and scale step."""
+    radius = DESC_GEOMETRY[(layer, t)][0]
     return gauss_weights(radius, radius / 2.0)
 
 

@@ -16,8 +16,10 @@ from .constants import (
     DESC_LEN,
     DESC_MAX,
     N_ORIENT,
+    ORI_BINS,
     ORI_RADIUS,
     QUANT_SHIFT,
+    SCALE_STEPS,
     desc_weights,
     disc_offsets,
     ori_weights,
@@ -28,7 +30,7 @@ from .orientation import dominant_orientation, orientation_histogram, second_ori
 
 @dataclass(frozen=True)
 class LayerWindow:
-    """Offset tables of one detection layer: what a hardware ROM would hold."""
+    """Offset tables of one detection layer and scale step: what a hardware ROM would hold."""
 
     dy: np.ndarray
     dx: np.ndarray
@@ -40,15 +42,15 @@ class LayerWindow:
     in_ori: np.ndarray  #: offset lies in the orientation disc
 
 
-def layer_window(layer: int) -> LayerWindow:
-    """The tables of REQ-ORI-3 and REQ-DESC-1..3 for detection layer 1, 2 or 3."""
-    R, r0, r1 = DESC_GEOMETRY[layer]
+def layer_window(layer: int, t: int) -> LayerWindow:
+    """The tables of REQ-ORI-3 and REQ-DESC-1..3 for detection layer 1, 2 or 3, step ``t``."""
+    R, r0, r1 = DESC_GEOMETRY[(layer, t)]
     dy, dx = disc_offsets(R)
     rho2 = dy * dy + dx * dx
     ring = np.where(rho2 <= r0 * r0, 0, np.where(rho2 <= r1 * r1, 1, 2))
-    ro = ORI_RADIUS[layer]
+    ro = ORI_RADIUS[(layer, t)]
     in_ori = rho2 <= ro * ro
-    wo_table = ori_weights(layer)
+    wo_table = ori_weights(layer, t)
     wo = np.where(in_ori, wo_table[np.minimum(rho2, ro * ro)], 0)
     return LayerWindow(
         dy=dy,
@@ -56,13 +58,13 @@ def layer_window(layer: int) -> LayerWindow:
         rho2=rho2,
         phi=atan2q(dy, dx),
         ring=ring,
-        wd=desc_weights(layer)[rho2],
+        wd=desc_weights(layer, t)[rho2],
         wo=wo,
         in_ori=in_ori,
     )
 
 
-_WINDOWS = {i: layer_window(i) for i in DESC_GEOMETRY}
+_WINDOWS = {key: layer_window(*key) for key in DESC_GEOMETRY}
 
 
 def raw_histogram(
@@ -94,7 +96,7 @@ def raw_histogram(
         idx += [(base + o).ravel(), (base + o1).ravel()]
         w += [(v * ws * (32 - f)).ravel(), (v * ws * f).ravel()]
     # float64 sums are exact here: a bin's total stays below 2^41 (at most
-    # 805 samples of 255 * 5770 * 32 * 32), far under 2^53.
+    # 901 samples of 255 * 5770 * 32 * 32), far under 2^53.
     h = np.bincount(
         np.concatenate(idx), weights=np.concatenate(w).astype(np.float64), minlength=n * DESC_LEN
     )
@@ -124,13 +126,10 @@ class Described:
     desc2: np.ndarray  #: (N, 136) uint16 its descriptor, 0 where not has2
 
 
-def describe(gauss_layer: np.ndarray, layer: int, r: np.ndarray, c: np.ndarray) -> Described:
-    """Orientations and descriptors of keypoints at (r, c) of one Gaussian layer.
-
-    The second orientation's descriptor is the same window's samples under
-    theta_2 (REQ-ORI-5): a second pass over the gradients already held.
-    """
-    win = _WINDOWS[layer]
+def _describe_window(
+    gauss_layer: np.ndarray, win: LayerWindow, r: np.ndarray, c: np.ndarray
+) -> Described:
+    """Orientations and descriptors of keypoints sharing one window."""
     mag, theta = window_gradients(gauss_layer, r, c, win.dy, win.dx)
     ori_hist = orientation_histogram(mag, theta, win.wo)
     theta_k = dominant_orientation(ori_hist)
@@ -149,3 +148,32 @@ def describe(gauss_layer: np.ndarray, layer: int, r: np.ndarray, c: np.ndarray) 
         theta2=theta2,
         desc2=desc2,
     )
+
+
+def describe(
+    gauss_layer: np.ndarray, layer: int, r: np.ndarray, c: np.ndarray, step: np.ndarray
+) -> Described:
+    """Orientations and descriptors of keypoints at (r, c) of one Gaussian layer.
+
+    Each keypoint's window is its layer's at its scale step (REQ-DESC-1).  The
+    second orientation's descriptor is the same window's samples under theta_2
+    (REQ-ORI-5): a second pass over the gradients already held.
+    """
+    n = r.shape[0]
+    out = Described(
+        theta_k=np.zeros(n, np.int64),
+        ori_hist=np.zeros((n, ORI_BINS), np.int64),
+        raw=np.zeros((n, DESC_LEN), np.int64),
+        desc=np.zeros((n, DESC_LEN), np.uint16),
+        has2=np.zeros(n, bool),
+        theta2=np.zeros(n, np.int64),
+        desc2=np.zeros((n, DESC_LEN), np.uint16),
+    )
+    step = np.broadcast_to(np.asarray(step, np.int64), (n,))
+    for t in SCALE_STEPS:
+        sel = np.nonzero(step == t)[0]
+        if sel.size:
+            part = _describe_window(gauss_layer, _WINDOWS[(layer, t)], r[sel], c[sel])
+            for name in Described.__dataclass_fields__:
+                getattr(out, name)[sel] = getattr(part, name)
+    return out

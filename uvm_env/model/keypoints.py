@@ -1,4 +1,4 @@
-"""Scale-space extremum detection, edge test, refinement and order (REQ-KP-1..6)."""
+"""Scale-space extremum detection, edge test, refinement, scale step and order (REQ-KP-1..6)."""
 
 from __future__ import annotations
 
@@ -27,6 +27,7 @@ class Detections:
     y: np.ndarray  #: refined full-resolution row Y
     value: np.ndarray  #: DoG value v
     polarity: np.ndarray  #: 1 for a minimum
+    step: np.ndarray  #: scale step t, -1..1: which window of the layer (REQ-KP-5)
     #: 1 for a keypoint's second orientation, right after its first (REQ-ORI-5)
     second: np.ndarray
 
@@ -106,6 +107,20 @@ def _refine(
     return np.clip(x, 0, width - 1), np.clip(y, 0, height - 1)
 
 
+def scale_step(
+    dm: np.ndarray, d: np.ndarray, dp: np.ndarray, r: np.ndarray, c: np.ndarray
+) -> np.ndarray:
+    """Step t = round(3 * the parabola vertex across layers i-1, i, i+1) (REQ-KP-5).
+
+    ``a`` and ``b`` share a sign and are non-zero at a strict extremum (REQ-KP-3),
+    so the vertex lies within half a layer and ``t`` is -1, 0 or +1.
+    """
+    v = d[r, c].astype(np.int64)
+    a = dm[r, c].astype(np.int64) - v
+    b = dp[r, c].astype(np.int64) - v
+    return div_round(3 * (a - b), 2 * (a + b))
+
+
 def detect(octaves: list[Octave], threshold: int, width: int, height: int) -> Detections:
     """All keypoints of one frame, in the detector's streaming order (REQ-KP-6)."""
     parts: list[dict[str, np.ndarray]] = []
@@ -117,6 +132,7 @@ def detect(octaves: list[Octave], threshold: int, width: int, height: int) -> De
             keep = _passes_edge_test(d, r, c)
             r, c, pol = r[keep], c[keep], pol[keep]
             x, y = _refine(d, r, c, k, width, height)
+            step = scale_step(octv.dog[i - 1], d, octv.dog[i + 1], r, c)
             n = r.shape[0]
             parts.append(
                 {
@@ -128,6 +144,7 @@ def detect(octaves: list[Octave], threshold: int, width: int, height: int) -> De
                     "y": y,
                     "value": d[r, c].astype(np.int64),
                     "polarity": pol,
+                    "step": step,
                     "second": np.zeros(n, np.int64),
                 }
             )

@@ -72,7 +72,7 @@ def describe_all(
         for i in (1, 2, 3):
             sel = np.nonzero((det.octave == k) & (det.layer == i))[0]
             if sel.size:
-                d = describe(octaves[k].gauss[i], i, det.r[sel], det.c[sel])
+                d = describe(octaves[k].gauss[i], i, det.r[sel], det.c[sel], det.step[sel])
                 theta[sel], desc[sel] = d.theta_k, d.desc
                 has2[sel], theta2[sel], desc2[sel] = d.has2, d.theta2, d.desc2
     idx = np.repeat(np.arange(n), 1 + has2.astype(np.int64))

@@ -63,6 +63,7 @@ def keypoint_rows(res: FrameResult) -> Iterator[dict]:
             "index": n,
             "octave": int(det.octave[n]),
             "layer": int(det.layer[n]),
+            "step": int(det.step[n]),
             "x": int(det.x[n]),
             "y": int(det.y[n]),
             "r": int(det.r[n]),

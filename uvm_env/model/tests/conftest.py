@@ -147,13 +147,13 @@ def spec_keypoints(
     edge_r: int = 10,
     emit_lag: int = 80,
 ) -> list[tuple]:
-    """Every (E, k, c, i, r, X, Y, v, polarity) satisfying REQ-KP-1..5, sorted per REQ-KP-6.
+    """Every (E, k, c, i, r, X, Y, v, polarity, t) satisfying REQ-KP-1..5, sorted per REQ-KP-6.
 
     Vectorised over pixels with 26 explicit shifted comparisons (no morphology).
-    ``margins`` is M_i per layer, by default R_i + 1 of the SPEC's window table.
+    ``margins`` is M_i per layer, by default R_{i,+1} + 1 of the SPEC's window table.
     """
     if margins is None:
-        margins = {1: 11, 2: 14, 3: 17}
+        margins = {i: window_geometry(i, 1)[0] + 1 for i in (1, 2, 3)}
     out = []
     for k, dog in enumerate(dogs):
         for i in (1, 2, 3):
@@ -193,8 +193,11 @@ def spec_keypoints(
                 X = min(max((c << k) + div_round((a - b) * (1 << k), 2 * (a + b)), 0), width - 1)
                 a, b = int(D[r - 1, c]) - val, int(D[r + 1, c]) - val
                 Y = min(max((r << k) + div_round((a - b) * (1 << k), 2 * (a + b)), 0), height - 1)
+                a = int(dog[i - 1][r, c]) - val
+                b = int(dog[i + 1][r, c]) - val
+                t = div_round(3 * (a - b), 2 * (a + b))  # REQ-KP-5 scale step
                 E = (r + emit_lag) << k
-                out.append((E, k, c, i, r, X, Y, val, pol))
+                out.append((E, k, c, i, r, X, Y, val, pol, t))
     out.sort(key=lambda t: t[:4])
     return out
 
@@ -248,13 +251,22 @@ def weight_table(radius: int, sigma_w: float) -> list[int]:
     return [round(255 * math.exp(-rho2 / (2 * sigma_w * sigma_w))) for rho2 in range(radius**2 + 1)]
 
 
-def window_scale(i: int) -> float:
-    return 1.6 * 2 ** (i / 3)
+def window_scale(i: int, t: int = 0) -> float:
+    """s_{i,t} of REQ-DESC-1."""
+    return 1.6 * 2 ** ((3 * i + t) / 9)
 
 
-def orientation(L: np.ndarray, r: int, c: int, layer: int, ro: int) -> tuple[list[int], int]:
-    """(H, theta_k) of REQ-ORI-3/4 for one keypoint of detection layer ``layer``."""
-    wo = weight_table(ro, 1.5 * window_scale(layer))
+def window_geometry(i: int, t: int) -> tuple[int, int, int, int]:
+    """(R, r0, r1, Ro) of layer ``i``, step ``t``: round(n * 2^((3i + t - 3)/9)), REQ-DESC-1."""
+    f = 2 ** ((3 * i + t - 3) / 9)
+    return tuple(round(n * f) for n in (10, 4, 7, 9))  # type: ignore[return-value]
+
+
+def orientation(
+    L: np.ndarray, r: int, c: int, layer: int, ro: int, t: int = 0
+) -> tuple[list[int], int]:
+    """(H, theta_k) of REQ-ORI-3/4 for one keypoint of detection layer ``layer``, step ``t``."""
+    wo = weight_table(ro, 1.5 * window_scale(layer, t))
     H = [0] * 32
     for dy in range(-ro, ro + 1):
         for dx in range(-ro, ro + 1):
@@ -357,6 +369,7 @@ _HELPERS = SimpleNamespace(
     gradient=gradient,
     weight_table=weight_table,
     window_scale=window_scale,
+    window_geometry=window_geometry,
     orientation=orientation,
     ori_peak=ori_peak,
     ori_second=ori_second,

@@ -6,6 +6,7 @@ The oracle (conftest ``spec.orientation`` / ``spec.descriptor_raw`` /
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -18,6 +19,8 @@ from siftqual.uvm_env.model.constants import (
     DESC_LEN,
     DESC_MAX,
     ORI_RADIUS,
+    SCALE_STEPS,
+    WINDOW_GEOMETRY,
     desc_weights,
     ori_weights,
 )
@@ -50,22 +53,44 @@ def _sample(det, per_layer=4):
 # ---------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("layer", [1, 2, 3])
-def test_weight_tables(spec, layer):
+WINDOWS = sorted(WINDOW_GEOMETRY)
+
+
+def test_window_geometry_rule(spec):
+    """REQ-DESC-1, REQ-ORI-3: (R, r0, r1, Ro) = round(n 2^((3i + t - 3)/9)), n = 10, 4, 7, 9.
+
+    Nine windows, radii growing with the scale; no radius lies within 1e-3 of
+    a half, so no rounding convention can change the table.
+    """
+    assert [(i, t) for i in (1, 2, 3) for t in SCALE_STEPS] == WINDOWS
+    for i, t in WINDOWS:
+        assert WINDOW_GEOMETRY[(i, t)] == spec.window_geometry(i, t), (i, t)
+        f = 2 ** ((3 * i + t - 3) / 9)
+        assert all(abs((n * f) % 1 - 0.5) > 1e-3 for n in (10, 4, 7, 9)), (i, t)
+    radii = [WINDOW_GEOMETRY[key] for key in WINDOWS]
+    for col in range(4):
+        assert all(a[col] <= b[col] for a, b in itertools.pairwise(radii))
+    assert all(r0 < r1 < R and ro < R for R, r0, r1, ro in radii)
+
+
+@pytest.mark.parametrize("layer,t", WINDOWS)
+def test_weight_tables(spec, layer, t):
     """REQ-ORI-3, REQ-DESC-3: wo and wd are round(255 exp(-rho2 / 2 s^2)) over rho2 = 0..R^2."""
-    ro = ORI_RADIUS[layer]
-    R = DESC_GEOMETRY[layer][0]
-    assert ori_weights(layer).tolist() == spec.weight_table(ro, 1.5 * spec.window_scale(layer))
-    assert desc_weights(layer).tolist() == spec.weight_table(R, R / 2)
-    assert ori_weights(layer)[0] == desc_weights(layer)[0] == 255
-    assert all(0 <= w <= 255 for w in desc_weights(layer).tolist())
+    ro = ORI_RADIUS[(layer, t)]
+    R = DESC_GEOMETRY[(layer, t)][0]
+    assert ori_weights(layer, t).tolist() == spec.weight_table(
+        ro, 1.5 * spec.window_scale(layer, t)
+    )
+    assert desc_weights(layer, t).tolist() == spec.weight_table(R, R / 2)
+    assert ori_weights(layer, t)[0] == desc_weights(layer, t)[0] == 255
+    assert all(0 <= w <= 255 for w in desc_weights(layer, t).tolist())
 
 
-@pytest.mark.parametrize("layer", [1, 2, 3])
-def test_window_tables(spec, layer):
+@pytest.mark.parametrize("layer,t", WINDOWS)
+def test_window_tables(spec, layer, t):
     """REQ-DESC-1, REQ-DESC-2, REQ-ORI-3: the disc, its rings and the orientation sub-disc."""
-    R, r0, r1 = DESC_GEOMETRY[layer]
-    win = layer_window(layer)
+    R, r0, r1 = DESC_GEOMETRY[(layer, t)]
+    win = layer_window(layer, t)
     pts = sorted(zip(win.dy.tolist(), win.dx.tolist(), strict=True))
     disc = sorted(
         (dy, dx) for dy in range(-R, R + 1) for dx in range(-R, R + 1) if dy * dy + dx * dx <= R * R
@@ -83,7 +108,7 @@ def test_window_tables(spec, layer):
         assert rho2 == dy * dy + dx * dx
         assert phi == spec.atan2q(dy, dx)
         assert ring == (0 if rho2 <= r0 * r0 else 1 if rho2 <= r1 * r1 else 2)
-        assert in_ori == (rho2 <= ORI_RADIUS[layer] ** 2)
+        assert in_ori == (rho2 <= ORI_RADIUS[(layer, t)] ** 2)
 
 
 # ---------------------------------------------------------------------------
@@ -101,15 +126,17 @@ def test_orientation_and_descriptor_equal_loop_oracle(spec):
     octs, det = _detections(spec)
     idx = _sample(det)
     layers_seen = set()
+    steps_seen = set()
     seconds = 0
     for n in idx:
-        k, i, r, c = (int(a[n]) for a in (det.octave, det.layer, det.r, det.c))
+        k, i, r, c, t = (int(a[n]) for a in (det.octave, det.layer, det.r, det.c, det.step))
         L = octs[k].gauss[i]
-        got = describe(L, i, np.array([r]), np.array([c]))
-        H, theta_k = spec.orientation(L.astype(np.int64), r, c, i, ORI_RADIUS[i])
+        got = describe(L, i, np.array([r]), np.array([c]), np.array([t]))
+        ro = spec.window_geometry(i, t)[3]
+        H, theta_k = spec.orientation(L.astype(np.int64), r, c, i, ro, t)
         assert got.ori_hist[0].tolist() == H, (k, i, r, c)
         assert int(got.theta_k[0]) == theta_k, (k, i, r, c)
-        R, r0, r1 = DESC_GEOMETRY[i]
+        R, r0, r1, _ = spec.window_geometry(i, t)
         h = spec.descriptor_raw(L.astype(np.int64), r, c, theta_k, R, r0, r1)
         assert got.raw[0].tolist() == h, (k, i, r, c)
         assert got.desc[0].tolist() == spec.normalise(h, CLIP_SHIFT), (k, i, r, c)
@@ -123,25 +150,27 @@ def test_orientation_and_descriptor_equal_loop_oracle(spec):
         else:
             assert int(got.theta2[0]) == 0 and not got.desc2[0].any()
         layers_seen.add((k, i))
+        steps_seen.add(t)
     assert len(idx) >= 12 and {i for _, i in layers_seen} == {1, 2, 3}
+    assert steps_seen == set(SCALE_STEPS)
     assert 0 < seconds < len(idx)
 
 
 def test_orientation_oracle_on_random_layers(spec):
     """REQ-ORI-3, REQ-ORI-4: random U8.4 layers (every bin, ties and wrap-arounds exercised)."""
     rng = np.random.default_rng(17)
-    for trial in range(12):
+    for trial in range(18):
         L = rng.integers(0, 4081, (40, 40)).astype(np.int16)
         if trial % 3 == 0:  # smooth layers give a single strong peak
             L = (np.cumsum(np.cumsum(rng.integers(-3, 4, (40, 40)), 0), 1) + 2000).clip(0, 4080)
             L = L.astype(np.int16)
-        i = 1 + trial % 3
+        i, t = 1 + trial % 3, SCALE_STEPS[(trial // 3) % 3]
         r = c = 20
-        got = describe(L, i, np.array([r]), np.array([c]))
-        H, theta_k = spec.orientation(L.astype(np.int64), r, c, i, ORI_RADIUS[i])
+        got = describe(L, i, np.array([r]), np.array([c]), np.array([t]))
+        R, r0, r1, ro = spec.window_geometry(i, t)
+        H, theta_k = spec.orientation(L.astype(np.int64), r, c, i, ro, t)
         assert got.ori_hist[0].tolist() == H
         assert int(got.theta_k[0]) == theta_k
-        R, r0, r1 = DESC_GEOMETRY[i]
         h = spec.descriptor_raw(L.astype(np.int64), r, c, theta_k, R, r0, r1)
         assert got.raw[0].tolist() == h
         assert got.desc[0].tolist() == spec.normalise(h, CLIP_SHIFT)
@@ -244,12 +273,12 @@ def test_constant_gradient_layout(spec, gx, gy):
     yy, xx = np.mgrid[0:40, 0:40]
     L = ((gx * xx + gy * yy) // 1 + 3000).astype(np.int16)  # differences are 2 gx, 2 gy
     i, r, c = 3, 20, 20
-    got = describe(L, i, np.array([r]), np.array([c]))
+    got = describe(L, i, np.array([r]), np.array([c]), np.array([0]))
     m = math.isqrt(4 * gx * gx + 4 * gy * gy)
     theta = spec.atan2q(2 * gy, 2 * gx)
     assert int(got.theta_k[0]) == 8 * (theta >> 3)
     f = theta & 7
-    R, r0, r1 = DESC_GEOMETRY[i]
+    R, r0, r1 = DESC_GEOMETRY[(i, 0)]
     wd = spec.weight_table(R, R / 2)
     per_sb = [0] * 17
     for dy in range(-R, R + 1):
@@ -276,12 +305,12 @@ def test_sector_rotates_with_theta_k(spec):
     """REQ-DESC-2: s = ((phi - theta_k) & 255) >> 5; the centre disc ignores theta_k."""
     rng = np.random.default_rng(5)
     L = rng.integers(0, 4081, (40, 40)).astype(np.int16)
-    win = layer_window(2)
+    win = layer_window(2, 0)
     from siftqual.uvm_env.model.descriptor import raw_histogram
     from siftqual.uvm_env.model.gradient import window_gradients
 
     mag, theta = window_gradients(L, np.array([20]), np.array([20]), win.dy, win.dx)
-    R, r0, r1 = DESC_GEOMETRY[2]
+    R, r0, r1 = DESC_GEOMETRY[(2, 0)]
     for tk in (0, 31, 32, 100, 224, 255):
         got = raw_histogram(mag, theta, np.array([tk]), win)[0].tolist()
         want = spec.descriptor_raw(L.astype(np.int64), 20, 20, tk, R, r0, r1)
@@ -341,7 +370,7 @@ def test_real_descriptors_properties(spec):
         for i in (1, 2, 3):
             sel = np.nonzero((det.octave == k) & (det.layer == i))[0]
             if sel.size:
-                d = describe(octs[k].gauss[i], i, det.r[sel], det.c[sel])
+                d = describe(octs[k].gauss[i], i, det.r[sel], det.c[sel], det.step[sel])
                 q = d.desc.astype(np.int64)
                 assert q.max() <= 8191 and (q.sum(axis=1) <= 65536).all()
                 assert (d.theta_k >= 0).all() and (d.theta_k <= 255).all()
@@ -365,7 +394,7 @@ def _describe_all(octs, det):
         for i in (1, 2, 3):
             sel = np.nonzero((det.octave == k) & (det.layer == i))[0]
             if sel.size:
-                d = describe(octs[k].gauss[i], i, det.r[sel], det.c[sel])
+                d = describe(octs[k].gauss[i], i, det.r[sel], det.c[sel], det.step[sel])
                 theta[sel] = d.theta_k
                 desc[sel] = d.desc
                 h = d.ori_hist

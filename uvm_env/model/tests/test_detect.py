@@ -40,7 +40,7 @@ def _peak(octs, k, i, r, c, v, ring=0, up=None, diag=None):
 
 
 def _tuples(det) -> list[tuple]:
-    """Model detections as the oracle's (E, k, c, i, r, X, Y, v, polarity) tuples, in order."""
+    """Model detections as the oracle's (E, k, c, i, r, X, Y, v, polarity, t) tuples, in order."""
     e = ((det.r + EMIT_LAG) << det.octave).tolist()
     return list(
         zip(
@@ -53,6 +53,7 @@ def _tuples(det) -> list[tuple]:
             det.y.tolist(),
             det.value.tolist(),
             det.polarity.tolist(),
+            det.step.tolist(),
             strict=True,
         )
     )
@@ -211,7 +212,7 @@ def test_all_26_neighbours_are_compared():
 @pytest.mark.parametrize("k", [0, 1, 2])
 @pytest.mark.parametrize("i", [1, 2, 3])
 def test_margin(k, i):
-    """REQ-KP-1: M_i <= r < H_k - M_i and M_i <= c < W_k - M_i, M_i = 11, 14, 17."""
+    """REQ-KP-1: M_i <= r < H_k - M_i and M_i <= c < W_k - M_i, M_i = 12, 15, 18."""
     w, h = 256, 192
     hk, wk = h >> k, w >> k
     m = MARGIN[i]
@@ -229,8 +230,8 @@ def test_margin(k, i):
 
 
 def test_octave_smaller_than_margin_has_no_keypoints():
-    """REQ-KP-1: 128x64 -> octave 1 is 64x32: more than 2 M_2 = 28 rows, fewer than
-    2 M_3 = 34; octaves 2 and 3 (16 and 8 rows) are below 2 M_1 = 22."""
+    """REQ-KP-1: 128x64 -> octave 1 is 64x32: more than 2 M_2 = 30 rows, fewer than
+    2 M_3 = 36; octaves 2 and 3 (16 and 8 rows) are below 2 M_1 = 24."""
     octs = _blank(128, 64)
     for k in range(1, 4):
         for i in (1, 2, 3):
@@ -243,10 +244,57 @@ def test_octave_smaller_than_margin_has_no_keypoints():
 
 
 def test_margin_is_descriptor_radius_plus_one():
-    """REQ-KP-1: M_i = R_i + 1, the layer's descriptor radius plus the gradient's pixel."""
+    """REQ-KP-1: M_i = R_{i,+1} + 1, the layer's widest descriptor radius plus the gradient's
+    pixel: every window of every step of the layer lies inside it."""
     from siftqual.uvm_env.model.constants import DESC_GEOMETRY
 
-    assert {i: g[0] + 1 for i, g in DESC_GEOMETRY.items()} == MARGIN == {1: 11, 2: 14, 3: 17}
+    widest = {i: max(g[0] for (j, _), g in DESC_GEOMETRY.items() if j == i) for i in (1, 2, 3)}
+    assert {i: widest[i] + 1 for i in (1, 2, 3)} == MARGIN == {1: 12, 2: 15, 3: 18}
+    assert all(DESC_GEOMETRY[(i, 1)][0] == widest[i] for i in (1, 2, 3))
+
+
+# ---------------------------------------------------------------------------
+# Scale step (REQ-KP-5)
+# ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "v,below,above,want",
+    [
+        # a = below - v, b = above - v; vertex (a - b) / (2 (a + b)) layers toward i + 1
+        (100, 50, 50, 0),  # symmetric: the vertex on the layer
+        (100, 90, 10, -1),  # below nearly as strong: vertex -0.4 layer, 3 * -0.4 -> -1
+        (100, 10, 90, 1),
+        (100, 75, 65, 0),  # vertex -1/12: 3 * that = -0.25 -> 0
+        (100, 70, 40, -1),  # vertex -1/6: 3 * that = -0.5, a half: away from zero
+        (100, 40, 70, 1),
+        (-100, -90, -10, -1),  # a minimum, same geometry
+        (-100, -10, -90, 1),
+        (4080, 4079, -4080, -1),  # extremes of REQ-DOG-2: vertex -0.4999
+    ],
+)
+def test_scale_step_by_hand(v, below, above, want):
+    """REQ-KP-5: the step is the parabola vertex across layers, in thirds, rounded."""
+    from siftqual.uvm_env.model.keypoints import scale_step
+
+    d = np.zeros((3, 3), np.int16)
+    dm, dp = d.copy(), d.copy()
+    d[1, 1], dm[1, 1], dp[1, 1] = v, below, above
+    assert int(scale_step(dm, d, dp, np.array([1]), np.array([1]))[0]) == want
+
+
+def test_scale_step_is_within_one():
+    """REQ-KP-5: at every strict extremum (a, b of one sign, non-zero) t is -1, 0 or +1."""
+    from siftqual.uvm_env.model.keypoints import scale_step
+
+    rng = np.random.default_rng(23)
+    a = -rng.integers(1, 8161, 20000)
+    b = -rng.integers(1, 8161, 20000)
+    sign = rng.choice([-1, 1], 20000)
+    v = np.zeros((1, 20000), np.int64)
+    dm, dp = (v + sign * a)[None, 0], (v + sign * b)[None, 0]
+    t = scale_step(dm, v, dp, np.zeros(20000, np.int64), np.arange(20000))
+    assert set(t.tolist()) == {-1, 0, 1}
 
 
 # ---------------------------------------------------------------------------

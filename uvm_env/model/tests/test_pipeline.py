@@ -11,11 +11,9 @@ from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.model.config import PipelineConfig, parse_size
 from siftqual.uvm_env.model.constants import (
     CLIP_SHIFT,
-    DESC_GEOMETRY,
     EDGE_R,
     EMIT_LAG,
     MARGIN,
-    ORI_RADIUS,
 )
 from siftqual.uvm_env.model.matcher import STORED
 from siftqual.uvm_env.model.pipeline import FramePipeline
@@ -162,6 +160,7 @@ def test_chain_against_independent_oracles(spec):
             det.y.tolist(),
             det.value.tolist(),
             det.polarity.tolist(),
+            det.step.tolist(),
             strict=True,
         )
     )
@@ -170,12 +169,14 @@ def test_chain_against_independent_oracles(spec):
     # REQ-ORI-5: each second orientation follows its first, at the same place.
     sec = np.nonzero(stream.second)[0]
     assert sec.size and sec[0] > 0 and not np.isin(sec - 1, sec).any()
-    for f in ("octave", "layer", "r", "c", "x", "y", "value", "polarity"):
+    for f in ("octave", "layer", "r", "c", "x", "y", "value", "polarity", "step"):
         assert np.array_equal(getattr(stream, f)[sec], getattr(stream, f)[sec - 1]), f
     for n in [*first[:: max(1, len(first) // 8)], *sec[:: max(1, len(sec) // 4)]]:
         k, i, r, c = (int(a[n]) for a in (stream.octave, stream.layer, stream.r, stream.c))
+        t = int(stream.step[n])
         L = octs[k]["gauss"][i]
-        hist, theta_k = spec.orientation(L, r, c, i, ORI_RADIUS[i])
+        R, r0, r1, ro = spec.window_geometry(i, t)
+        hist, theta_k = spec.orientation(L, r, c, i, ro, t)
         theta_2 = spec.ori_second(hist)
         has_next = n + 1 < len(stream) and stream.second[n + 1] == 1
         if stream.second[n]:
@@ -183,7 +184,6 @@ def test_chain_against_independent_oracles(spec):
         else:
             assert has_next == (theta_2 is not None)
         assert int(res.theta_k[n]) == theta_k
-        R, r0, r1 = DESC_GEOMETRY[i]
         q = spec.normalise(spec.descriptor_raw(L, r, c, theta_k, R, r0, r1), CLIP_SHIFT)
         assert res.desc[n].tolist() == q
 

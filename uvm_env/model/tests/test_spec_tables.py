@@ -147,15 +147,18 @@ def test_grey_coefficients(spec):
 
 
 def test_detector_constants(spec):
-    """REQ-KP-1, REQ-KP-4, REQ-KP-6: M_i 11, 14, 17; edge r = 10 (160 / 121); E = (r + 80) << k."""
+    """REQ-KP-1, REQ-KP-4, REQ-KP-5, REQ-KP-6: M_i 12, 15, 18; edge r = 10 (160 / 121);
+    the scale step in thirds of a layer; E = (r + 80) << k."""
     text = spec.text()
-    got = _one(r"`M_i = R_i \+ 1`: (\d+), (\d+), (\d+) for layers 1, 2, 3", text).groups()
+    got = _one(r"`M_i = R_\{i,\+1\} \+ 1`: (\d+), (\d+), (\d+) for layers 1, 2, 3", text).groups()
     assert dict(zip((1, 2, 3), map(int, got), strict=True)) == C.MARGIN
     r = int(_one(r"with `r = (\d+)`, both sides times 16", text).group(1))
     assert r == C.EDGE_R
     lhs, rhs = (int(v) for v in _one(r"`(\d+) \* tr\^2 >= (\d+) \* det16`", text).groups())
     assert (lhs, rhs) == (16 * r, (r + 1) ** 2)
     assert int(_one(r"`E = \(r \+ (\d+)\) << k`", text).group(1)) == C.EMIT_LAG
+    assert _one(r"`t = div_round\(3\*\(a - b\), 2\*\(a \+ b\)\)`", text)
+    assert C.SCALE_STEPS == (-1, 0, 1)
 
 
 # ---------------------------------------------------------------------------
@@ -177,30 +180,38 @@ def test_atan_table_from_formula(spec):
 
 
 def test_orientation_radii(spec):
-    """REQ-ORI-3: Ro = 9, 11, 14 for layers 1, 2, 3; 32 bins of 8 units; wo sigma = 1.5 s_i."""
+    """REQ-ORI-3: Ro from the REQ-DESC-1 table; 32 bins of 8 units; wo sigma = 1.5 s_i."""
     text = spec.text()
-    m = _one(r"`Ro = (\d+), (\d+), (\d+)` for layers 1, 2, 3", text)
-    assert {1: int(m.group(1)), 2: int(m.group(2)), 3: int(m.group(3))} == C.ORI_RADIUS
+    assert _one(r"the radius `Ro` of the REQ-DESC-1 table", text)
     assert _one(r"(\d+) bins of (\d+) units", text).groups() == (str(C.ORI_BINS), "8")
     assert _one(r"`wo\[rho2\] = round\(255 \* exp\(-rho2 / \(2 \* \(1\.5 s_i\)\^2\)\)\)`", text)
 
 
 def test_descriptor_geometry_table(spec):
-    """REQ-DESC-1: the (R, r0, r1) table per layer, and its s_i column = 1.6 * 2^(i/3)."""
+    """REQ-DESC-1: the (R, r0, r1, Ro) table per layer and scale step, and its s_i column
+    = 1.6 * 2^((3i + t)/9); the radii follow the stated rule."""
     rows = re.findall(
-        r"^\|\s*([123])\s*\|\s*([\d.]+)\s*\|\s*(\d+)\s*\|\s*(\d+)\s*\|\s*(\d+)\s*\|\s*$",
+        r"^\|\s*([123])\s*\|\s*([-+]?[01])\s*\|\s*([\d.]+)\s*"
+        r"\|\s*(\d+)\s*\|\s*(\d+)\s*\|\s*(\d+)\s*\|\s*(\d+)\s*\|\s*$",
         spec.text(),
         flags=re.MULTILINE,
     )
-    assert len(rows) == 3
-    got = {int(layer): (int(R), int(r0), int(r1)) for layer, _s, R, r0, r1 in rows}
-    assert got == C.DESC_GEOMETRY
-    assert _one(r"window scale `s_i = 1\.6 \* 2\^\(i/3\)`", spec.text())
-    for layer, scale, *_ in rows:
-        assert abs(float(scale) - 1.6 * 2 ** (int(layer) / 3)) < 5e-4
-        assert C.window_scale(int(layer)) == 1.6 * 2 ** (int(layer) / 3)
-    # the descriptor window plus the gradient pixel is the detector margin (REQ-KP-1)
-    assert {i: R + 1 for i, (R, _, _) in got.items()} == C.MARGIN
+    assert len(rows) == 9
+    got = {(int(i), int(t)): tuple(int(v) for v in radii) for i, t, _s, *radii in rows}
+    assert got == C.WINDOW_GEOMETRY
+    assert _one(r"window\s+scale `s_i = 1\.6 \* 2\^\(\(3i \+ t\)/9\)`", spec.text())
+    assert _one(
+        r"`round\(n \* 2\^\(\(3i \+ t - 3\)/9\)\)` with `n` = 10 for `R`, "
+        r"4 for `r0`, 7 for\s+`r1` and 9",
+        spec.text(),
+    )
+    for i, t, scale, *_ in rows:
+        want = 1.6 * 2 ** ((3 * int(i) + int(t)) / 9)
+        assert abs(float(scale) - want) < 5e-4
+        assert C.window_scale(int(i), int(t)) == want
+        assert got[(int(i), int(t))] == spec.window_geometry(int(i), int(t))
+    # the widest window of a layer plus the gradient pixel is the detector margin (REQ-KP-1)
+    assert {i: got[(i, 1)][0] + 1 for i in (1, 2, 3)} == C.MARGIN
 
 
 def test_descriptor_layout_and_quantisation(spec):
