@@ -153,17 +153,29 @@ def cmd_sim_capture(args: argparse.Namespace) -> int:
     packets = [d for _, d in read_frames(args.pcap)]
     w, h = _capture_size(args, packets)
     cfg = _config(args, w, h)
-    o = simulate_capture(packets, args.output, cfg)
+    c = simulate_capture(packets, args.output, cfg, dump_stages=args.dump_stages)
+    o = c.frontend
     mean = sum(o.cycles_per_frame) / len(o.cycles_per_frame) if o.cycles_per_frame else 0
     print(
         f"{args.output}: RTL frontend_top {w}x{h}: {o.frames} frame(s), "
         f"{mean:.0f} cycles/frame mean ({mean / (w * h):.3f} x W*H), {o.total_cycles} cycles, "
         f"tready low {o.tready_low_cycles} cycles"
     )
-    if o.difference:
-        print(f"siftqual: sim: RTL differs from the model: {o.difference}", file=sys.stderr)
+    if c.pyramid is not None:
+        p = c.pyramid
+        pm = sum(p.cycles_per_frame) / len(p.cycles_per_frame) if p.cycles_per_frame else 0
+        print(
+            f"{args.output}: RTL dog_pyramid {w}x{h}: {p.frames} frame(s), "
+            f"{pm:.0f} cycles/frame mean ({pm / (w * h):.3f} x W*H), "
+            f"latency {p.latency.get((0, 5), 0)} cycles to G[0][5]"
+        )
+    if c.difference:
+        print(f"siftqual: sim: RTL differs from the model: {c.difference}", file=sys.stderr)
         return 1
-    print("RTL output identical to the model (frames, RGB, grey and receiver counters)")
+    what = "frames, RGB, grey and receiver counters"
+    if c.pyramid is not None:
+        what += "; every Gaussian and DoG layer of every octave"
+    print(f"RTL output identical to the model ({what})")
     return 0
 
 
@@ -177,6 +189,8 @@ def cmd_sim(args: argparse.Namespace) -> int:
     if is_capture(args.keypoints):
         args.pcap = args.keypoints
         return cmd_sim_capture(args)
+    if args.dump_stages:
+        raise SiftqualError("--dump-stages: only with a capture (the pyramid runs on its frames)")
     overrides = {
         k: getattr(args, k)
         for k in ("feature_limit", "suppress_radius", "match_threshold", "ratio_enable", "ratio_q8")
@@ -338,6 +352,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--size", default="auto", help="capture only: sensor WxH; 'auto' from the first leader"
     )
     s.add_argument("-o", "--output", type=Path, required=True, help="output directory")
+    s.add_argument(
+        "--dump-stages",
+        action="store_true",
+        help="capture only: also run the RTL pyramid on the grey frames and write its layers "
+        "as .npy in the layout of `siftqual model --dump-stages`",
+    )
     s.add_argument("--frames", type=Path, help="frames.jsonl (default: beside KEYPOINTS)")
     s.add_argument(
         "--status", type=Path, help="model status.json for the registers (default: beside)"
@@ -356,8 +376,9 @@ def build_parser() -> argparse.ArgumentParser:
     y.add_argument(
         "--top",
         default="match_top",
-        choices=("match_top", "gvsp_rx", "bayer_demosaic", "frontend_top"),  # synth.TOP_CORES
-        help="the block: match_top (default), gvsp_rx, bayer_demosaic or frontend_top",
+        # synth.TOP_CORES
+        choices=("match_top", "gvsp_rx", "bayer_demosaic", "frontend_top", "dog_pyramid"),
+        help="the block: match_top (default), gvsp_rx, bayer_demosaic, frontend_top or dog_pyramid",
     )
     y.add_argument("--size", type=_size, help="W x H of a front-end block (2048x1088)")
     y.add_argument(

@@ -14,15 +14,18 @@ pixel of the mosaic, RGB or grey, or a counter (``frontend_compare``).
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import cv2
 import numpy as np
 
+from siftqual.dut.dog.dv.dog_run import PyramidOutcome, dump_layers, run_grey
 from siftqual.dut.frontend.dv import frontend_harness as harness
 from siftqual.dut.frontend.dv.frontend_run import FrontendOutcome, run_frames
 from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.gvsp_rx import flag_names
+from siftqual.uvm_env.model.demosaic import demosaic_rggb, rgb_to_grey
+from siftqual.uvm_env.model.gvsp_rx import flag_names, receive
 
 #: The first bytes of a pcap (either byte order, micro- or nanosecond) or pcapng file.
 CAPTURE_MAGICS = (
@@ -44,7 +47,9 @@ def is_capture(path: Path) -> bool:
 _CONFIG_KEYS = ("width", "height", "rx_udp_port", "rx_max_payload")
 
 
-def _write_outputs(out: Path, cfg: PipelineConfig, rtl: harness.Result) -> None:
+def _write_outputs(
+    out: Path, cfg: PipelineConfig, rtl: harness.Result, pyramid: PyramidOutcome | None
+) -> None:
     h, w = cfg.height, cfg.width
     rows = []
     for b, f in zip(rtl.bayer, rtl.rgb, strict=False):
@@ -80,12 +85,59 @@ def _write_outputs(out: Path, cfg: PipelineConfig, rtl: harness.Result) -> None:
             "timed_out": rtl.timed_out,
         },
     }
+    if pyramid is not None:
+        status["pyramid"] = {
+            "top": "dog_pyramid",
+            "frames": pyramid.frames,
+            "total_cycles": pyramid.total_cycles,
+            "cycles_per_frame": pyramid.cycles_per_frame,
+            "latency": {f"G{k}{i}": v for (k, i), v in sorted(pyramid.latency.items())},
+            "difference": pyramid.difference,
+        }
     (out / "status.json").write_text(json.dumps(status, indent=2) + "\n")
 
 
-def simulate_capture(packets: list[bytes], out: Path, cfg: PipelineConfig) -> FrontendOutcome:
-    """Run the RTL front end on ``packets``; write OUTDIR; compare with the model."""
+@dataclass
+class CaptureOutcome:
+    """The front end's run and, with ``--dump-stages``, the pyramid's."""
+
+    frontend: FrontendOutcome
+    pyramid: PyramidOutcome | None
+
+    @property
+    def difference(self) -> str | None:
+        """The first difference from the model: the front end's, else the pyramid's."""
+        if self.frontend.difference:
+            return self.frontend.difference
+        return self.pyramid.difference if self.pyramid else None
+
+
+def _pyramid(
+    packets: list[bytes], out: Path, cfg: PipelineConfig, rtl: harness.Result
+) -> PyramidOutcome | None:
+    """The RTL front end's grey frames through the RTL pyramid, back to back."""
+    n = cfg.width * cfg.height
+    frames = [f for f in rtl.rgb if f.pixels.shape[0] == n]
+    if not frames:
+        return None
+    greys = [np.ascontiguousarray(f.pixels[:, 3].reshape(cfg.height, cfg.width)) for f in frames]
+    model_frames, _ = receive(packets, cfg)
+    model = [rgb_to_grey(demosaic_rggb(f.bayer)) for f in model_frames if f.bayer.size == n]
+    if len(model) != len(greys):
+        model = greys  # the front end's comparison names this difference
+    p = run_grey(greys, out / "work" / "pyramid", model_greys=model)
+    for k, f in enumerate(frames):
+        dump_layers(p.result, k, out / "stages" / f"frame_{f.frame_count:05d}")
+    return p
+
+
+def simulate_capture(
+    packets: list[bytes], out: Path, cfg: PipelineConfig, dump_stages: bool = False
+) -> CaptureOutcome:
+    """Run the RTL front end on ``packets`` (and, with ``dump_stages``, the RTL pyramid
+    on its grey frames); write OUTDIR; compare with the model."""
     o = run_frames(packets, cfg, out / "work")
     out.mkdir(parents=True, exist_ok=True)
-    _write_outputs(out, cfg, o.result)
-    return o
+    p = _pyramid(packets, out, cfg, o.result) if dump_stages else None
+    _write_outputs(out, cfg, o.result, p)
+    return CaptureOutcome(o, p)

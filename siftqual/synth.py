@@ -121,6 +121,8 @@ DEVICES: dict[str, dict] = {
 #: 410T only; on NG-Ultra the paper reports just its Bayer module.
 PAPER_MATCHING = {"bram18_percent": 36.0, "ff": 2781, "lut_percent": 5.0, "features": 490}
 PAPER_BAYER_NG_ULTRA = {"nx_ram": 12, "lut": 2514, "lut_percent": 0.43}
+#: Table 3's whole image pipeline on the Kintex-7 410T (receiver to matching).
+PAPER_PIPELINE = {"bram_percent": 61.0, "ff": 57548, "lut_percent": 90.0}
 
 #: The tops ``siftqual synth --top`` takes, each with the core file of its sources.
 TOP_CORES = {
@@ -128,6 +130,7 @@ TOP_CORES = {
     "gvsp_rx": "siftqual:rx:gvsp",
     "bayer_demosaic": "siftqual:bayer:demosaic",
     "frontend_top": "siftqual:frontend:top",
+    "dog_pyramid": "siftqual:dog:pyramid",
 }
 
 
@@ -609,6 +612,7 @@ def report(results: list[SynthResult]) -> dict:
         "paper": {
             "matching_kintex7_410t": PAPER_MATCHING,
             "bayer_ng_ultra": PAPER_BAYER_NG_ULTRA,
+            "pipeline_kintex7_410t": PAPER_PIPELINE,
             "note": "the paper gives matching-module figures for the Kintex-7 410T only",
         },
     }
@@ -649,6 +653,13 @@ def format_table(results: list[SynthResult]) -> str:
         lines.append(
             f"{'paper':9s} {'Bayer':9s} {b['lut']:>7d} {b['lut_percent']:>5.2f} {'':>7s} "
             f"{'':>5s} {b['nx_ram']:>5d}   (NG-Ultra, NX-RAM; no figures for the receiver)"
+        )
+    if "dog_pyramid" in tops:
+        q = PAPER_PIPELINE
+        lines.append(
+            f"{'paper':9s} {'T3 pipe':9s} {'':>7s} {q['lut_percent']:>5.1f} {q['ff']:>7d} "
+            f"{'':>5s} {'':>5s} {q['bram_percent']:>5.1f}   (Kintex-7 410T, the whole "
+            "pipeline: receiver to matching)"
         )
     overhead = compare(results)
     rows = []

@@ -16,13 +16,13 @@ import numpy as np
 import scipy
 import skimage
 
-from . import envspeed, fi, frontend, quality, quality_table, rtl, sets, speed
+from . import envspeed, fi, frontend, pyramid, quality, quality_table, rtl, sets, speed
 
 #: Repetitions of each timed call.
 FULL_REPS, QUICK_REPS = 5, 3
 
 #: Parts of the benchmark, in run order.
-SECTIONS = ("quality", "speed", "rtl", "frontend", "env", "fault_injection")
+SECTIONS = ("quality", "speed", "rtl", "frontend", "pyramid", "env", "fault_injection")
 
 
 def _git_revision() -> str | None:
@@ -177,6 +177,20 @@ def main(out_dir: Path, full: bool = True, sections: Sequence[str] = SECTIONS) -
             targets += [{**t.to_dict(), "set": name} for t in summary.targets]
     if s is not None:
         targets.append(s.to_dict()["target"])
+    py_figs: list[pyramid.PyramidFigure] = []
+    if "pyramid" in sections:
+        t0 = time.perf_counter()
+        print(
+            "\nRTL pyramid (dog_pyramid: 4 octaves of 6 Gaussian and 5 DoG layers; Verilator C++"
+            " harness, grey frames of photographs):",
+            flush=True,
+        )
+        py_figs = pyramid.measure() if full else pyramid.measure(640, 480)
+        # the same run's matching-core harness, for the simulation cost side by side
+        match_cps = figs[0].sim_cycles_per_second if figs else pyramid.matcher_speed()
+        elapsed["pyramid"] = time.perf_counter() - t0
+        print(pyramid.format_table(py_figs, match_cps), flush=True)
+
     report: dict[str, object] = {
         "mode": "full" if full else "quick",
         "sections": list(sections),
@@ -186,6 +200,7 @@ def main(out_dir: Path, full: bool = True, sections: Sequence[str] = SECTIONS) -
         "speed": s.to_dict() if s else None,
         "rtl_cycles": rtl.to_dict(figs) if figs else None,
         "frontend_cycles": frontend.to_dict(fe_figs) if fe_figs else None,
+        "pyramid_cycles": pyramid.to_dict(py_figs) if py_figs else None,
         "env_speed": env_figs or None,
         "fault_injection": fi_figs or None,
         "targets": targets,

@@ -1,10 +1,12 @@
-"""`siftqual sim CAPTURE.pcap`: the RTL front end equals `siftqual model --dump-stages`.
+"""`siftqual sim CAPTURE.pcap --dump-stages`: the RTL equals `siftqual model --dump-stages`.
 
 The commands a user runs, end to end: a capture from `siftqual camera`
-(real photographs, a lost packet in one frame), the RTL through `siftqual
-sim`, the model through `siftqual model --dump-stages`; the stage files of
-both must be identical, byte for byte in pixels (REQ-RX-13, REQ-BAYER-4,
-REQ-GREY-1), and the status counters equal (REQ-RX-15).
+(real photographs, a lost packet in one frame), the RTL front end and the
+RTL pyramid through `siftqual sim --dump-stages`, the model through
+`siftqual model --dump-stages`; the stage files of both must be identical,
+byte for byte in pixels and in every Gaussian and DoG layer (REQ-RX-13,
+REQ-BAYER-4, REQ-GREY-1, REQ-DOG-1..5), and the status counters equal
+(REQ-RX-15).
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, int]:
     images = ["skimage:astronaut", "skimage:coffee", "skimage:chelsea"]
     faults = ["--fault", "packet_id_gap@1", "--fault", "missing_trailer@2"]
     assert main(["camera", *images, "-o", pcap, "--size", SIZE, "--payload", "900", *faults]) == 0
-    rc = main(["sim", pcap, "-o", str(d / "rtl")])
+    rc = main(["sim", pcap, "-o", str(d / "rtl"), "--dump-stages"])
     assert main(["model", pcap, "-o", str(d / "model"), "--dump-stages"]) == 0
     return d / "rtl", d / "model", rc
 
@@ -67,3 +69,51 @@ def test_status_counters_equal_the_model(runs: tuple[Path, Path, int]) -> None:
     assert rx["rx_packet_id_gap"] == 1 and rx["rx_missing_trailer"] == 1
     flags = [(f["frame"], f["block_id"], f["flags"]) for f in want["frames"]]
     assert [(f["frame"], f["block_id"], f["flags"]) for f in got["frames"]] == flags
+
+
+def test_every_pyramid_layer_equals_the_model(runs: tuple[Path, Path, int]) -> None:
+    """REQ-DOG-1..5: every Gaussian and DoG layer file of every frame, dtype and values."""
+    rtl, model, _ = runs
+    names = sorted(p.relative_to(model) for p in (model / "stages").rglob("*_o*_l*.npy"))
+    assert len(names) == 3 * 4 * (6 + 5)
+    assert names == sorted(p.relative_to(rtl) for p in (rtl / "stages").rglob("*_o*_l*.npy"))
+    for n in names:
+        a, b = np.load(rtl / n), np.load(model / n)
+        assert a.dtype == b.dtype and a.shape == b.shape and np.array_equal(a, b), n
+    got = json.loads((rtl / "status.json").read_text())["pyramid"]
+    assert got["difference"] is None and got["frames"] == 3
+    w, h = (int(v) for v in SIZE.split("x"))
+    assert got["cycles_per_frame"] == [w * h] * 3
+
+
+def test_a_differing_layer_exits_1_naming_it(
+    runs: tuple[Path, Path, int],
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """REQ-DOG-4: a model that differs in one value of D[2][3] is named by layer and pixel."""
+    from siftqual.dut.dog.dv import dog_run
+    from siftqual.uvm_env.model.pyramid import build_pyramid
+
+    def off_by_one(grey: np.ndarray) -> list:
+        octaves = build_pyramid(grey)
+        octaves[2].dog[3][5, 7] += 1
+        return octaves
+
+    monkeypatch.setattr(dog_run, "build_pyramid", off_by_one)
+    pcap = next(runs[0].parent.glob("*.pcap"))
+    assert main(["sim", str(pcap), "-o", str(tmp_path / "rtl"), "--dump-stages"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "frame 0 D[2][3] row 5 col 7" in err and "(1 values differ)" in err
+
+
+def test_dump_stages_with_keypoints_is_a_one_line_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """REQ-DOG-1: --dump-stages runs the pyramid on a capture's frames; a keypoint file has none."""
+    kp = tmp_path / "keypoints.jsonl"
+    kp.write_text("")
+    assert main(["sim", str(kp), "-o", str(tmp_path / "o"), "--dump-stages"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--dump-stages" in err[0]

@@ -6,9 +6,11 @@
 // output of column x needs the sums up to column x+R, so it is computed in
 // the step of sum x+R.  The last R columns of a row need sums beyond W-1:
 // they are computed in the R steps after the row's last sum, which are the
-// next row's first R sums (they compute nothing of their own) or, when no
-// sum comes in a cycle, steps of their own that shift in nothing.  Either
-// way the row's column W-1 is j+1 steps old in the j-th of them, so every
+// next row's first R sums (they compute nothing of their own) or, while no
+// sum of the next row has come, steps of their own that shift in nothing.
+// Once the next row has started, the tail steps only with its sums: a step
+// of its own there would split the new row in the register.  Either way
+// the row's column W-1 is j+1 steps old in the j-th of them, so every
 // tap's age is known from the step count alone: min(R-u, c) for column
 // c-R of a sum c (column 0 replicated on the left), max(R-u, j+1) for the
 // j-th tail column (column W-1 replicated on the right).
@@ -50,6 +52,7 @@ module dog_hpass #(
   // ---- Step: a sum, or a tail step of the previous row ---------------------
 
   logic                      tail_q;  // the previous row's last R columns are due
+  logic                      solo_q;  // ... and the next row has not started: steps alone
   logic [CntW-1:0]           tcnt_q;  // tail steps done
   logic [RowW-1:0]           trow_q;
   logic [NTaps-1:0][InW-1:0] sr_q;    // sr_q[a]: the sum a steps old
@@ -58,8 +61,8 @@ module dog_hpass #(
   logic step, out_tail, out_real;
   logic [NTaps-1:0][AgeW-1:0] age;
 
-  assign step     = s_valid_i || tail_q;
-  assign out_tail = tail_q;
+  assign step     = s_valid_i || (tail_q && solo_q);
+  assign out_tail = tail_q && step;
   assign out_real = !tail_q && s_valid_i && (32'(s_col_i) >= R);
 
   always_comb begin
@@ -76,13 +79,16 @@ module dog_hpass #(
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       tail_q <= 1'b0;
+      solo_q <= 1'b0;
       tcnt_q <= '0;
       trow_q <= '0;
     end else if (s_valid_i && s_col_i == ColLast) begin
       tail_q <= 1'b1;
+      solo_q <= 1'b1;
       tcnt_q <= '0;
       trow_q <= s_row_i;
-    end else if (tail_q) begin
+    end else if (tail_q && step) begin
+      solo_q <= solo_q && !s_valid_i;
       tcnt_q <= tcnt_q + 1'b1;
       if (32'(tcnt_q) == R - 1) begin
         tail_q <= 1'b0;
