@@ -2,18 +2,19 @@
 // of vertical sums V, S[x] = sum_u K[u] * V[clamp(x+u, 0, W-1)], then
 // (S + 2^(Shift-1)) >> Shift.  dut/dog/README.md has the timing.
 //
-// The vertical sums enter a shift register of 2R+1 (one step per sum).  The
+// The vertical sums enter a shift register of 2R+1, one step per sum.  The
 // output of column x needs the sums up to column x+R, so it is computed in
-// the step of sum x+R.  The last R columns of a row need sums beyond W-1:
-// they are computed in the R steps after the row's last sum, which are the
-// next row's first R sums (they compute nothing of their own) or, while no
-// sum of the next row has come, steps of their own that shift in nothing.
-// Once the next row has started, the tail steps only with its sums: a step
-// of its own there would split the new row in the register.  Either way
-// the row's column W-1 is j+1 steps old in the j-th of them, so every
-// tap's age is known from the step count alone: min(R-u, c) for column
-// c-R of a sum c (column 0 replicated on the left), max(R-u, j+1) for the
-// j-th tail column (column W-1 replicated on the right).
+// the step of sum x+R: tap u is min(R-u, c) steps old for column c-R of a
+// sum c (column 0 replicated on the left).  The last R columns of a row
+// need sums beyond W-1, which do not come: with the row's last sum the
+// register is copied into a tail register, which then steps by itself, one
+// column per clock, in the R cycles that follow; in the j-th of them
+// column W-1 is j+1 steps old, so tap u is max(R-u, j+1) steps old (column
+// W-1 replicated on the right).  The next row's sums keep stepping the main
+// register meanwhile, and its first output, column 0 in the step of sum R,
+// comes R+1 sums after the row's last at the earliest, when the tail is
+// done: one output per clock at most, and a row's last values never wait
+// for the next row.
 module dog_hpass #(
   parameter int unsigned W = 2048,
   parameter int unsigned H = 1088,
@@ -49,21 +50,26 @@ module dog_hpass #(
   localparam int unsigned SumW = InW + TapW;
   localparam logic [ColW-1:0] ColLast = ColW'(W - 1);
 
-  // ---- Step: a sum, or a tail step of the previous row ---------------------
+  // ---- A sum steps the register; a row's tail steps its own copy ----------
 
   logic                      tail_q;  // the previous row's last R columns are due
-  logic                      solo_q;  // ... and the next row has not started: steps alone
-  logic [CntW-1:0]           tcnt_q;  // tail steps done
+  logic [CntW-1:0]           tcnt_q;  // tail columns done
   logic [RowW-1:0]           trow_q;
   logic [NTaps-1:0][InW-1:0] sr_q;    // sr_q[a]: the sum a steps old
-  logic [R:0][CW-1:0]        csr_q;
+  logic [R:0][CW-1:0]        csr_q;   // the centre values beside them
+  logic [NTaps-1:0][InW-1:0] tsr_q;   // the tail's copies
+  logic [R:0][CW-1:0]        tcsr_q;
 
-  logic step, out_tail, out_real;
+  logic out_tail, out_real, row_end;
+  logic [NTaps-1:0][InW-1:0] sr_next;
+  logic [R:0][CW-1:0]        csr_next;
   logic [NTaps-1:0][AgeW-1:0] age;
 
-  assign step     = s_valid_i || (tail_q && solo_q);
-  assign out_tail = tail_q && step;
-  assign out_real = !tail_q && s_valid_i && (32'(s_col_i) >= R);
+  assign out_tail = tail_q;
+  assign out_real = s_valid_i && (32'(s_col_i) >= R);
+  assign row_end  = s_valid_i && s_col_i == ColLast;
+  assign sr_next  = {sr_q[NTaps-2:0], s_sum_i};
+  assign csr_next = {csr_q[R-1:0], s_centre_i};
 
   always_comb begin
     for (int k = 0; k < NTaps; k++) begin
@@ -79,16 +85,13 @@ module dog_hpass #(
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
       tail_q <= 1'b0;
-      solo_q <= 1'b0;
       tcnt_q <= '0;
       trow_q <= '0;
-    end else if (s_valid_i && s_col_i == ColLast) begin
+    end else if (row_end) begin
       tail_q <= 1'b1;
-      solo_q <= 1'b1;
       tcnt_q <= '0;
       trow_q <= s_row_i;
-    end else if (tail_q && step) begin
-      solo_q <= solo_q && !s_valid_i;
+    end else if (tail_q) begin
       tcnt_q <= tcnt_q + 1'b1;
       if (32'(tcnt_q) == R - 1) begin
         tail_q <= 1'b0;
@@ -97,14 +100,21 @@ module dog_hpass #(
   end
 
   always_ff @(posedge clk_i) begin
-    if (step) begin
-      sr_q  <= {sr_q[NTaps-2:0], s_valid_i ? s_sum_i : InW'(0)};
-      csr_q <= {csr_q[R-1:0], s_valid_i ? s_centre_i : CW'(0)};
+    if (s_valid_i) begin
+      sr_q  <= sr_next;
+      csr_q <= csr_next;
+    end
+    if (row_end) begin
+      tsr_q  <= sr_next;
+      tcsr_q <= csr_next;
+    end else if (tail_q) begin
+      tsr_q  <= {tsr_q[NTaps-2:0], InW'(0)};
+      tcsr_q <= {tcsr_q[R-1:0], CW'(0)};
     end
   end
 
   // Stage 1: the taps' ages and the output position, registered with the step.
-  logic                       h1_valid_q;
+  logic h1_valid_q, h1_tail_q;
   logic [NTaps-1:0][AgeW-1:0] h1_age_q;
   logic [RowW-1:0]            h1_row_q;
   logic [ColW-1:0]            h1_col_q;
@@ -119,13 +129,14 @@ module dog_hpass #(
 
   always_ff @(posedge clk_i) begin
     if (out_tail || out_real) begin
+      h1_tail_q <= out_tail;
       h1_age_q <= age;
       h1_row_q <= out_tail ? trow_q : s_row_i;
       h1_col_q <= out_tail ? ColW'(W - R + 32'(tcnt_q)) : ColW'(32'(s_col_i) - R);
     end
   end
 
-  // Stage 2: the window (sr_q holds the state after the step).
+  // Stage 2: the window (the registers hold the state after the step).
   logic                      h2_valid_q;
   logic [NTaps-1:0][InW-1:0] h2_win_q;
   logic [CW-1:0]             h2_centre_q;
@@ -143,10 +154,10 @@ module dog_hpass #(
   always_ff @(posedge clk_i) begin
     if (h1_valid_q) begin
       for (int k = 0; k < NTaps; k++) begin
-        h2_win_q[k] <= sr_q[h1_age_q[k]];
+        h2_win_q[k] <= h1_tail_q ? tsr_q[h1_age_q[k]] : sr_q[h1_age_q[k]];
       end
       // The centre tap is R steps old in every output step.
-      h2_centre_q <= csr_q[R];
+      h2_centre_q <= h1_tail_q ? tcsr_q[R] : csr_q[R];
       h2_row_q    <= h1_row_q;
       h2_col_q    <= h1_col_q;
     end
@@ -199,6 +210,22 @@ module dog_hpass #(
       m_col_o    <= d_col_q[MacLat-1];
     end
   end
+
+  // verilog_format: off  (the formatter splits labelled concurrent assertions)
+`ifndef SYNTHESIS
+`ifndef SIFTQUAL_FI
+  logic chk_on_q;
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) chk_on_q <= 1'b0;
+    else chk_on_q <= 1'b1;
+  end
+  // One output per clock: a row's tail is done before the next row's first output.
+  OneOutput_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      !(out_tail && out_real))
+    else $error("dog_hpass: a tail column and a sum's column in one cycle");
+`endif
+`endif
+  // verilog_format: on
 
   if (R < 1 || W < 2 * R + 1) begin : g_bad_shape
     $fatal(1, "dog_hpass: R %0d needs W >= 2R+1 (W %0d)", R, W);

@@ -9,6 +9,7 @@ module dog_octave #(
   parameter int unsigned W = 2048,  // of this octave
   parameter int unsigned H = 1088,
   localparam int unsigned NG = dog_pkg::NGauss,
+  localparam int unsigned ND = dog_pkg::NDog,
   localparam int unsigned GW = dog_pkg::GW,
   localparam int unsigned DW = dog_pkg::DW,
   localparam int unsigned ColW = $clog2(W),
@@ -24,7 +25,7 @@ module dog_octave #(
   // G[k][i] and, for i >= 1, D[k][i-1] (index i-1 of m_dog_o)
   output logic [NG-1:0]            m_valid_o,
   output logic [NG-1:0][GW-1:0]    m_gauss_o,
-  output logic [NG-2:0][DW-1:0]    m_dog_o,
+  output logic [ND-1:0][DW-1:0]    m_dog_o,
   output logic [NG-1:0][RowW-1:0]  m_row_o,
   output logic [NG-1:0][ColW-1:0]  m_col_o
 );

@@ -20,8 +20,10 @@ package dog_pkg;
   localparam int unsigned RLayer[1:5] = '{2, 3, 4, 5, 6};
 
   // Half kernels, centre first (tap 0 in the low bits).
-  localparam logic [TapW*7-1:0] KInit = {10'd0, 10'd0, 10'd0, 10'd1, 10'd33, 10'd242, 10'd472};
-  localparam logic [TapW*7-1:0] KLayer[1:5] = '{
+  localparam logic [TapW*(MaxR+1)-1:0] KInit = {
+    10'd0, 10'd0, 10'd0, 10'd1, 10'd33, 10'd242, 10'd472
+  };
+  localparam logic [TapW*(MaxR+1)-1:0] KLayer[1:5] = '{
       {10'd0, 10'd0, 10'd0, 10'd0, 10'd18, 10'd228, 10'd532},
       {10'd0, 10'd0, 10'd0, 10'd3, 10'd50, 10'd248, 10'd422},
       {10'd0, 10'd0, 10'd2, 10'd16, 10'd87, 10'd240, 10'd334},

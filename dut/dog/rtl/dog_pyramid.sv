@@ -17,6 +17,7 @@ module dog_pyramid #(
   parameter int unsigned H = 1088,
   localparam int unsigned NOct = dog_pkg::NOct,
   localparam int unsigned NG = dog_pkg::NGauss,
+  localparam int unsigned ND = dog_pkg::NDog,
   localparam int unsigned GW = dog_pkg::GW,
   localparam int unsigned DW = dog_pkg::DW,
   localparam int unsigned ColW = $clog2(W),
@@ -31,7 +32,7 @@ module dog_pyramid #(
   // Layer streams
   output logic [NOct-1:0][NG-1:0]            m_valid_o,
   output logic [NOct-1:0][NG-1:0][GW-1:0]    m_gauss_o,
-  output logic [NOct-1:0][NG-2:0][DW-1:0]    m_dog_o,
+  output logic [NOct-1:0][ND-1:0][DW-1:0]    m_dog_o,
   output logic [NOct-1:0][NG-1:0][RowW-1:0]  m_row_o,
   output logic [NOct-1:0][NG-1:0][ColW-1:0]  m_col_o,
   // A frame was abandoned: s_sof_i came before its last pixel
