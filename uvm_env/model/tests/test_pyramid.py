@@ -55,7 +55,7 @@ def test_extreme_images_every_layer(spec):
 
 
 def test_tiny_octaves_kernel_wider_than_image(spec):
-    """REQ-DOG-1, REQ-DOG-4, REQ-DOG-5: 128x64 -> octave 3 is 16x8, narrower than K_5 (21 taps).
+    """REQ-DOG-1, REQ-DOG-4, REQ-DOG-5: octave 3 of 128x64 is 16x8: fewer rows than K_5 has taps.
 
     Octave 3 is also recomputed with the SPEC's double sum over clamped indices.
     """
@@ -152,3 +152,24 @@ def test_layer_scales_follow_sigma_i(spec):
         total += var(kern[f"K_{i}"])
         sigma_i = 1.0 * 2 ** (i / 3)
         assert abs(total - (sigma_i**2 - 0.25)) < 0.02 * sigma_i**2, i
+
+
+def test_a_frame_pyramid_depends_on_itself_only():
+    """REQ-DOG-6: a frame's layers are the same alone, after another frame and after a cut one.
+
+    The model side of the hardware rule: every layer of a frame is a function
+    of that frame's grey pixels only, W_k x H_k values per layer, so the RTL's
+    streams of back-to-back or abandoned frames have one reference each.
+    """
+    rng = np.random.default_rng(6)
+    a, b = (rng.integers(0, 256, (64, 128), dtype=np.uint8) for _ in range(2))
+    alone = build_pyramid(b)
+    build_pyramid(a)
+    build_pyramid(a[:17])  # a cut frame: fewer rows
+    again = build_pyramid(b)
+    for k, (x, y) in enumerate(zip(alone, again, strict=True)):
+        for i in range(N_GAUSS):
+            assert x.gauss[i].shape == (64 >> k, 128 >> k)
+            assert x.gauss[i].flags.c_contiguous and np.array_equal(x.gauss[i], y.gauss[i])
+        for i in range(N_DOG):
+            assert np.array_equal(x.dog[i], y.dog[i])
