@@ -1,0 +1,324 @@
+"""dog_pyramid's cocotb bench: the stimulus, the monitor of the 24 layer streams, the images.
+
+REQ-DOG-1..5, REQ-SYS-2.  The bench is lockstep like dut/bayer/dv/bayer_dv.py:
+at the falling edge of period ``p`` it samples the outputs of period ``p``
+and drives the inputs of period ``p``.  A stimulus is a list of items
+(:class:`Frame`, :class:`Idle`, :class:`Reset`, :class:`Stray`) turned into
+per-period inputs by :func:`schedule`, which also classifies every frame:
+complete, abandoned by an early ``s_sof_i`` (cut, or silent when cut within
+its first ``R_INIT`` rows: nothing was computed) or the last before a reset.
+The monitor (:func:`run`) works at transaction level: it reads the packed
+``m_valid_o`` once per period and the four data vectors only in a period
+where a valid is set; dog_check.py decodes and checks the records.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from cocotb.triggers import FallingEdge
+
+from siftqual.ground.paths import REPO_ROOT
+
+N_OCT, N_GAUSS = 4, 6
+STREAMS = [(k, i) for k in range(N_OCT) for i in range(N_GAUSS)]
+GW, DW = 12, 13
+#: K_init's radius: a frame cut within its first R_INIT rows computes nothing.
+R_INIT = 3
+INPUTS = ("s_valid_i", "s_data_i", "s_sof_i")
+#: Frame kinds (the module docstring; dog_check.assign says what each may deliver).
+COMPLETE, CUT, SILENT, RESET = "complete", "cut", "silent", "reset"
+
+
+@dataclass
+class Frame:
+    """A grey frame: ``n`` pixels of ``grey`` (None: all), ``gaps[j]`` idle periods before j."""
+
+    grey: np.ndarray
+    label: str
+    gaps: np.ndarray | None = None
+    n: int | None = None
+
+
+@dataclass
+class Idle:
+    """``periods`` periods without input."""
+
+    periods: int
+
+
+@dataclass
+class Reset:
+    """``rst_ni`` low for ``periods`` periods (asserted after a falling edge's sample)."""
+
+    periods: int
+
+
+@dataclass
+class Stray:
+    """Pixels without ``s_sof_i`` while no frame is open: the block drops them."""
+
+    data: np.ndarray
+
+
+@dataclass
+class Sent:
+    """One frame as scheduled."""
+
+    frame: Frame
+    n: int  #: pixels sent
+    first: int  #: period of its first pixel
+    last: int  #: period of its last pixel
+    epoch: int  #: resets before it
+    kind: str = COMPLETE
+    gapless: bool = True
+
+
+@dataclass
+class Schedule:
+    """Per-period inputs, the frames sent, the reset periods, the periods err_sof_o is due."""
+
+    valid: list[int]
+    data: list[int]
+    sof: list[int]
+    rst: list[int]
+    sent: list[Sent]
+    resets: list[int]  #: the last period sampled before each reset
+    err_periods: list[int]
+
+
+def schedule(
+    items: list[Any], W: int, H: int, lead: int = 2, settle: int | None = None
+) -> Schedule:
+    """The per-period inputs of ``items`` after ``lead`` idle periods, every frame classified.
+
+    A reset may cut only the last frame before it: an earlier frame of the
+    same epoch must have had ``settle`` periods after its last pixel (its
+    output is out by then), or the segments could not be assigned.
+    """
+    settle = 32 * W + 1000 if settle is None else settle
+    sch = Schedule([0] * lead, [0] * lead, [0] * lead, [1] * lead, [], [], [])
+    open_frame: Sent | None = None  # its last pixel has not come
+
+    def pad(k: int, rst: int = 1) -> None:
+        sch.valid.extend([0] * k)
+        sch.data.extend([0] * k)
+        sch.sof.extend([0] * k)
+        sch.rst.extend([rst] * k)
+
+    for it in items:
+        if isinstance(it, Frame):
+            n = W * H if it.n is None else it.n
+            gaps = np.zeros(n, np.int64) if it.gaps is None else np.asarray(it.gaps)[:n]
+            start = len(sch.valid)
+            per = start + np.cumsum(gaps + 1) - 1
+            if open_frame is not None:
+                open_frame.kind = SILENT if open_frame.n <= R_INIT * W else CUT
+                sch.err_periods.append(int(per[0]) + 1)
+            pad(int(per[-1]) + 1 - start)
+            for p, v in zip(per.tolist(), it.grey.ravel()[:n].tolist(), strict=True):
+                sch.valid[p], sch.data[p] = 1, int(v)
+            sch.sof[int(per[0])] = 1
+            s = Sent(it, n, int(per[0]), int(per[-1]), len(sch.resets), gapless=not gaps.any())
+            sch.sent.append(s)
+            open_frame = s if n < W * H else None
+        elif isinstance(it, Idle):
+            pad(it.periods)
+        elif isinstance(it, Reset):
+            at = len(sch.valid)
+            epoch = [s for s in sch.sent if s.epoch == len(sch.resets)]
+            if epoch and epoch[-1].kind == COMPLETE:
+                epoch[-1].kind = RESET
+            for s in epoch[:-1]:
+                if s.kind in (COMPLETE, CUT) and at - s.last < settle:
+                    raise ValueError(f"{s.frame.label}: its output may be cut by the reset")
+            sch.resets.append(at)
+            pad(it.periods, rst=0)
+            open_frame = None
+        elif isinstance(it, Stray):
+            if open_frame is not None:
+                raise ValueError("stray pixels while a frame is open would be its pixels")
+            for v in np.asarray(it.data).tolist():
+                sch.valid.append(1)
+                sch.data.append(int(v))
+                sch.sof.append(0)
+                sch.rst.append(1)
+        else:
+            raise TypeError(f"unknown stimulus item {it!r}")
+    if open_frame is not None:
+        open_frame.kind = SILENT if open_frame.n <= R_INIT * W else CUT
+    for a, b in itertools.pairwise(sch.sent):
+        if a.epoch == b.epoch and a.kind in (CUT, RESET) and b.kind in (CUT, RESET):
+            raise ValueError(f"{a.frame.label}, {b.frame.label}: two cut frames in a row")
+    return sch
+
+
+@dataclass
+class Raw:
+    """What the monitor read: per period with a valid set, the packed ports as read."""
+
+    periods: list[int] = field(default_factory=list)
+    valid: list[int] = field(default_factory=list)
+    gauss: list[str] = field(default_factory=list)
+    dog: list[str] = field(default_factory=list)
+    row: list[str] = field(default_factory=list)
+    col: list[str] = field(default_factory=list)
+    err_periods: list[int] = field(default_factory=list)
+    end: int = 0  #: periods run
+
+
+async def run(dut: Any, sch: Schedule, quiet: int) -> Raw:
+    """Drive ``sch``, then run until no valid for ``quiet`` periods; the monitor's records."""
+    clk, rst = dut.clk_i, dut.rst_ni
+    sv, sd, ss = dut.s_valid_i, dut.s_data_i, dut.s_sof_i
+    edge = FallingEdge(clk)
+    # Through the GPI handles: the public ``.value`` builds a LogicArray on
+    # every read (see bayer_dv.run); the wide vectors are read as bit strings.
+    mv, err = dut.m_valid_o._handle, dut.err_sof_o._handle
+    mg, md = dut.m_gauss_o._handle, dut.m_dog_o._handle
+    mr, mc = dut.m_row_o._handle, dut.m_col_o._handle
+    svh, sdh, ssh = sv._handle, sd._handle, ss._handle
+    raw = Raw()
+    n = len(sch.valid)
+    last_v = last_s = 0
+    last_r = 1
+    p = idle = 0
+    while p < n or idle < quiet:
+        await edge
+        v = mv.get_signal_val_long()
+        if v:
+            raw.periods.append(p)
+            raw.valid.append(v)
+            raw.gauss.append(mg.get_signal_val_binstr())
+            raw.dog.append(md.get_signal_val_binstr())
+            raw.row.append(mr.get_signal_val_binstr())
+            raw.col.append(mc.get_signal_val_binstr())
+            idle = 0
+        else:
+            idle += 1
+        if err.get_signal_val_long():
+            raw.err_periods.append(p)
+        iv, isof, ir = (sch.valid[p], sch.sof[p], sch.rst[p]) if p < n else (0, 0, 1)
+        if ir != last_r:
+            rst.value = last_r = ir
+        # Deposits at once (action 0): nothing reads the inputs before the next rising edge.
+        if iv != last_v:
+            svh.set_signal_val_int(0, iv)
+            last_v = iv
+        if iv:
+            sdh.set_signal_val_int(0, sch.data[p])
+        if isof != last_s:
+            ssh.set_signal_val_int(0, isof)
+            last_s = isof
+        p += 1
+    raw.end = p
+    return raw
+
+
+# ---- Images ---------------------------------------------------------------
+
+#: Photographs (scikit-image, bundled) as the front end makes them grey.
+PHOTOS = ("astronaut", "coffee", "chelsea", "rocket", "motorcycle_left")
+
+
+def photos_file(W: int, H: int) -> Path:
+    """Where :func:`prepare_photos` keeps the grey photographs at W x H."""
+    return REPO_ROOT / "build" / "dog_dv" / f"photos-{W}x{H}.npz"
+
+
+def grey_photo(name: str, W: int, H: int) -> np.ndarray:
+    """Photograph ``name`` fitted to W x H, mosaicked, demosaicked and grey (the front end's)."""
+    from siftqual.uvm_env.camera.capture import builtin_image
+    from siftqual.uvm_env.camera.fit import fit_image
+    from siftqual.uvm_env.camera.mosaic import mosaic_rggb
+    from siftqual.uvm_env.model.demosaic import demosaic_rggb, rgb_to_grey
+
+    img = np.asarray(builtin_image(name))
+    if img.ndim == 2:
+        img = np.stack([img] * 3, axis=-1)
+    rgb = fit_image(np.ascontiguousarray(img[..., :3]), W, H)
+    return rgb_to_grey(demosaic_rggb(mosaic_rggb(rgb)))
+
+
+def prepare_photos(W: int, H: int) -> None:
+    """Make :data:`PHOTOS` grey once, on the pytest side (slow in the simulator's interpreter)."""
+    path = photos_file(W, H)
+    if path.is_file():
+        return
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(f".{os.getpid()}.npz")
+    np.savez(tmp, **{n: grey_photo(n, W, H) for n in PHOTOS})
+    tmp.replace(path)
+
+
+def photo(name: str, W: int, H: int) -> np.ndarray:
+    """Grey photograph ``name`` at W x H, from :func:`prepare_photos`'s file when there."""
+    path = photos_file(W, H)
+    if path.is_file():
+        with np.load(path) as z:
+            if name in z:
+                return z[name]
+    return grey_photo(name, W, H)
+
+
+def border_rows(n: int) -> list[int]:
+    """Rows (or columns) 0..6 and n-7..n-1 of an octave: each kernel's clamped border."""
+    return sorted({*range(min(7, n)), *range(max(0, n - 7), n)})
+
+
+def impulse_frames(W: int, H: int) -> list[Frame]:
+    """Single bright pixels on the clamped border rows and columns of each octave.
+
+    Octave k's pixel (y, x) is the input pixel (2^k y, 2^k x) (REQ-DOG-5), so
+    an impulse there is a blob centred on it in octave k: one frame per
+    octave puts one on each of its first and last 7 rows (at spread columns)
+    and on each of its first and last 7 columns (at spread rows).
+    """
+    out = []
+    for k in range(N_OCT):
+        s, wk, hk = 1 << k, W >> k, H >> k
+        img = np.zeros((H, W), np.uint8)
+        for j, y in enumerate(border_rows(hk)):
+            img[s * y, s * ((wk // 5 + 5 * j) % wk)] = 255
+        for j, x in enumerate(border_rows(wk)):
+            img[s * ((hk // 5 + 3 * j) % hk), s * x] = 255
+        out.append(Frame(img, f"impulses on octave {k}'s border rows and columns"))
+    return out
+
+
+def pattern_frames(W: int, H: int, rng: np.random.Generator) -> list[Frame]:
+    """Flat, maximum contrast, corner and border impulses, random bytes (REQ-DOG-2, -4)."""
+    y, x = np.mgrid[0:H, 0:W]
+    out: list[Frame] = []
+
+    def add(m: np.ndarray, label: str) -> None:
+        out.append(Frame(np.asarray(m, np.uint8), label))
+
+    add(np.zeros((H, W)), "flat 0")
+    add(np.full((H, W), 255), "flat 255")
+    add(((x + y) % 2) * 255, "checkerboard 0/255")
+    add((x % 2) * 255, "columns alternating 0/255")
+    add((y % 2) * 255, "rows alternating 0/255")
+    add(((x // 8 + y // 8) % 2) * 255, "8x8 checkerboard (1x1 in octave 3)")
+    corners = np.zeros((H, W))
+    corners[[0, 0, H - 1, H - 1], [0, W - 1, 0, W - 1]] = 255
+    add(corners, "impulses at the four corners")
+    add(255 - corners, "dark impulses at the four corners on 255")
+    out += impulse_frames(W, H)
+    add(rng.integers(0, 256, (H, W)), "random bytes")
+    return out
+
+
+def gaps(n: int, rng: np.random.Generator, p_idle: float, long_every: int = 0) -> np.ndarray:
+    """Idle periods before each of ``n`` pixels: geometric (a share ``p_idle`` idle), and bursts."""
+    g = rng.geometric(1 - p_idle, n) - 1 if p_idle > 0 else np.zeros(n, np.int64)
+    if long_every:
+        hits = rng.random(n) < 1 / long_every
+        g[hits] += rng.integers(50, 400, int(hits.sum()))
+    g[0] = 0
+    return g.astype(np.int64)
