@@ -110,9 +110,9 @@ def test_scheduled_on_its_variants_with_their_parameters(variant: str, shape: di
     assert all(j.params == {"LimitMax": 64, "P": 1, **shape} for j in up)
     left_out = [e.name for e in runner.not_scheduled(entries, opt)]
     # The block smoke entries run on base only (their hardened twins are nightly), and
-    # so does the front end's (it has no Tmr or Ecc parameter).
+    # so do the front end's and the pyramid's (they have no Tmr or Ecc parameter).
     unc = [] if shape["Ecc"] else ["top_uncorrectable"]
-    assert left_out == ["kp_filter", "engine", *unc, "uvm_frontend_smoke"]
+    assert left_out == ["kp_filter", "engine", *unc, "uvm_frontend_smoke", "uvm_dog_smoke"]
 
 
 def test_not_scheduled_on_base() -> None:
@@ -137,6 +137,7 @@ def test_not_scheduled_on_base() -> None:
         "top_smoke",
         "uvm_smoke",
         "uvm_frontend_smoke",
+        "uvm_dog_smoke",
     }
 
 

@@ -1,0 +1,46 @@
+"""The pyuvm tests of dog_pyramid pass at 128 x 64 on the signal transport.
+
+REQ-DOG-1..6, REQ-SYS-2, REQ-KPS-3: every layer (G[k][0..5], D[k][0..4] of four
+octaves) of every complete frame bit-exact against the model's build_pyramid, in
+raster order, nothing missing, cut or extra, for photographs and patterns,
+frames back to back (one frame every W*H cycles), long gaps, random idle
+cycles, frames abandoned by an early s_sof_i and resets in mid-frame.  One
+simulator run of them all.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import pytest
+
+from siftqual.uvm_env.env.dog_runner import SMALL, Result, run
+
+TESTS = [
+    "DogSmokeTest",
+    "DogBackToBackTest",
+    "DogLongGapTest",
+    "DogRandomIdleTest",
+    "DogEarlySofTest",
+    "DogResetTest",
+]
+
+
+# Cached per process: an xdist worker may set module fixtures up more than once.
+@functools.cache
+def _run_all() -> Result:
+    return run(TESTS, SMALL, seed=5, tag="env")
+
+
+@pytest.fixture(scope="module")
+def results() -> Result:
+    """One simulator run of every test (one build, one start-up)."""
+    return _run_all()
+
+
+@pytest.mark.parametrize("test", TESTS)
+def test_pyuvm_test_passes(results: Result, test: str) -> None:
+    """REQ-DOG-1..6, REQ-SYS-2, REQ-KPS-3: the pyuvm test passes, every layer of every
+    complete frame equal to the model's and nothing else delivered."""
+    assert results.tests == len(TESTS), results.log[-3000:]
+    assert test not in results.failures, results.failures[test]
