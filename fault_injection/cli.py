@@ -3,7 +3,8 @@
 ``--block match`` (the default) injects into the matching core, ``--block
 frontend`` into the front end (frontend_top: the GVSP receiver and the
 demosaic), ``--block rx`` or ``--block bayer`` into one of its two parts
-(the same build and workload, REQ-FI-1).
+(the same build and workload, REQ-FI-1), ``--block dog`` into the pyramid
+(dog_pyramid; dog_cli.py runs it).
 """
 
 from __future__ import annotations
@@ -39,6 +40,7 @@ def _unit(text: str) -> float:
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     """Register the ``campaign`` subcommand."""
+    from siftqual.fault_injection.dog_workload import DEFAULT_SIZE as DOG_SIZE
     from siftqual.fault_injection.faults import MODELS
     from siftqual.fault_injection.frontend_workload import DEFAULT_PAYLOAD, DEFAULT_SIZE
     from siftqual.fault_injection.orbits import ORBITS
@@ -47,14 +49,15 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     from siftqual.ground.variants import VARIANTS
 
     c = sub.add_parser(
-        "campaign", help="SEU fault-injection campaign on the matching core or the front end"
+        "campaign",
+        help="SEU fault-injection campaign on the matching core, the front end or the pyramid",
     )
     c.add_argument(
         "--block",
         choices=list(BLOCK_CHOICES),
         default="match",
         help="match (the matching core), frontend (receiver and demosaic), or its part rx or "
-        "bayer (match)",
+        "bayer, or dog (the Gaussian and DoG pyramid) (match)",
     )
     c.add_argument("--variant", choices=list(VARIANTS), default="base", help="build variant")
     c.add_argument(
@@ -87,9 +90,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     c.add_argument("--photo", choices=PHOTOS, default="astronaut", help="workload photograph")
     c.add_argument("--frames", type=_positive, default=3, help="workload frames (3)")
     fw, fh = DEFAULT_SIZE
+    dw, dh = DOG_SIZE
     c.add_argument(
         "--size",
-        help=f"workload frame size (2048x1088; the front end's {fw}x{fh})",
+        help=f"workload frame size (2048x1088; the front end's {fw}x{fh}, the pyramid's {dw}x{dh})",
     )
     c.add_argument(
         "--payload",
@@ -146,6 +150,10 @@ def cmd_campaign(args: argparse.Namespace) -> int:
         raise SiftqualError(
             "--faults replays a list: --n, --margin, --sites and --protection do not apply"
         )
+    if args.block == "dog":
+        from siftqual.fault_injection.dog_cli import cmd_campaign_dog
+
+        return cmd_campaign_dog(args)
     frontend = args.block != "match"
     if frontend and args.variant != "base":
         raise SiftqualError(f"--block {args.block}: the front end has one variant, base")
@@ -237,6 +245,8 @@ def cmd_campaign(args: argparse.Namespace) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(summary, indent=1) + "\n")
     p.store.close()
+    from siftqual.fault_injection.report import format_outcomes
+
     print(format_outcomes(summary))
     if "frontend" in summary:
         print(format_effects(summary["frontend"]))
@@ -244,19 +254,6 @@ def cmd_campaign(args: argparse.Namespace) -> int:
         print(f"{ran} injections in {elapsed:.1f} s: {3600 * ran / elapsed:,.0f} per hour")
     print(f"summary: {out}")
     return 0
-
-
-def format_outcomes(summary: dict) -> str:
-    """The overall outcome table of a summary, as text."""
-    st = summary.get("statistics")
-    if not st:
-        return "no injection completed"
-    lines = [f"{'outcome':24} {'count':>7} {'rate':>8}  95% interval"]
-    overall = st["rates"]["overall"]
-    for name, r in overall.items():
-        ci = f"[{100 * r['lo']:.2f}%, {100 * r['hi']:.2f}%]"
-        lines.append(f"{name:24} {r['k']:7d} {100 * r['p']:7.2f}%  {ci}")
-    return "\n".join(lines)
 
 
 def format_effects(fe: dict) -> str:

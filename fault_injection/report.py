@@ -23,6 +23,7 @@ from siftqual.fault_injection.sites import (
     SiteTable,
     block_of,
     design_hash,
+    enumerate_dog_sites,
     enumerate_frontend_sites,
     enumerate_sites,
 )
@@ -43,6 +44,10 @@ def summarise_db(db: Path, confidence: float = 0.95) -> dict[str, Any]:
         rows = store.rows()
         planned = store.fault_count()
         effects = store.effects()
+        if meta.get("block") == "dog":
+            from siftqual.fault_injection.dog_campaign import effects_rows
+
+            dog_rows = effects_rows(store)
     finally:
         store.close()
     table, under = _table(db, meta)
@@ -67,6 +72,10 @@ def summarise_db(db: Path, confidence: float = 0.95) -> dict[str, Any]:
         from siftqual.fault_injection.campaign import frontend_effects
 
         out["frontend"] = frontend_effects(effects)
+    if meta.get("block") == "dog":
+        from siftqual.fault_injection.dog_campaign import dog_effects
+
+        out["dog"] = dog_effects(dog_rows)
     structures = {r["structure"] for r in rows}
     sites = [s for s in table.sites if s in selected or s.structure in structures]
     population = sum(s.bits for s in selected) * meta["golden_cycles"]
@@ -105,8 +114,13 @@ def _table(db: Path, meta: dict[str, Any]) -> tuple[SiteTable, str | None]:
             raise SiftqualError(f"{db}: the RTL changed since this campaign ran")
         return table, None
     w = meta["workload"]
-    table = enumerate_frontend_sites(w["width"], w["height"])
-    if design_hash({**table.parameters, "top": 1}, BLOCKS["frontend"].core) != meta["design_hash"]:
+    if block == "dog":
+        table = enumerate_dog_sites(w["width"], w["height"])
+        key = design_hash({**table.parameters, "top": 2}, BLOCKS["dog"].core)
+    else:
+        table = enumerate_frontend_sites(w["width"], w["height"])
+        key = design_hash({**table.parameters, "top": 1}, BLOCKS["frontend"].core)
+    if key != meta["design_hash"]:
         raise SiftqualError(f"{db}: the RTL changed since this campaign ran")
     return table, block_of(block)[1]
 
@@ -186,3 +200,16 @@ def write(dbs: list[Path], out: Path) -> tuple[Path, Path]:
     md.write_text(markdown(rep))
     js.write_text(json.dumps(rep, indent=1) + "\n")
     return md, js
+
+
+def format_outcomes(summary: dict) -> str:
+    """The overall outcome table of a summary, as text."""
+    st = summary.get("statistics")
+    if not st:
+        return "no injection completed"
+    lines = [f"{'outcome':24} {'count':>7} {'rate':>8}  95% interval"]
+    overall = st["rates"]["overall"]
+    for name, r in overall.items():
+        ci = f"[{100 * r['lo']:.2f}%, {100 * r['hi']:.2f}%]"
+        lines.append(f"{name:24} {r['k']:7d} {100 * r['p']:7.2f}%  {ci}")
+    return "\n".join(lines)
