@@ -17,16 +17,27 @@ requirements:
   - pytest:siftqual/tests/test_config.py::test_illegal_sizes
   - pytest:uvm_env/model/tests/test_pipeline.py::test_frame_size_must_match_config
   - pytest:uvm_env/model/tests/test_pipeline.py::test_legal_sizes
+  - pytest:dut/dog/dv/test_dog_lint.py::test_illegal_size_is_an_error
+  - lint:dut/dog/dv/test_dog_lint.py
   also:
   - pytest:siftqual/tests/test_full_size.py::test_full_size_stream
+  - pytest:dut/dog/dv/test_dog_harness.py::test_aspect_extremes
+  - pytest:dut/dog/dv/test_dog_harness.py::test_full_size
 - id: REQ-SYS-2
   tests:
   - synth:test_bank_ram_maps_to_ramb36
   - synth:test_bank_ram_maps_to_nx_ram_with_read_first_in_fabric
   - lint:dut/match/dv/test_match_top.py
   - regress:uvm_smoke.SparseStreamTest
+  - lint:dut/dog/dv/test_dog_lint.py
+  - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_small
+  - pytest:dut/dog/dv/test_dog_harness.py::test_harness_small
+  - synth:test_pyramid_line_buffers_map_to_block_ram
   also:
   - synth:test_core_synthesizes_and_every_cell_is_counted
+  - regress:uvm_dog_smoke.DogBackToBackTest
+  - regress:uvm_dog_smoke.DogRandomIdleTest
+  - regress:uvm_dog_smoke.DogLongGapTest
 - id: REQ-SYS-3
   tests:
   - regress:uvm_smoke.RegisterChangeTest
@@ -254,18 +265,85 @@ requirements:
   - pytest:uvm_env/model/tests/test_pyramid.py::test_octave_geometry_and_decimation
   - pytest:uvm_env/model/tests/test_pyramid.py::test_layer_scales_follow_sigma_i
   - pytest:uvm_env/model/tests/test_spec_tables.py::test_kernel_taps_from_the_stated_formula
+  - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_small
+  - pytest:dut/dog/dv/test_dog_harness.py::test_harness_small
+  - pytest:dut/dog/dv/test_dog_pkg.py::test_counts_and_widths
+  also:
+  - regress:uvm_dog_smoke.DogSmokeTest
+  - regress:uvm_dog_smoke.DogBackToBackTest
+  - regress:uvm_dog_smoke.DogLongGapTest
+  - regress:uvm_dog_smoke.DogRandomIdleTest
+  - regress:uvm_dog_smoke.DogEarlySofTest
+  - regress:uvm_dog_smoke.DogResetTest
+  - pytest:uvm_env/env/tests_pytest/test_dog_env.py::test_pyuvm_test_passes
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_fault_is_reported
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_discrepancy_is_reported
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_equal_layers_pass
+  - regress:uvm_dog.DogMixTest
+  - regress:uvm_dog.DogRandomIdleLongTest
+  - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_144x80_robustness
+  - pytest:dut/dog/dv/test_dog_harness.py::test_vga
+  - pytest:dut/dog/dv/test_dog_harness.py::test_full_size
+  - pytest:dut/dog/dv/test_dog_harness.py::test_aspect_extremes
+  - pytest:siftqual/tests/test_sim_capture.py::test_every_pyramid_layer_equals_the_model
+  - pytest:uvm_env/agents/tests/test_dog_transport.py::test_all_streams_decode_and_assemble
 - id: REQ-DOG-2
   tests:
   - pytest:uvm_env/model/tests/test_pyramid.py::test_real_image_every_layer
   - pytest:uvm_env/model/tests/test_pyramid.py::test_extreme_images_every_layer
   - pytest:uvm_env/model/tests/test_pyramid.py::test_value_ranges
   - pytest:uvm_env/model/tests/test_spec_tables.py::test_octave_layer_counts_and_scale
+  - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_small
+  - pytest:dut/dog/dv/test_dog_harness.py::test_harness_small
+  - pytest:dut/dog/dv/test_dog_pkg.py::test_counts_and_widths
+  also:
+  - regress:uvm_dog_smoke.DogSmokeTest
+  - regress:uvm_dog_smoke.DogBackToBackTest
+  - regress:uvm_dog_smoke.DogLongGapTest
+  - regress:uvm_dog_smoke.DogRandomIdleTest
+  - regress:uvm_dog_smoke.DogEarlySofTest
+  - regress:uvm_dog_smoke.DogResetTest
+  - pytest:uvm_env/env/tests_pytest/test_dog_env.py::test_pyuvm_test_passes
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_fault_is_reported
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_discrepancy_is_reported
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_equal_layers_pass
+  - regress:uvm_dog.DogMixTest
+  - regress:uvm_dog.DogRandomIdleLongTest
+  - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_144x80_robustness
+  - pytest:dut/dog/dv/test_dog_harness.py::test_vga
+  - pytest:dut/dog/dv/test_dog_harness.py::test_full_size
+  - pytest:dut/dog/dv/test_dog_harness.py::test_aspect_extremes
+  - pytest:siftqual/tests/test_sim_capture.py::test_every_pyramid_layer_equals_the_model
+  - pytest:uvm_env/agents/tests/test_dog_transport.py::test_all_streams_decode_and_assemble
 - id: REQ-DOG-3
   tests:
   - pytest:uvm_env/model/tests/test_pyramid.py::test_real_image_every_layer
   - pytest:uvm_env/model/tests/test_pyramid.py::test_random_every_layer
   - pytest:uvm_env/model/tests/test_spec_tables.py::test_kernel_table_equals_constants
   - pytest:uvm_env/model/tests/test_spec_tables.py::test_kernel_taps_from_the_stated_formula
+  - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_small
+  - pytest:dut/dog/dv/test_dog_harness.py::test_harness_small
+  - pytest:dut/dog/dv/test_dog_blur.py::test_dog_blur
+  - pytest:dut/dog/dv/test_dog_mac.py::test_dog_mac
+  - pytest:dut/dog/dv/test_dog_pkg.py::test_kernels_equal_the_model
+  also:
+  - regress:uvm_dog_smoke.DogSmokeTest
+  - regress:uvm_dog_smoke.DogBackToBackTest
+  - regress:uvm_dog_smoke.DogLongGapTest
+  - regress:uvm_dog_smoke.DogRandomIdleTest
+  - regress:uvm_dog_smoke.DogEarlySofTest
+  - regress:uvm_dog_smoke.DogResetTest
+  - pytest:uvm_env/env/tests_pytest/test_dog_env.py::test_pyuvm_test_passes
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_fault_is_reported
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_discrepancy_is_reported
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_equal_layers_pass
+  - regress:uvm_dog.DogMixTest
+  - regress:uvm_dog.DogRandomIdleLongTest
+  - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_144x80_robustness
+  - pytest:dut/dog/dv/test_dog_harness.py::test_vga
+  - pytest:dut/dog/dv/test_dog_harness.py::test_full_size
+  - pytest:dut/dog/dv/test_dog_harness.py::test_aspect_extremes
+  - pytest:siftqual/tests/test_sim_capture.py::test_every_pyramid_layer_equals_the_model
 - id: REQ-DOG-4
   tests:
   - pytest:uvm_env/model/tests/test_pipeline.py::test_chain_against_independent_oracles
@@ -273,12 +351,72 @@ requirements:
   - pytest:uvm_env/model/tests/test_pyramid.py::test_random_every_layer
   - pytest:uvm_env/model/tests/test_pyramid.py::test_extreme_images_every_layer
   - pytest:uvm_env/model/tests/test_pyramid.py::test_tiny_octaves_kernel_wider_than_image
+  - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_small
+  - pytest:dut/dog/dv/test_dog_harness.py::test_harness_small
+  - pytest:dut/dog/dv/test_dog_blur.py::test_dog_blur
+  - pytest:dut/dog/dv/test_dog_mac.py::test_dog_mac
+  - pytest:dut/dog/dv/test_dog_ring.py::test_dog_ring
+  - pytest:dut/dog/dv/test_dog_pkg.py::test_shifts_equal_the_model
+  - pytest:dut/dog/dv/test_dog_check.py::test_a_fault_is_named
+  also:
+  - regress:uvm_dog_smoke.DogSmokeTest
+  - regress:uvm_dog_smoke.DogBackToBackTest
+  - regress:uvm_dog_smoke.DogLongGapTest
+  - regress:uvm_dog_smoke.DogRandomIdleTest
+  - regress:uvm_dog_smoke.DogEarlySofTest
+  - regress:uvm_dog_smoke.DogResetTest
+  - pytest:uvm_env/env/tests_pytest/test_dog_env.py::test_pyuvm_test_passes
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_fault_is_reported
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_discrepancy_is_reported
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_equal_layers_pass
+  - regress:uvm_dog.DogMixTest
+  - regress:uvm_dog.DogRandomIdleLongTest
+  - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_144x80_robustness
+  - pytest:dut/dog/dv/test_dog_harness.py::test_vga
+  - pytest:dut/dog/dv/test_dog_harness.py::test_full_size
+  - pytest:dut/dog/dv/test_dog_harness.py::test_aspect_extremes
+  - pytest:siftqual/tests/test_sim_capture.py::test_every_pyramid_layer_equals_the_model
+  - pytest:siftqual/tests/test_sim_capture.py::test_a_differing_layer_exits_1_naming_it
 - id: REQ-DOG-5
   tests:
   - pytest:uvm_env/model/tests/test_pyramid.py::test_real_image_every_layer
   - pytest:uvm_env/model/tests/test_pyramid.py::test_random_every_layer
   - pytest:uvm_env/model/tests/test_pyramid.py::test_tiny_octaves_kernel_wider_than_image
   - pytest:uvm_env/model/tests/test_pyramid.py::test_octave_geometry_and_decimation
+  - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_small
+  - pytest:dut/dog/dv/test_dog_harness.py::test_harness_small
+  also:
+  - regress:uvm_dog_smoke.DogSmokeTest
+  - regress:uvm_dog_smoke.DogBackToBackTest
+  - regress:uvm_dog_smoke.DogLongGapTest
+  - regress:uvm_dog_smoke.DogRandomIdleTest
+  - regress:uvm_dog_smoke.DogEarlySofTest
+  - regress:uvm_dog_smoke.DogResetTest
+  - pytest:uvm_env/env/tests_pytest/test_dog_env.py::test_pyuvm_test_passes
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_fault_is_reported
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_discrepancy_is_reported
+  - pytest:uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_equal_layers_pass
+  - regress:uvm_dog.DogMixTest
+  - regress:uvm_dog.DogRandomIdleLongTest
+  - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_144x80_robustness
+  - pytest:dut/dog/dv/test_dog_harness.py::test_vga
+  - pytest:dut/dog/dv/test_dog_harness.py::test_full_size
+  - pytest:dut/dog/dv/test_dog_harness.py::test_aspect_extremes
+  - pytest:siftqual/tests/test_sim_capture.py::test_every_pyramid_layer_equals_the_model
+- id: REQ-DOG-6
+  tests:
+  - pytest:uvm_env/model/tests/test_pyramid.py::test_a_frame_pyramid_depends_on_itself_only
+  - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_small
+  - pytest:dut/dog/dv/test_dog_harness.py::test_harness_small
+  also:
+  - regress:uvm_dog_smoke.DogBackToBackTest
+  - regress:uvm_dog_smoke.DogEarlySofTest
+  - regress:uvm_dog_smoke.DogResetTest
+  - regress:uvm_dog_smoke.DogRandomIdleTest
+  - regress:uvm_dog.DogMixTest
+  - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_144x80_robustness
+  - pytest:dut/dog/dv/test_dog_harness.py::test_full_size
+  - pytest:siftqual/tests/test_sim_capture.py::test_every_pyramid_layer_equals_the_model
 - id: REQ-KP-1
   tests:
   - pytest:uvm_env/model/tests/test_detect.py::test_margin
@@ -869,3 +1007,13 @@ requirements:
   also:
   - pytest:fault_injection/tests/test_frontend_sites.py::test_frontend_sites
   - pytest:fault_injection/tests/test_frontend_campaign.py::test_known_outcomes
+- id: REQ-FI-9
+  tests:
+  - pytest:fault_injection/tests/test_dog_classify.py::test_effect_and_outcome
+  - pytest:fault_injection/tests/test_dog_classify.py::test_keypoint_level
+  also:
+  - pytest:fault_injection/tests/test_dog_campaign.py::test_known_outcomes
+  - pytest:fault_injection/tests/test_dog_sites.py::test_every_ring_slot_is_a_site
+  - pytest:fault_injection/tests/test_dog_sites.py::test_shift_and_pipeline_registers
+  - pytest:fault_injection/tests/test_dog_campaign.py::test_early_decisions_equal_full_runs
+  - pytest:fault_injection/tests/test_dog_campaign.py::test_small_campaign

@@ -136,8 +136,16 @@ TOP_CORES = {
 
 def top_sources(top: str) -> list[Path]:
     """The RTL files behind ``top``, from its core file; any other module (a block
-    inside a core, e.g. ``match_bank_ram``) is looked up in the matching core's."""
-    return manifest.sources(TOP_CORES.get(top, manifest.MATCH_TOP))
+    inside a core, e.g. ``match_bank_ram`` or ``dog_ring``) from the first of
+    :data:`TOP_CORES` whose sources hold a file named after it, else the matching
+    core's."""
+    if top in TOP_CORES:
+        return manifest.sources(TOP_CORES[top])
+    for core in TOP_CORES.values():
+        files = manifest.sources(core)
+        if any(f.name == f"{top}.sv" for f in files):
+            return files
+    return manifest.sources(manifest.MATCH_TOP)
 
 
 #: LimitMax of ``--quick``: small enough for ``make qualify``.  The run time

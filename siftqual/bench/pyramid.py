@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from siftqual.dut.dog.dv.dog_harness import Result
+from siftqual.dut.dog.dv.dog_harness import Result, build
 from siftqual.dut.dog.dv.dog_run import run_grey
 from siftqual.ground.paths import REPO_ROOT
 from siftqual.uvm_env.camera.capture import builtin_image
@@ -76,6 +76,7 @@ def _frame_period(res: Result) -> float:
 def measure(width: int = 2048, height: int = 1088) -> list[PyramidFigure]:
     """Every workload at ``width`` x ``height``."""
     frames = greys(width, height)
+    build(width, height)  # outside the timed runs
     out: list[PyramidFigure] = []
     for name, idle in WORKLOADS:
         work = REPO_ROOT / "build" / "bench" / f"pyramid-{width}x{height}-{idle}"

@@ -83,6 +83,23 @@ def test_bank_ram_maps_to_ramb36(work: Path) -> None:
     assert r.bram == 50 and r.bram18 == 50
 
 
+def test_pyramid_line_buffers_map_to_block_ram(work: Path) -> None:
+    """REQ-SYS-2, REQ-DOG-4: a pyramid ring slot (one 2048 x 12 row of a blur's
+    vertical pass) is one RAMB36E1 on the XC7K410T and one NX_RAM on the
+    NG-Ultra, an 8-bit one (K_init's) one RAMB18E1, with no fabric around the
+    array: the ring never reads a column in the cycle it writes it."""
+    k7 = synthesize(parameters={"Width": 12, "Depth": 2048, "NSlots": 2}, top="dog_ring", work=work)
+    assert k7.cells.get("RAMB36E1") == 2 and k7.ram_fabric_ff == 0 and k7.ff == 0
+    grey = synthesize(
+        parameters={"Width": 8, "Depth": 2048, "NSlots": 2}, top="dog_ring", work=work / "grey"
+    )
+    assert grey.cells.get("RAMB18E1") == 2 and grey.ram_fabric_ff == 0
+    nx = synthesize(
+        "ng-ultra", {"Width": 12, "Depth": 2048, "NSlots": 2}, top="dog_ring", work=work / "nx"
+    )
+    assert nx.cells.get("NX_RAM") == 2 and nx.ram_fabric_ff == 0 and nx.ff == 0
+
+
 @pytest.mark.slow  # a bank RAM on NG-Ultra: minutes of Yosys
 def test_bank_ram_maps_to_nx_ram_with_read_first_in_fabric(work: Path) -> None:
     """REQ-SYS-2: synth_nanoxplore -family ultra puts the array in NX_RAM blocks
