@@ -47,6 +47,7 @@ def campaign(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]
     return r
 
 
+@pytest.mark.slow  # two harness builds (2 to 6 min cold): the nightly set
 def test_golden_run_is_the_model(dog: DogBuilt, tmp_path: Path) -> None:
     """The injection harness's golden run delivers every layer of every frame as the
     model computes it, and both builds agree on it (REQ-FI-3, REQ-FI-4, REQ-DOG-1..5)."""
@@ -67,6 +68,7 @@ def _pairs(acc: list[tuple[int, str]], first: str, then: str) -> list[int]:
     return [e for (e, k), (_, k2) in itertools.pairwise(acc) if (k, k2) == (first, then)]
 
 
+@pytest.mark.slow  # two harness builds (2 to 6 min cold): the nightly set
 def test_known_outcomes(dog: DogBuilt, tmp_path: Path) -> None:
     """masked, latent, layer corruption with changed keypoints, a flagged (abandoned)
     frame, a stream error, a single DoG value, and the watchdog, each from a fault
@@ -122,6 +124,7 @@ def test_known_outcomes(dog: DogBuilt, tmp_path: Path) -> None:
     assert (hang.status, classify(hang)) == ("hang", Outcome.HANG)
 
 
+@pytest.mark.slow  # two harness builds (2 to 6 min cold): the nightly set
 def test_early_decisions_equal_full_runs(dog: DogBuilt, tmp_path: Path) -> None:
     """Checkpoint and RAM-trace decisions, and the golden future taken at a converged
     checkpoint after outputs differed, give the outcome, the layer-level and the
@@ -158,6 +161,7 @@ def _rows(db: Path) -> list[tuple]:
         con.close()
 
 
+@pytest.mark.slow  # two harness builds (2 to 6 min cold): the nightly set
 def test_small_campaign(dog: DogBuilt, tmp_path: Path) -> None:
     """20 injections end to end, twice with one seed (the command with two harness
     processes, then in process with one): the same faults and outcomes; masked and
@@ -198,6 +202,7 @@ def test_small_campaign(dog: DogBuilt, tmp_path: Path) -> None:
     assert st["failure"]["k"] == sum(1 for row in rows if row[4] not in ("masked", "latent"))
 
 
+@pytest.mark.slow  # two harness builds (2 to 6 min cold): the nightly set
 def test_class_selection_and_replay(dog: DogBuilt, tmp_path: Path) -> None:
     """--sites control draws only control flops; a fault list of pyramid sites replays
     with the outcomes its faults must have (REQ-FI-2, REQ-FI-9)."""
