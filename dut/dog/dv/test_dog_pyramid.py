@@ -206,19 +206,15 @@ async def no_frame_open(dut) -> None:  # noqa: ANN001
 
 
 def test_dog_pyramid_small() -> None:
-    """REQ-DOG-1..6, REQ-SYS-1, REQ-SYS-2: every test at 128x64, the patterns at 144x80."""
-    p128, p144 = SMALL
-    for p in SMALL:
-        ddv.prepare_photos(p["W"], p["H"])
+    """REQ-DOG-1..6, REQ-SYS-1, REQ-SYS-2: every test at 128x64, the smallest legal size."""
+    p128 = SMALL[0]
+    ddv.prepare_photos(p128["W"], p128["H"])
     build.run(TOP, SRCS, "test_dog_pyramid", DV, p128, n_tests=len(TESTS))
-    build.run(TOP, SRCS, "test_dog_pyramid", DV, p144, testcase=TESTS[0], n_tests=1)
 
 
-@pytest.mark.slow
+@pytest.mark.slow  # a second build: the nightly set
 def test_dog_pyramid_144x80_robustness() -> None:
-    """REQ-DOG-1..6, REQ-SYS-2: idle, early s_sof_i, resets and stray pixels at 144x80 too."""
+    """REQ-DOG-1..6, REQ-SYS-2: every test at 144x80 too (widths and heights not powers of two)."""
     p = SMALL[1]
     ddv.prepare_photos(p["W"], p["H"])
-    build.run(
-        TOP, SRCS, "test_dog_pyramid", DV, p, testcase=list(TESTS[1:]), n_tests=len(TESTS) - 1
-    )
+    build.run(TOP, SRCS, "test_dog_pyramid", DV, p, n_tests=len(TESTS))
