@@ -16,15 +16,15 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from siftqual.ground.paths import REPO_ROOT
-from siftqual.ground.toolchain import run_verilator, verilator_env
+from siftqual.ground.toolchain import SIM_CHECK_ARGS, run_verilator, verilator_env
 
 #: cocotb's runner always passes --public-flat-rw; the tests touch only the
 #: top's ports, so the flag is taken back (a control file opens the ports)
-#: and Verilator keeps optimising the internals.  ``--assert`` checks the
-#: RTL's assertions in every test (a failed one stops the simulation, so the
-#: test fails); an illegal parameter's elaboration ``$fatal`` stays an error
-#: despite ``-Wno-fatal``.
-BUILD_ARGS = ("--no-public-flat-rw", "-Wno-fatal", "-Werror-USERFATAL", "--assert", "-O3")
+#: and Verilator keeps optimising the internals.  :data:`SIM_CHECK_ARGS`: the
+#: RTL's assertions run in every test (a failed one stops the simulation, so
+#: the test fails), and an illegal parameter's elaboration ``$fatal`` fails the
+#: build.  The regression (uvm_env/regress/jobs.py) builds with the same list.
+BUILD_ARGS = ("--no-public-flat-rw", *SIM_CHECK_ARGS, "-O3")
 
 
 def ports_vlt(build_dir: Path, toplevel: str) -> Path:

@@ -18,7 +18,7 @@ from typing import Any
 from siftqual.ground import sources as manifest
 from siftqual.ground.cocotb_build import build_lock
 from siftqual.ground.paths import REPO_ROOT
-from siftqual.ground.toolchain import verilator_env, verilator_version
+from siftqual.ground.toolchain import SIM_CHECK_ARGS, verilator_env, verilator_version
 
 HERE = Path(__file__).resolve().parent
 TB_TOP = "match_tb_top"
@@ -29,7 +29,8 @@ BUILD_ROOT = REPO_ROOT / "build" / "sim"
 #: The tb top's signals Python may touch (the rest stays optimised).
 VPI_SIGNALS = ("clk_i", "rst_ni", "cycles", "frames_done", "reads_done", "src_empty")
 
-#: Same optimisation as siftqual.dut.match.dv.match_harness.build, plus --timing for the SV clock.
+#: Same optimisation as siftqual.dut.match.dv.match_harness.build, plus --timing for the SV
+#: clock, and the checks of every simulation build (assertions, parameter checks).
 BUILD_ARGS = [
     "--no-public-flat-rw",
     "--timing",
@@ -38,7 +39,7 @@ BUILD_ARGS = [
     "fast",
     "--x-initial",
     "fast",
-    "-Wno-fatal",
+    *SIM_CHECK_ARGS,
     "-CFLAGS",
     "-O2",
     # The wheel's verilated.mk was configured without coroutine flags, which

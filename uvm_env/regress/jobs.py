@@ -27,14 +27,16 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any
 
+from siftqual.ground.cocotb_build import BUILD_ARGS as COCOTB_BUILD_ARGS
 from siftqual.ground.cocotb_build import build_lock, ports_vlt
 from siftqual.ground.lifeline import PARENT_ENV
 from siftqual.ground.toolchain import verilator_env
 
 #: Environment variable the dut/match/dv tests read their build parameters from.
 PARAMS_ENV = "MATCH_DV_PARAMS"
-#: The ports-only VPI access the dv tests are written for (see dut/match/dv/match_dv.py).
-BUILD_ARGS = ["--no-public-flat-rw", "-Wno-fatal", "-O3"]
+#: The cocotb tests' build options (ports-only VPI access, the RTL's assertions, parameter
+#: checks that fail the build): a regression job simulates exactly what a block test does.
+BUILD_ARGS = list(COCOTB_BUILD_ARGS)
 #: A waves build adds FST tracing; cocotb's verilator.cpp opens dump.fst when VM_TRACE_FST.
 WAVES_ARGS = ["--trace-fst", "--trace-structs"]
 #: A coverage build: line (with branch points), toggle and user (SVA ``cover

@@ -22,7 +22,12 @@ from siftqual.ground.errors import SiftqualError
 from siftqual.ground.paths import REPO_ROOT
 from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, config_writes
 from siftqual.ground.sources import MATCH_TOP, cpp_sources, digest, include_dirs, sources
-from siftqual.ground.toolchain import verilator_env, verilator_executable, verilator_version
+from siftqual.ground.toolchain import (
+    PARAM_CHECK_ARGS,
+    verilator_env,
+    verilator_executable,
+    verilator_version,
+)
 from siftqual.ground.variants import parameters
 from siftqual.uvm_env.model.config import PipelineConfig
 from siftqual.uvm_env.model.match_core import Beat, beat_data
@@ -161,7 +166,7 @@ def verilator_command(
         "fast",
         "--x-initial",
         "fast",
-        "-Wno-fatal",
+        *PARAM_CHECK_ARGS,
         "--top-module",
         top,
         *(f"-G{k}={v}" for k, v in parameters),
