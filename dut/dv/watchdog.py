@@ -10,6 +10,15 @@ when the simulated time passes that deadline.  An exception in a background
 task fails the running cocotb test at once, so the test is marked failed
 with the watchdog's message and the next test starts.
 
+A deadline alone lets a stalled design run until it: a stimulus of 65,000
+beats has a bound of millions of cycles, minutes of wall time at the speed
+of a stalled simulation.  So a test whose design can push back (a ready
+that may stay low) also states a *progress* window
+(:func:`watch_progress`): a count of the beats the design took and gave
+must move within ``window`` cycles whenever work is pending, and a stall
+fails the test within two windows, whatever the stimulus length.  The check
+samples the count once a window, never per clock.
+
 Tests declare themselves with :func:`test` instead of ``cocotb.test``: it
 starts the test's watchdog with a setup bound, and fails a test that never
 stated the bound of its stimulus (:func:`expect`), so no test can run
@@ -56,6 +65,7 @@ class Watchdog:
         self.what = ""
         self.stated = False  #: a bound scaled to the stimulus was given
         self._task: cocotb.task.Task[None] | None = None
+        self._progress: cocotb.task.Task[None] | None = None
 
     def arm(self, cycles: int, what: str) -> None:
         """Deadline ``cycles`` clock periods from now, for the part of the test ``what``."""
@@ -71,10 +81,49 @@ class Watchdog:
         self.arm(cycles, what)
         self.stated = True
 
+    def watch_progress(
+        self,
+        probe: Callable[[], int],
+        window: int,
+        what: str,
+        busy: Callable[[], bool] | None = None,
+    ) -> None:
+        """Fail when ``probe()`` has not changed for ``window`` cycles while ``busy()``.
+
+        ``probe`` counts what the design did (beats accepted, frames delivered);
+        ``busy`` says that work is pending (beats queued, output still due), so an
+        idle design between streams is no stall.  Stating a new window replaces
+        the old one.  The count is sampled once a window: a stall fails after at
+        least one and at most two windows without progress.
+        """
+        if self._progress is not None and not self._progress.done():
+            self._progress.cancel()
+        self._progress = cocotb.start_soon(
+            self._watch_progress(probe, max(1, int(window)), what, busy)
+        )
+
+    async def _watch_progress(
+        self, probe: Callable[[], int], window: int, what: str, busy: Callable[[], bool] | None
+    ) -> None:
+        last = probe()
+        while True:
+            await Timer(window * self.period_ns, unit="ns")
+            now = probe()
+            if now == last and (busy is None or busy()):
+                cycles = int(get_sim_time(unit="ns")) // self.period_ns
+                raise WatchdogExpired(
+                    f"watchdog of {self.name}: no progress of {what} for {window} cycles "
+                    f"at cycle {cycles} (count {now}) with work pending: the design stalls"
+                )
+            last = now
+
     def stop(self) -> None:
-        """No deadline any more (the test is over)."""
+        """No deadline and no progress window any more (the test is over)."""
         self.deadline_ns = None
         self._cancel()
+        if self._progress is not None and not self._progress.done():
+            self._progress.cancel()
+        self._progress = None
 
     def _cancel(self) -> None:
         if self._task is not None and not self._task.done():
@@ -108,6 +157,13 @@ def current() -> Watchdog:
 def expect(cycles: int, what: str) -> None:
     """State the running test's bound: ``what`` must complete within ``cycles`` from now."""
     current().expect(cycles, what)
+
+
+def watch_progress(
+    probe: Callable[[], int], window: int, what: str, busy: Callable[[], bool] | None = None
+) -> None:
+    """State the running test's progress window (:meth:`Watchdog.watch_progress`)."""
+    current().watch_progress(probe, window, what, busy)
 
 
 TestFunc = Callable[[Any], Awaitable[None]]

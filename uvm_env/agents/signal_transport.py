@@ -51,6 +51,7 @@ class SignalKpSource:
         self._gap = 0
         self._pace = 0
         self._since = 0  # cycles since the last beat was accepted
+        self._taken = 0
         self._rng = random.Random(1)
         dut.kp_valid_i.value = 0
         cocotb.start_soon(self._loop())
@@ -71,6 +72,14 @@ class SignalKpSource:
         """At least ``cycles`` idle cycles after each accepted beat: a sparse source like
         the keypoint detector, which finds a keypoint far less often than every cycle."""
         self._pace = max(0, int(cycles))
+
+    def pending(self) -> int:
+        """Beats queued or offered, not yet accepted."""
+        return len(self._queue) + (self._cur is not None)
+
+    def accepted(self) -> int:
+        """Beats the DUT accepted since the source was made."""
+        return self._taken
 
     async def drained(self) -> None:
         """Until every queued beat has been accepted."""
@@ -102,6 +111,7 @@ class SignalKpSource:
             await FallingEdge(dut.clk_i)
             if ready and self._cur is not None:
                 self._accepted.put_nowait(self._cur)
+                self._taken += 1
                 self._cur = None
                 self._since = 0
                 if not self._queue:

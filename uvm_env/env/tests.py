@@ -20,7 +20,7 @@ import numpy as np
 from pyuvm import ConfigDB, uvm_test
 
 from siftqual.dut.dv import watchdog
-from siftqual.dut.match.dv.match_dv import stream_cycles
+from siftqual.dut.match.dv.match_dv import stream_timing
 from siftqual.ground.regmap import RESETS
 from siftqual.uvm_env.agents.transport import Transports
 from siftqual.uvm_env.model.config import PipelineConfig
@@ -134,11 +134,31 @@ class MatchBaseTest(uvm_test):
         )
         beats = [b for f in [*self.prev_frames, *frames] for b in f]
         self.prev_frames = list(frames)
-        cycles = stream_cycles(
+        timing = stream_timing(
             beats, worst, self.limit_max, self.ways, 1 - self.stall / 100, self.gap_percent / 100
         )
-        self.last_bound = watchdog.bound(cycles + per_beat * len(beats))
+        self.last_bound = watchdog.bound(timing.cycles + per_beat * len(beats))
         watchdog.expect(self.last_bound, f"{type(self).__name__} {what}: {len(beats)} beats")
+        # A stall (a ready that never rises) ends in a window or two, not at the bound:
+        # the longest stretch the model allows without a beat taken or a frame out, and
+        # never shorter than wait_idle's quiet reads, which name a missing frame better.
+        watchdog.watch_progress(
+            self._progress,
+            max(watchdog.bound(timing.quiet + per_beat), 2 * IDLE_WAIT_CYCLES),
+            f"{type(self).__name__} {what} (beats taken, frames out)",
+            self._work_pending,
+        )
+
+    def _frames_out(self) -> int:
+        return self.env.eth.monitor.count + self.tp.eth.pending()
+
+    def _progress(self) -> int:
+        """Beats the DUT took plus Ethernet frames it delivered."""
+        return self.tp.kp.accepted() + self._frames_out()
+
+    def _work_pending(self) -> bool:
+        """Beats still queued, or frames the model predicts that have not arrived."""
+        return self.tp.kp.pending() > 0 or self._frames_out() < self.env.predictor.expected
 
     async def send(self, name: str, frames: Frames, per_beat: int = 0) -> None:
         """Drive ``frames`` through the keypoint agent under a bound scaled to them."""

@@ -10,6 +10,7 @@ as ``siftqual.dut.match.dv.match_dv`` on both sides (pytest and cocotb).
 from __future__ import annotations
 
 import random
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -212,6 +213,65 @@ def budget_cycles(
     return out
 
 
+#: The longest Ethernet frame without FCS (REQ-TX-1): a packet's quiet stretch at the
+#: sink is bounded by it whatever payload limit the registers set.
+ETH_FRAME_MAX = 1514
+
+
+@dataclass(frozen=True)
+class StreamTiming:
+    """Watchdog bases of one stimulus (:func:`stream_timing`)."""
+
+    cycles: float  #: the whole stimulus: the base of the deadline
+    quiet: float  #: the longest stretch without a beat taken or a frame out
+
+
+def stream_timing(
+    beats: list[Beat],
+    cfg: PipelineConfig,
+    limit_max: int,
+    ways: int,
+    p_ready: float = 1.0,
+    gap: float = 0.0,
+) -> StreamTiming:
+    """Cycles match_top is expected to take for ``beats``, and its longest quiet stretch.
+
+    From the model's run of the stimulus (dut/match/README.md timing): two
+    cycles a beat and one more a candidate, at most a scan of the
+    feature_limit slots (``feature_limit + 1`` cycles more) for every candidate
+    once the bank is full, every held keypoint searched over the previous bank
+    after EOF (ceil(prev_count / P) + 10 cycles), input gaps stretching the
+    beats, and every output byte waiting for the sink's ``p_ready``.
+
+    ``quiet`` bounds a progress window: within a frame a candidate waits at
+    most a scan of the slots; after EOF the input waits while the held
+    keypoints search and the packets leave, so the longest stretch in which
+    match_top takes no beat and finishes no output frame is a frame's whole
+    search plus its longest packet at ``p_ready``.
+    """
+    core = MatchCore(cfg, feature_limit_max=limit_max)
+    core.feed_all(beats)
+    limit = core.cfg.feature_limit
+    slow_in = 1.0 - min(gap, 0.9)
+    slow_out = max(p_ready, 0.05)
+    cand = [f.tx.kp_in - f.tx.kp_suppressed for f in core.frames]
+    scan = sum(max(0, c - limit) * (limit + 1) for c in cand)
+    searches = [f.tx.kp_stored * (-(-f.tx.prev_stored // ways) + 10) for f in core.frames]
+    stream = 2 * len(beats) + sum(cand) + scan
+    out = sum(len(pkt) for f in core.frames for pkt in f.packets)
+    quiet = max(
+        (
+            s + max([ETH_FRAME_MAX, *(len(p) for p in f.packets)]) / slow_out
+            for s, f in zip(searches, core.frames, strict=True)
+        ),
+        default=0.0,
+    )
+    return StreamTiming(
+        cycles=(stream + sum(searches)) / slow_in + out / slow_out,
+        quiet=(limit + 2) / slow_in + quiet,
+    )
+
+
 def stream_cycles(
     beats: list[Beat],
     cfg: PipelineConfig,
@@ -220,24 +280,8 @@ def stream_cycles(
     p_ready: float = 1.0,
     gap: float = 0.0,
 ) -> float:
-    """Cycles match_top is expected to take for ``beats`` (the base of a watchdog bound).
-
-    From the model's run of the stimulus (dut/match/README.md timing): two
-    cycles a beat and one more a candidate, at most a scan of the
-    feature_limit slots (``feature_limit + 1`` cycles more) for every candidate
-    once the bank is full, every held keypoint searched over the previous bank
-    after EOF (ceil(prev_count / P) + 10 cycles), input gaps stretching the
-    beats, and every output byte waiting for the sink's ``p_ready``.
-    """
-    core = MatchCore(cfg, feature_limit_max=limit_max)
-    core.feed_all(beats)
-    limit = core.cfg.feature_limit
-    cand = [f.tx.kp_in - f.tx.kp_suppressed for f in core.frames]
-    scan = sum(max(0, c - limit) * (limit + 1) for c in cand)
-    search = sum(f.tx.kp_stored * (-(-f.tx.prev_stored // ways) + 10) for f in core.frames)
-    stream = 2 * len(beats) + sum(cand) + scan
-    out = sum(len(pkt) for f in core.frames for pkt in f.packets)
-    return (stream + search) / (1.0 - min(gap, 0.9)) + out / max(p_ready, 0.05)
+    """Cycles match_top is expected to take for ``beats`` (:func:`stream_timing`)."""
+    return stream_timing(beats, cfg, limit_max, ways, p_ready, gap).cycles
 
 
 def hw_variant() -> int:
