@@ -1,54 +1,16 @@
-"""Test tiers: which tests build or run RTL, in one place.
-
-``make test-fast`` runs the tests that build no RTL (the model, the codecs,
-the statistics, the report, the tooling's own logic) and one small RTL
-build; ``make test`` adds every test marked ``sim`` here; ``make test-slow``
-runs the ``slow`` ones (full 2048x1088 frames, long streams), which a test
-marks itself.  A test is ``sim`` when its file is listed below: it builds a
-Verilator model, runs a simulation or runs Yosys.  A new test file that
-builds RTL belongs in this list (the tiers of the README say why).
-"""
+"""Marks the test tiers of siftqual/ground/test_tiers.py on every collected test:
+``sim`` for the tests that build or run RTL, ``fast_rtl`` for the one small RTL
+build of ``make test-fast``."""
 
 from __future__ import annotations
 
-from fnmatch import fnmatch
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent
+from siftqual.ground.test_tiers import FAST_RTL, is_rtl_test
 
-#: Test files (or ``file::test`` nodes) that build or simulate RTL, or synthesize
-#: it: repository-relative globs.
-SIM_FILES = (
-    "dut/*",
-    "uvm_env/env/tests_pytest/test_env.py",
-    "uvm_env/env/tests_pytest/test_env_catches_bugs.py",
-    "uvm_env/env/tests_pytest/test_frontend_env.py",
-    "uvm_env/env/tests_pytest/test_frontend_env_catches_bugs.py",
-    "uvm_env/env/tests_pytest/test_dog_env.py",
-    "uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_fault_is_reported",
-    "uvm_env/fastpath/tests/*",
-    "uvm_env/regress/tests/*",
-    "fault_injection/tests/test_campaign.py",
-    "fault_injection/tests/test_injection.py",
-    "fault_injection/tests/test_known_outcomes.py",
-    "fault_injection/tests/test_sites.py",
-    "fault_injection/tests/test_frontend_sites.py",
-    "fault_injection/tests/test_frontend_campaign.py",
-    "fault_injection/tests/test_dog_sites.py",
-    "fault_injection/tests/test_dog_campaign.py",
-    "siftqual/coverage/tests/test_code.py",
-    "siftqual/tests/test_synth.py",
-    "siftqual/tests/test_sim.py",
-    "siftqual/tests/test_sim_capture.py",
-    "siftqual/tests/test_full_size.py",
-    "siftqual/tests/test_toolchain.py",
-    "siftqual/bench/tests/*",
-    "siftqual/coverage/tests/test_functional.py::test_a_real_pyuvm_run_writes_its_database",
-)
-#: The one small RTL build of ``make test-fast``: the toolchain works end to end.
-FAST_RTL = ("dut/prim/dv/test_prim_tmr_reg.py",)
+ROOT = Path(__file__).resolve().parent
 
 
 def _rel(item: pytest.Item) -> str:
@@ -59,11 +21,10 @@ def _rel(item: pytest.Item) -> str:
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Mark ``sim`` and ``fast_rtl`` from the lists above."""
+    """Mark ``sim`` and ``fast_rtl`` from the lists of siftqual.ground.test_tiers."""
     for item in items:
         rel = _rel(item)
-        node = f"{rel}::{item.name.split('[')[0]}"
-        if any(fnmatch(rel, g) or fnmatch(node, g) for g in SIM_FILES):
+        if is_rtl_test(rel, item.name):
             item.add_marker(pytest.mark.sim)
         if rel in FAST_RTL:
             item.add_marker(pytest.mark.fast_rtl)

@@ -17,7 +17,7 @@ STATUS_WORD = {
     "waived": "waived",
 }
 #: Where a requirement was verified (closure.json's level).
-LEVEL_WORD = {LEVEL_RTL: "RTL (regression)", LEVEL_MODEL: "model only", LEVEL_NONE: "no test run"}
+LEVEL_WORD = {LEVEL_RTL: "RTL", LEVEL_MODEL: "model only", LEVEL_NONE: "no test run"}
 
 
 def method(r: Requirement) -> str:
@@ -68,17 +68,17 @@ def build(ctx: Context, sec: Section) -> None:
             f"Source: {source}. Every requirement of dut/SPEC.md with its verification "
             "method (ECSS: test, analysis, review of design, inspection), the level it was "
             "verified at, the evidence (regression tests and coverpoints) and its status. "
-            "The level is RTL (regression) when a siftqual regress entry of it ran on the "
-            "RTL, model only when only pytest-level tests did (the reference model, unit "
-            "and tool tests): a model-only pass says nothing of RTL, and the front-end "
-            "stages upstream of the matching core have no RTL. 'pass with waivers': every "
+            "The level is RTL when a test of it that ran simulated or synthesized the RTL "
+            "(a siftqual regress entry, a cocotb test, a C++ harness, a synthesis), model "
+            "only when only tests of the reference model, codecs or tools did: a model-only "
+            "pass says nothing of RTL. 'pass with waivers': every "
             "test passed, and coverage holes are accepted by waivers; 'waived': the "
             "verification itself is waived."
         ),
         Para(
             "Status counts: "
             + ", ".join(f"{word(k)} {v}" for k, v in counts.items())
-            + ". Verified on RTL (regression): "
+            + ". Verified on RTL: "
             + f"{levels[LEVEL_RTL]}; on the model only: {levels[LEVEL_MODEL]}; "
             + f"no test run: {levels[LEVEL_NONE]}."
         ),

@@ -404,20 +404,20 @@ def _row(html: str, rid: str) -> str:
 
 
 def test_level_and_waiver_statuses_in_the_matrix(passing):
-    """A front-end requirement (no RTL) reads 'model only', a matching-core one
-    'RTL (regression)'; a pass with coverage holes waived reads 'pass with waivers',
+    """A requirement with only model tests reads 'model only', one with a regress entry
+    'RTL'; a pass with coverage holes waived reads 'pass with waivers',
     is no open item, and keeps the verdict a pass."""
     _, out, summary = passing
     html = (out / "report.html").read_text()
     assert "model only" in _row(html, "REQ-RX-1") and "model only" in _row(html, "REQ-DOG-1")
-    assert "RTL (regression)" not in _row(html, "REQ-BAYER-1")
-    assert "RTL (regression)" in _row(html, "REQ-MATCH-1")
+    assert "<td>RTL</td>" not in _row(html, "REQ-BAYER-1")
+    assert "<td>RTL</td>" in _row(html, "REQ-MATCH-1")
     assert "pass with waivers" in _row(html, "REQ-MATCH-7")
     levels = summary["sections"]["requirements"]["levels"]
     n_core = sum(1 for rid, _ in spec_requirements() if rid.split("-")[1] in CORE)
     assert levels == {"rtl": n_core, "model": len(spec_requirements()) - n_core, "none": 0}
-    assert f"Verified on RTL (regression): {n_core}; on the model only:" in html
-    assert f"RTL (regression) {n_core}; model only {len(spec_requirements()) - n_core}" in html
+    assert f"Verified on RTL: {n_core}; on the model only:" in html
+    assert f"RTL {n_core}; model only {len(spec_requirements()) - n_core}" in html
     by = {r["id"]: r for r in summary["requirements"]}
     assert by["REQ-RX-1"]["level"] == "model" and by["REQ-MATCH-7"]["level"] == "rtl"
     assert not any(o["what"] == "REQ-MATCH-7" for o in summary["open_items"])

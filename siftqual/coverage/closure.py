@@ -13,8 +13,9 @@ Per requirement of the testplan (coverage/testplan.yaml, see testplan.py):
 * ``pass``        every test passed and every coverpoint is covered.
 
 ``level`` says where it was verified (testplan.verification_level): ``rtl``
-when a regress entry of it ran, ``model`` when only pytest-level tests did,
-``none`` when no test of it ran.
+when a test of it that ran simulated or synthesized the RTL (a regress entry,
+a cocotb test, a C++ harness, a synthesis), ``model`` when only tests of the
+model, codecs or tools did, ``none`` when no test of it ran.
 
 Tests are matched against JUnit testcases: ``regress:<entry>.<testcase>`` is a
 ``siftqual regress`` case of classname ``regress.<entry>`` named
@@ -44,6 +45,7 @@ from typing import Any
 
 from siftqual.ground.errors import SiftqualError
 
+from .modules import module_waiver, named_modules
 from .testplan import (
     LEVEL_NONE,
     Entry,
@@ -212,18 +214,25 @@ def closure(
         if e.id not in reqs:
             problems.append(f"the testplan names {e.id}, which dut/SPEC.md does not define")
 
-    if cdoc is not None:
-        # Every module the code coverage measured answers to some requirement: a
-        # module no coverpoint names would have holes that nobody reviews.
-        mapped = {c[5:] for e in entries for c in e.coverpoints if c.startswith("code:")}
-        for m in cdoc.get("modules", []):
-            if m.get("module") not in mapped:
-                problems.append(
-                    f"code coverage module {m.get('module')} is not a coverpoint of any "
-                    "requirement in the testplan"
-                )
     holes: dict[tuple[str, str], dict[str, Any]] = {}
     used: set[int] = set()
+    if cdoc is not None:
+        # Every module the code coverage measured answers to some requirement: a
+        # module no coverpoint names would have holes that nobody reviews (or a
+        # module waiver, ``code:<module>``, keeps it out with its rationale).
+        mapped = named_modules(entries)
+        for m in cdoc.get("modules", []):
+            name = str(m.get("module"))
+            if name in mapped:
+                continue
+            w = module_waiver(name, good_waivers)
+            if w is not None:
+                used.add(id(w))
+                continue
+            problems.append(
+                f"code coverage module {name} is not a coverpoint of any requirement in "
+                "the testplan"
+            )
     out_reqs = []
     for rid, title in reqs.items():
         e = by_id.get(rid)

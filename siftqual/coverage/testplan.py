@@ -20,11 +20,14 @@ the development regression (``make test``, nightly regress entries): their
 results count when given (a failure fails the requirement), their absence
 does not.
 
-The level a test verifies at follows from its kind: a ``regress:`` entry
-simulates the RTL in the regression (``siftqual regress``), a ``pytest:``
-test (also ``synth:`` and ``lint:``) is a model, unit or tool-level test.
-A requirement none of whose run tests is a regress entry is verified on the
-model only (:func:`verification_level`).
+The level a test verifies at is where its evidence came from: a ``regress:``
+entry simulates the RTL in the regression (``siftqual regress``); a
+``pytest:`` test (also ``synth:`` and ``lint:``) verifies the RTL when it
+builds, simulates or synthesizes it (a cocotb test, a C++ harness, a Yosys
+run: the ``sim`` tier of siftqual/ground/test_tiers.py, the one list that
+also decides ``make test-fast``), and the model, the codecs or the tools
+otherwise.  A requirement none of whose run tests touched the RTL is
+verified on the model only (:func:`verification_level`).
 
 ``synth:<test>`` stands for ``pytest:siftqual/tests/test_synth.py::<test>`` and
 ``lint:<path>`` for ``pytest:<path>::test_lint`` (the synthesis and Verilator
@@ -50,6 +53,7 @@ import yaml
 
 from siftqual.ground.errors import SiftqualError
 from siftqual.ground.paths import REPO_ROOT
+from siftqual.ground.test_tiers import is_rtl_test
 
 SPEC = REPO_ROOT / "dut" / "SPEC.md"
 TESTPLAN = REPO_ROOT / "coverage" / "testplan.yaml"
@@ -95,14 +99,19 @@ def normalise_test(ref: str) -> str:
 
 
 #: Verification levels of a requirement (closure.json's ``level``).
-LEVEL_RTL = "rtl"  #: a regress entry of it ran: the RTL in the regression
-LEVEL_MODEL = "model"  #: only pytest-level tests of it ran
+LEVEL_RTL = "rtl"  #: a test of it that ran simulated (or synthesized) the RTL
+LEVEL_MODEL = "model"  #: only tests of the model, codecs or tools ran
 LEVEL_NONE = "none"  #: no test of it ran
 
 
 def level_of_test(ref: str) -> str:
-    """``rtl`` for a regress entry, ``model`` for any other (normalised) test reference."""
-    return LEVEL_RTL if ref.startswith("regress:") else LEVEL_MODEL
+    """``rtl`` for a regress entry or an RTL pytest test (:func:`is_rtl_test`), ``model``
+    for any other (normalised) test reference."""
+    if ref.startswith("regress:"):
+        return LEVEL_RTL
+    path, _, rest = ref.removeprefix("pytest:").partition("::")
+    name = rest.split("::")[-1]
+    return LEVEL_RTL if is_rtl_test(path, name) else LEVEL_MODEL
 
 
 def verification_level(tests: list[tuple[str, str]]) -> str:

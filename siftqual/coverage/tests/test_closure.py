@@ -242,31 +242,103 @@ def test_waived_test_waives_the_requirement(consistent: dict[str, Path]) -> None
     assert by["REQ-SYS-3"]["status"] == "pass"
 
 
-def test_level_is_rtl_only_when_a_regress_entry_ran(consistent: dict[str, Path]) -> None:
-    """REQ-MATCH-6 has regress entries (rtl); REQ-RX-1 only pytest tests (model); a
-    requirement whose tests did not run was verified at no level."""
+def test_level_is_rtl_when_a_test_of_it_ran_on_the_rtl(consistent: dict[str, Path]) -> None:
+    """REQ-MATCH-6 and REQ-RX-1 have regress entries (rtl); a requirement whose run tests
+    are all model tests reads model; one whose tests did not run was verified at no
+    level."""
     rc, doc = _run(consistent)
     assert rc == 0
     by = {r["id"]: r for r in doc["requirements"]}
     assert by["REQ-MATCH-6"]["level"] == "rtl"
-    assert by["REQ-RX-1"]["level"] == "model"
+    assert by["REQ-RX-1"]["level"] == "rtl"
     entries = load_testplan(TESTPLAN)
+    model_only = [
+        e.id for e in entries if e.tests and all(level_of_test(t) == "model" for t in e.tests)
+    ]
+    assert model_only, "no requirement with model tests only left to check"
+    assert all(by[rid]["level"] == "model" for rid in model_only)
     m6 = next(e for e in entries if e.id == "REQ-MATCH-6")
-    regress = {t for t in [*m6.tests, *m6.also] if t.startswith("regress:")}
-    tests = sorted({t for e in entries for t in e.tests} - regress)
+    rtl = {t for t in [*m6.tests, *m6.also] if level_of_test(t) == "rtl"}
+    tests = sorted({t for e in entries for t in e.tests} - rtl)
     rc, doc = _run(consistent, junit=_junit(consistent["dir"] / "j4.xml", tests))
     by = {r["id"]: r for r in doc["requirements"]}
-    assert by["REQ-MATCH-6"]["level"] == ("model" if set(m6.tests) - regress else "none")
+    assert by["REQ-MATCH-6"]["level"] == ("model" if set(m6.tests) - rtl else "none")
     rx1 = next(e for e in entries if e.id == "REQ-RX-1")
-    tests = sorted({t for e in entries for t in e.tests} - set(rx1.tests))
+    tests = sorted({t for e in entries for t in e.tests} - set(rx1.tests) - set(rx1.also))
     rc, doc = _run(consistent, junit=_junit(consistent["dir"] / "j5.xml", tests))
     assert {r["id"]: r for r in doc["requirements"]}["REQ-RX-1"]["level"] == "none"
 
 
+#: A small closure input: one requirement per kind of evidence (REQ-SYS-1's numbering).
+SMALL_SPEC = """# A SPEC of four requirements
+
+**REQ-SYS-1** verified by a regression entry of the RTL.
+
+**REQ-SYS-2** verified by a cocotb test of the RTL run under pytest.
+
+**REQ-SYS-3** verified by a test of the reference model.
+
+**REQ-SYS-4** verified by a test that did not run.
+"""
+SMALL_TESTS = {
+    "REQ-SYS-1": "regress:engine.ties",
+    "REQ-SYS-2": "pytest:dut/rx/dv/test_gvsp_rx.py::test_gvsp_rx",
+    "REQ-SYS-3": "pytest:uvm_env/model/tests/test_pipeline.py::test_legal_sizes",
+    "REQ-SYS-4": "pytest:dut/dog/dv/test_dog_harness.py::test_harness_small",
+}
+
+
+def test_level_on_a_small_closure_input(tmp_path: Path) -> None:
+    """REQ-SYS-1: the level says where each requirement was verified: a regress entry and a
+    cocotb test under pytest are RTL, a model test is model only, a test that did not run
+    (or only skipped) verifies nothing; a skipped RTL test leaves a model test's level."""
+    spec = tmp_path / "SPEC.md"
+    spec.write_text(SMALL_SPEC)
+    plan = tmp_path / "plan.yaml"
+    plan.write_text(
+        yaml.safe_dump({"requirements": [{"id": r, "tests": [t]} for r, t in SMALL_TESTS.items()]})
+    )
+    ran = [t for r, t in SMALL_TESTS.items() if r != "REQ-SYS-4"]
+    doc = closure(plan, [_junit(tmp_path / "j.xml", ran)], spec=spec)
+    levels = {r["id"]: r["level"] for r in doc["requirements"]}
+    assert levels == {
+        "REQ-SYS-1": "rtl",
+        "REQ-SYS-2": "rtl",
+        "REQ-SYS-3": "model",
+        "REQ-SYS-4": "none",
+    }
+    # The same requirement with an RTL test skipped and a model test passed: model only.
+    plan.write_text(
+        yaml.safe_dump(
+            {
+                "requirements": [
+                    {
+                        "id": "REQ-SYS-1",
+                        "tests": [SMALL_TESTS["REQ-SYS-2"], SMALL_TESTS["REQ-SYS-3"]],
+                    }
+                ]
+            }
+        )
+    )
+    spec.write_text("**REQ-SYS-1** one requirement\n")
+    junit = _junit(
+        tmp_path / "k.xml",
+        [SMALL_TESTS["REQ-SYS-2"], SMALL_TESTS["REQ-SYS-3"]],
+        {SMALL_TESTS["REQ-SYS-2"]: "skipped"},
+    )
+    (req,) = closure(plan, [junit], spec=spec)["requirements"]
+    assert req["level"] == "model"
+
+
 def test_verification_level_rules() -> None:
-    """A failed regress entry still verified at RTL; skipped and not run count nothing."""
+    """A failed regress entry still verified at RTL; skipped and not run count nothing;
+    a pytest test is RTL evidence when it builds or simulates the RTL (the sim tier)."""
     rtl, model = "regress:engine.ties", "pytest:a/test_b.py::test_c"
     assert level_of_test(rtl) == "rtl" and level_of_test(model) == "model"
+    assert level_of_test("pytest:dut/rx/dv/test_gvsp_rx.py::test_gvsp_rx") == "rtl"
+    assert level_of_test(normalise_test("lint:dut/dog/dv/test_dog_lint.py")) == "rtl"
+    assert level_of_test(normalise_test("synth:test_bank_ram_maps_to_ramb36")) == "rtl"
+    assert level_of_test("pytest:uvm_env/model/tests/test_pipeline.py::test_legal_sizes") == "model"
     assert verification_level([(rtl, "fail"), (model, "pass")]) == "rtl"
     assert verification_level([(rtl, "skipped"), (model, "pass")]) == "model"
     assert verification_level([(rtl, "not_run"), (model, "not_run")]) == "none"
@@ -327,6 +399,14 @@ def test_module_no_requirement_maps_fails(consistent: dict[str, Path]) -> None:
     assert doc["problems"] == [
         "code coverage module stray_block is not a coverpoint of any requirement in the testplan"
     ]
+    # A module waiver (what: code:<module>) keeps it out, with its rationale.
+    waivers = consistent["dir"] / "w.yaml"
+    waivers.write_text(
+        "waivers:\n  - what: code:stray_*\n    rationale: a test bench module\n"
+        "    approved_by: verification lead\n"
+    )
+    rc, doc = _run(consistent, code=code_doc, waivers=waivers)
+    assert rc == 0 and doc["problems"] == [], doc["problems"]
 
 
 def test_waiver_without_rationale_is_rejected(consistent: dict[str, Path]) -> None:
@@ -388,16 +468,20 @@ def test_junit_matching_rules(tmp_path: Path) -> None:
         normalise_test("regress:no_testcase")
 
 
-def test_real_sample_junit_is_read(tmp_path: Path) -> None:
-    """REQ-MATCH-6: on the smoke regression's JUnit the engine corner test passes."""
-    sample = Path(__file__).resolve().parents[3] / "build/qualify-sample/regress-base/junit.xml"
-    if not sample.exists():
-        pytest.skip("no sample regression in build/")
-    doc = closure(TESTPLAN, [sample], spec=SPEC)
+def test_real_regression_junit_is_read(tmp_path: Path) -> None:
+    """REQ-MATCH-6: the JUnit of a real regression run (the engine's corner testcase on
+    its RTL, built here) is read: the testcase passes and verifies at RTL level."""
+    from siftqual.uvm_env.regress import cli as regress
+
+    out = tmp_path / "regress"
+    argv = ["--test", "engine", "--testcase", "threshold_and_ratio_corners", "--seed", "1"]
+    assert regress.main([*argv, "-j", "1", "--no-rerun", "--out", str(out)]) == 0
+    doc = closure(TESTPLAN, [out / "junit.xml"], spec=SPEC)
     r = next(r for r in doc["requirements"] if r["id"] == "REQ-MATCH-6")
     st = {t["id"]: t["status"] for t in r["tests"]}
     assert st["regress:engine.threshold_and_ratio_corners"] == "pass"
-    assert doc["closed"] is False  # no coverage given: holes
+    assert r["level"] == "rtl"
+    assert doc["closed"] is False  # the other tests did not run, no coverage given: holes
 
 
 def test_user_mistakes_are_one_line_exit_2(tmp_path: Path, capsys) -> None:
