@@ -1,10 +1,12 @@
-# Testplan of the matching core (siftqual coverage closure; format in
+# Testplan of the pipeline (siftqual coverage closure; format in
 # siftqual/coverage/testplan.py).  One entry per requirement of dut/SPEC.md, in SPEC order:
 #   tests:       regress:<testlist entry>.<cocotb testcase>   (JUnit of `siftqual regress`)
 #                pytest:<path>::<test>                        (JUnit of pytest --junitxml)
 #                synth:<test of siftqual/tests/test_synth.py>, lint:<dv test file> (RTL-structural)
 #   coverpoints: <covergroup>[.<coverpoint>[.<bin>]] of functional.json (siftqual coverage merge)
-#                code:<module> of the Verilator code coverage summary.json
+#                code:<module> of the Verilator code coverage summary.json: every module a
+#                test here builds is one (siftqual/coverage/modules.py checks it in make
+#                test-fast), or is kept out by a module waiver code:<module>
 # tests: the qualification evidence, every one run by `make qualify` (smoke regress
 # entries on both variants, the fast pytest suites, small cocotb block builds);
 # also: the development evidence of `make test` and the nightly regress profile,
@@ -64,9 +66,13 @@ requirements:
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
   - pytest:uvm_env/net/tests/test_packets.py::test_header_dataclasses_round_trip
   - pytest:uvm_env/net/tests/test_packets.py::test_unpack_rejects_non_udp
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_parse
 - id: REQ-RX-2
   tests:
   - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
@@ -74,9 +80,13 @@ requirements:
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_accepts_padding_options_short_udp_length_and_zero_checksum
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_udp_length_shorter_than_slot_fills
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_parse
 - id: REQ-RX-3
   tests:
   - pytest:uvm_env/camera/tests/test_camera.py::test_udp_checksum_off_and_other_port
@@ -84,9 +94,13 @@ requirements:
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
   - pytest:uvm_env/net/tests/test_packets.py::test_header_dataclasses_round_trip
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_parse
 - id: REQ-RX-4
   tests:
   - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
@@ -94,9 +108,13 @@ requirements:
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_accepts_padding_options_short_udp_length_and_zero_checksum
   - pytest:uvm_env/net/tests/test_checksum.py::test_rfc1071_example
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_parse
 - id: REQ-RX-5
   tests:
   - pytest:uvm_env/camera/tests/test_camera.py::test_udp_checksum_off_and_other_port
@@ -104,9 +122,13 @@ requirements:
   - pytest:uvm_env/camera/tests/test_faults.py::test_faults_on_a_stream_without_udp_checksums
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_hand_built_capture_1000_byte_payload_udp_checksum_zero
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_parse
 - id: REQ-RX-6
   tests:
   - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
@@ -114,9 +136,13 @@ requirements:
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
   - pytest:uvm_env/net/tests/test_packets.py::test_gvsp_header_bit_layout
   - pytest:uvm_env/net/tests/test_packets.py::test_gvsp_trailer_and_payload_layout
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_parse
 - id: REQ-RX-7
   tests:
   - pytest:siftqual/tests/test_cli.py::test_model_on_hand_built_capture
@@ -124,17 +150,25 @@ requirements:
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_duplicate_leader
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_bad_leader_opens_nothing_and_next_leader_recovers
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_unchecked_leader_fields
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_block
 - id: REQ-RX-8
   tests:
   - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_bad_leader_opens_nothing_and_next_leader_recovers
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_packets_without_leader
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_block
 - id: REQ-RX-9
   tests:
   - pytest:siftqual/tests/test_cli.py::test_model_on_hand_built_capture
@@ -142,18 +176,27 @@ requirements:
   - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_hand_built_capture_1000_byte_payload_udp_checksum_zero
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_slot_size_learned_when_packet_1_lost
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
+  - regress:uvm_frontend_smoke.FrontendSmokeTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_block
 - id: REQ-RX-10
   tests:
   - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_slot_size_learned_when_packet_1_lost
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_late_and_duplicate_payload
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_block
 - id: REQ-RX-11
   tests:
   - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
@@ -161,9 +204,13 @@ requirements:
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_udp_length_shorter_than_slot_fills
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_rx_max_payload_caps_slot
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_oversize_within_and_beyond_frame
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_block
 - id: REQ-RX-12
   tests:
   - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
@@ -171,58 +218,99 @@ requirements:
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_new_leader_closes_open_block
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_end_of_stream_closes_block
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_trailer_before_end_is_truncated
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
+  - regress:uvm_frontend_smoke.FrontendEosTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_block
 - id: REQ-RX-13
   tests:
   - pytest:siftqual/tests/test_cli.py::test_model_on_hand_built_capture
   - pytest:uvm_env/camera/tests/test_camera.py::test_receiver_reassembles_camera_stream
   - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_clean_blocks
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
+  - regress:uvm_frontend_smoke.FrontendSmokeTest
+  - regress:uvm_frontend_smoke.FrontendResetTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
   - pytest:siftqual/tests/test_full_size.py::test_full_size_stream
+  coverpoints:
+  - code:gvsp_rx_block
 - id: REQ-RX-14
   tests:
   - pytest:uvm_env/camera/tests/test_faults.py::test_flag_values_agree_with_receiver
   - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_block
 - id: REQ-RX-15
   tests:
   - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_clean_blocks
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_counters_saturate
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
+  - regress:uvm_frontend_smoke.FrontendResetTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_error_class_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx_faults.py::test_gvsp_rx_faults
+  coverpoints:
+  - code:gvsp_rx_cnt
 - id: REQ-RX-16
   tests:
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_mac_error_drops_the_frame_before_any_check
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
+  coverpoints:
+  - code:gvsp_rx
+  - code:frontend_top
 - id: REQ-RX-17
   tests:
   - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_end_of_stream_is_one_event_in_order
   - pytest:siftqual/tests/test_sim_capture.py::test_sim_capture_exits_0
+  - regress:uvm_frontend_smoke.FrontendErrorClassesTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
+  - regress:uvm_frontend_smoke.FrontendEosTest
+  coverpoints:
+  - code:gvsp_rx
 - id: REQ-RX-18
   tests:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_clean_capture_equals_model
   - pytest:dut/rx/dv/test_gvsp_rx.py::test_gvsp_rx
+  - regress:uvm_frontend_smoke.FrontendLineRateTest
+  - regress:uvm_frontend_smoke.FrontendPayloadDropTest
   also:
   - pytest:dut/frontend/dv/test_frontend_top.py::test_full_size_capture
   - pytest:uvm_env/env/tests_pytest/test_frontend_env.py::test_pyuvm_test_passes
+  coverpoints:
+  - code:gvsp_rx
+  - code:gvsp_rx_desc_q
+  - code:gvsp_rx_ram
 - id: REQ-RX-19
   tests:
   - pytest:dut/rx/dv/test_gvsp_rx.py::test_gvsp_rx
+  - regress:uvm_frontend_smoke.FrontendResetTest
+  coverpoints:
+  - code:gvsp_rx
 - id: REQ-BAYER-1
   tests:
   - pytest:uvm_env/camera/tests/test_fit_mosaic.py::test_mosaic_sampling
   - pytest:uvm_env/model/tests/test_demosaic.py::test_real_image_mosaic_equals_opencv
   - pytest:uvm_env/model/tests/test_demosaic.py::test_real_image_sites_keep_their_own_sample
   - pytest:uvm_env/model/tests/test_demosaic.py::test_tiny_mosaic_by_hand
+  - regress:uvm_frontend_smoke.FrontendSmokeTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
 - id: REQ-BAYER-2
   tests:
   - pytest:dut/bayer/dv/test_bayer_interp.py::test_bayer_interp
@@ -231,6 +319,10 @@ requirements:
   - pytest:uvm_env/model/tests/test_demosaic.py::test_real_image_mosaic_equals_opencv
   - pytest:uvm_env/model/tests/test_demosaic.py::test_real_image_sites_keep_their_own_sample
   - pytest:uvm_env/model/tests/test_demosaic.py::test_tiny_mosaic_by_hand
+  - regress:uvm_frontend_smoke.FrontendSmokeTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
+  coverpoints:
+  - code:bayer_interp
 - id: REQ-BAYER-3
   tests:
   - pytest:dut/bayer/dv/test_bayer_border.py::test_bayer_border
@@ -239,17 +331,29 @@ requirements:
   - pytest:uvm_env/model/tests/test_demosaic.py::test_real_image_mosaic_equals_opencv
   - pytest:uvm_env/model/tests/test_demosaic.py::test_tiny_mosaic_by_hand
   - pytest:uvm_env/model/tests/test_demosaic.py::test_border_rule
+  - regress:uvm_frontend_smoke.FrontendSmokeTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
+  coverpoints:
+  - code:bayer_border
 - id: REQ-BAYER-4
   tests:
   - pytest:siftqual/tests/test_cli.py::test_rgb_stage_is_the_rgb_output
   - pytest:uvm_env/model/tests/test_pipeline.py::test_chain_against_independent_oracles
   - pytest:uvm_env/model/tests/test_pipeline.py::test_rgb_is_an_output
+  - regress:uvm_frontend_smoke.FrontendSmokeTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
 - id: REQ-BAYER-5
   tests:
   - pytest:dut/bayer/dv/test_bayer_demosaic.py::test_bayer_demosaic_small
+  - regress:uvm_frontend_smoke.FrontendSmokeTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
   - pytest:dut/bayer/dv/test_bayer_demosaic.py::test_bayer_demosaic_mid
   - pytest:dut/bayer/dv/test_bayer_demosaic_harness.py::test_full_size
+  coverpoints:
+  - code:bayer_demosaic
+  - code:bayer_line_ram
+  - code:frontend_top
 - id: REQ-GREY-1
   tests:
   - pytest:dut/bayer/dv/test_bayer_grey.py::test_bayer_grey
@@ -258,6 +362,10 @@ requirements:
   - pytest:uvm_env/model/tests/test_grey.py::test_q14_set_would_differ
   - pytest:uvm_env/model/tests/test_grey.py::test_real_image_equals_opencv
   - pytest:uvm_env/model/tests/test_pipeline.py::test_chain_against_independent_oracles
+  - regress:uvm_frontend_smoke.FrontendSmokeTest
+  - regress:uvm_frontend_smoke.FrontendFuzzTest
+  coverpoints:
+  - code:bayer_grey
 - id: REQ-DOG-1
   tests:
   - pytest:uvm_env/model/tests/test_pyramid.py::test_real_image_every_layer
@@ -287,6 +395,9 @@ requirements:
   - pytest:dut/dog/dv/test_dog_harness.py::test_aspect_extremes
   - pytest:siftqual/tests/test_sim_capture.py::test_every_pyramid_layer_equals_the_model
   - pytest:uvm_env/agents/tests/test_dog_transport.py::test_all_streams_decode_and_assemble
+  coverpoints:
+  - code:dog_pyramid
+  - code:dog_octave
 - id: REQ-DOG-2
   tests:
   - pytest:uvm_env/model/tests/test_pyramid.py::test_real_image_every_layer
@@ -344,6 +455,8 @@ requirements:
   - pytest:dut/dog/dv/test_dog_harness.py::test_full_size
   - pytest:dut/dog/dv/test_dog_harness.py::test_aspect_extremes
   - pytest:siftqual/tests/test_sim_capture.py::test_every_pyramid_layer_equals_the_model
+  coverpoints:
+  - code:dog_mac
 - id: REQ-DOG-4
   tests:
   - pytest:uvm_env/model/tests/test_pipeline.py::test_chain_against_independent_oracles
@@ -377,6 +490,12 @@ requirements:
   - pytest:dut/dog/dv/test_dog_harness.py::test_aspect_extremes
   - pytest:siftqual/tests/test_sim_capture.py::test_every_pyramid_layer_equals_the_model
   - pytest:siftqual/tests/test_sim_capture.py::test_a_differing_layer_exits_1_naming_it
+  coverpoints:
+  - code:dog_blur
+  - code:dog_vpass
+  - code:dog_hpass
+  - code:dog_ring
+  - code:dog_mac
 - id: REQ-DOG-5
   tests:
   - pytest:uvm_env/model/tests/test_pyramid.py::test_real_image_every_layer
@@ -403,6 +522,8 @@ requirements:
   - pytest:dut/dog/dv/test_dog_harness.py::test_full_size
   - pytest:dut/dog/dv/test_dog_harness.py::test_aspect_extremes
   - pytest:siftqual/tests/test_sim_capture.py::test_every_pyramid_layer_equals_the_model
+  coverpoints:
+  - code:dog_decimate
 - id: REQ-DOG-6
   tests:
   - pytest:uvm_env/model/tests/test_pyramid.py::test_a_frame_pyramid_depends_on_itself_only
@@ -417,6 +538,11 @@ requirements:
   - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_144x80_robustness
   - pytest:dut/dog/dv/test_dog_harness.py::test_full_size
   - pytest:siftqual/tests/test_sim_capture.py::test_every_pyramid_layer_equals_the_model
+  coverpoints:
+  - code:dog_pyramid
+  - code:dog_octave
+  - code:dog_vpass
+  - code:dog_hpass
 - id: REQ-KP-1
   tests:
   - pytest:uvm_env/model/tests/test_detect.py::test_margin
@@ -1017,3 +1143,4 @@ requirements:
   - pytest:fault_injection/tests/test_dog_sites.py::test_shift_and_pipeline_registers
   - pytest:fault_injection/tests/test_dog_campaign.py::test_early_decisions_equal_full_runs
   - pytest:fault_injection/tests/test_dog_campaign.py::test_small_campaign
+

@@ -529,3 +529,302 @@ waivers:
       campaign of make qualify (300 upsets) and the base campaign found SDC, latent and
       masked outcomes only.
     approved_by: verification lead
+
+  # ---- the front end (receiver, demosaic, grey) and the pyramid ------------------------
+  # Read against the RTL like the matching core's, on make qualify's smoke runs of
+  # uvm_frontend_smoke (frontend_top at 128x64) and uvm_dog_smoke (dog_pyramid at 128x64).
+  - what:
+      - "code:gvsp_rx_block:line:dut/rx/rtl/gvsp_rx_block.sv:266:case"
+    rationale: >-
+      The `default` arm of the block engine's state case.  Its eight states fill the three
+      bits of the state register, so no value reaches the arm, not even an upset (a flipped
+      bit gives another legal state).  The arm keeps the case complete for lint.
+    approved_by: verification lead
+  - what:
+      - "code:gvsp_rx_parse:branch:dut/rx/rtl/gvsp_rx_parse.sv:118:cond_then"
+    rationale: >-
+      The byte counter of a frame saturates at 2^17 - 1 instead of wrapping back onto
+      the header positions.  Only an Ethernet frame of 128 KiB or more reaches it; a MAC
+      delivers at most jumbo frames (9 to 16 KiB), and the receiver drops anything beyond
+      its 16 KiB buffer as oversize (REQ-RX-18) long before.
+    approved_by: verification lead
+  - what:
+      - "code:frontend_top:toggle:*:bayer_block_id_o"
+      - "code:frontend_top:toggle:*:bayer_frame_count_o"
+      - "code:frontend_top:toggle:*:m_block_id_o"
+      - "code:frontend_top:toggle:*:m_frame_count_o"
+      - "code:frontend_top:toggle:*:meta_q"
+      - "code:frontend_top:toggle:*:rx_block_id"
+      - "code:frontend_top:toggle:*:rx_frame_count"
+      - "code:gvsp_rx:toggle:*:dcount"
+      - "code:gvsp_rx:toggle:*:fin_cnt"
+      - "code:gvsp_rx:toggle:*:fin_commit"
+      - "code:gvsp_rx:toggle:*:fin_desc.packet_id"
+      - "code:gvsp_rx:toggle:*:fin_est"
+      - "code:gvsp_rx:toggle:*:head.block_id"
+      - "code:gvsp_rx:toggle:*:head.ndata"
+      - "code:gvsp_rx:toggle:*:head.packet_id"
+      - "code:gvsp_rx:toggle:*:m_block_id_o"
+      - "code:gvsp_rx:toggle:*:m_frame_count_o"
+      - "code:gvsp_rx:toggle:*:push_desc.packet_id"
+      - "code:gvsp_rx:toggle:*:used"
+      - "code:gvsp_rx_block:toggle:*:chk_px_q"
+      - "code:gvsp_rx_block:toggle:*:d.bid"
+      - "code:gvsp_rx_block:toggle:*:d.cur.block_id"
+      - "code:gvsp_rx_block:toggle:*:d.cur.ndata"
+      - "code:gvsp_rx_block:toggle:*:d.cur.packet_id"
+      - "code:gvsp_rx_block:toggle:*:d.fcnt"
+      - "code:gvsp_rx_block:toggle:*:d.fend"
+      - "code:gvsp_rx_block:toggle:*:d.last_id"
+      - "code:gvsp_rx_block:toggle:*:d.p"
+      - "code:gvsp_rx_block:toggle:*:d.prod"
+      - "code:gvsp_rx_block:toggle:*:d.take"
+      - "code:gvsp_rx_block:toggle:*:desc_i.block_id"
+      - "code:gvsp_rx_block:toggle:*:desc_i.ndata"
+      - "code:gvsp_rx_block:toggle:*:desc_i.packet_id"
+      - "code:gvsp_rx_block:toggle:*:i1c"
+      - "code:gvsp_rx_block:toggle:*:iss.bid"
+      - "code:gvsp_rx_block:toggle:*:iss.fcnt"
+      - "code:gvsp_rx_block:toggle:*:m_bid_q"
+      - "code:gvsp_rx_block:toggle:*:m_block_id_o"
+      - "code:gvsp_rx_block:toggle:*:m_fcnt_q"
+      - "code:gvsp_rx_block:toggle:*:m_frame_count_o"
+      - "code:gvsp_rx_block:toggle:*:oc"
+      - "code:gvsp_rx_block:toggle:*:q.bid"
+      - "code:gvsp_rx_block:toggle:*:q.cur.block_id"
+      - "code:gvsp_rx_block:toggle:*:q.cur.ndata"
+      - "code:gvsp_rx_block:toggle:*:q.cur.packet_id"
+      - "code:gvsp_rx_block:toggle:*:q.fcnt"
+      - "code:gvsp_rx_block:toggle:*:q.fend"
+      - "code:gvsp_rx_block:toggle:*:q.last_id"
+      - "code:gvsp_rx_block:toggle:*:q.p"
+      - "code:gvsp_rx_block:toggle:*:q.prod"
+      - "code:gvsp_rx_block:toggle:*:q.take"
+      - "code:gvsp_rx_block:toggle:*:s1_q.bid"
+      - "code:gvsp_rx_block:toggle:*:s1_q.fcnt"
+      - "code:gvsp_rx_block:toggle:*:t1"
+      - "code:gvsp_rx_block:toggle:*:take"
+      - "code:gvsp_rx_desc_q:toggle:*:cnt_q"
+      - "code:gvsp_rx_desc_q:toggle:*:count_o"
+      - "code:gvsp_rx_desc_q:toggle:*:desc_i.packet_id"
+      - "code:gvsp_rx_desc_q:toggle:*:head_o.block_id"
+      - "code:gvsp_rx_desc_q:toggle:*:head_o.ndata"
+      - "code:gvsp_rx_desc_q:toggle:*:head_o.packet_id"
+      - "code:gvsp_rx_desc_q:toggle:*:ram_cnt_q"
+      - "code:gvsp_rx_desc_q:toggle:*:rdata_q"
+      - "code:gvsp_rx_parse:toggle:*:fin_cnt_o"
+      - "code:gvsp_rx_parse:toggle:*:fin_commit_o"
+      - "code:gvsp_rx_parse:toggle:*:fin_desc_o.packet_id"
+      - "code:gvsp_rx_parse:toggle:*:fin_est_o"
+      - "code:gvsp_rx_parse:toggle:*:fin_q.n"
+      - "code:gvsp_rx_parse:toggle:*:fin_q.pid"
+      - "code:gvsp_rx_parse:toggle:*:fin_q.total"
+      - "code:gvsp_rx_parse:toggle:*:pos"
+      - "code:gvsp_rx_parse:toggle:*:stored"
+      - "code:gvsp_rx_parse:toggle:*:tot"
+      - "code:gvsp_rx_parse:toggle:*:ulen"
+      - "code:gvsp_rx_parse:toggle:*:w_d.n"
+      - "code:gvsp_rx_parse:toggle:*:w_q.n"
+      - "code:gvsp_rx_parse:toggle:*:w_q.pid"
+      - "code:gvsp_rx_parse:toggle:*:w_q.total"
+    rationale: >-
+      Counters, identifiers, lengths and queue depths wider than any value the main job's
+      front-end streams reach.  uvm_frontend_smoke sends 128x64 frames (8,192 pixels, at
+      most 82 payload packets a block), a few dozen blocks, and payloads up to 8,192 bytes
+      (one 20,000-byte jumbo packet).  So block_id and frame_count stay below 2^7, packet
+      ids below 2^7 (the 2^24-1 packet_id of the faults is a block-level case, below),
+      descriptor and ring counts below 2^6, byte positions below 2^15.  Sizes follow
+      REQ-SYS-1 (2048x1088: 2,228,224 pixels) and the GVSP fields (16-bit block_id and
+      frame_count, 24-bit packet_id).  Each of these is a counter or a copy of one:
+      its low bits toggle, and its high bits are the same increment or compare.  The
+      values up to full size are checked against the model by the front end's full-size
+      capture (dut/frontend/dv test_full_size_capture, make test-slow) and the block tests
+      in dut/rx/dv (jumbo packets, packet_id 2^24-1), which make test runs.
+    approved_by: verification lead
+  - what:
+      - "code:dog_pyramid:toggle:*:base_col"
+      - "code:dog_pyramid:toggle:*:base_row"
+      - "code:dog_pyramid:toggle:*:m_col_o"
+      - "code:dog_pyramid:toggle:*:m_row_o"
+    rationale: >-
+      The pyramid's row and column streams are sized for REQ-SYS-1's largest sensor
+      (2048x1088: 11 and 12 bits in octave 0, one bit less per octave).  uvm_dog_smoke runs
+      128x64 frames, so octave k's rows stay below 2^(6-k) and its columns below 2^(7-k):
+      the bits above are never set.  They are counter bits whose low bits toggle, and
+      full-size frames are checked layer by layer against the model by the C++ harness
+      (dut/dog/dv test_dog_harness.py test_full_size and test_aspect_extremes, make
+      test-slow).
+    approved_by: verification lead
+  - what:
+      - "code:frontend_top:toggle:*:bayer_flags_o"
+      - "code:frontend_top:toggle:*:m_flags_o"
+      - "code:frontend_top:toggle:*:rx_flags"
+      - "code:gvsp_rx:toggle:*:m_flags_o"
+      - "code:gvsp_rx_block:toggle:*:m_flags_o"
+    rationale: >-
+      Frame flag bits 5..15: REQ-RX-14 defines bits 0..4 (MISSING_DATA, TRUNCATED,
+      NO_TRAILER, OVERSIZE, DUPLICATE) and keeps the others 0.  The 16-bit field is the
+      width the record and the frame metadata carry; nothing sets the reserved bits.
+    approved_by: verification lead
+  - what:
+      - "code:frontend_top:toggle:*:cfg_max_payload_i"
+      - "code:frontend_top:toggle:*:cfg_udp_port_i"
+      - "code:gvsp_rx:toggle:*:cfg_max_payload_i"
+      - "code:gvsp_rx:toggle:*:cfg_udp_port_i"
+      - "code:gvsp_rx:toggle:*:fin_desc.max_pay"
+      - "code:gvsp_rx:toggle:*:head.max_pay"
+      - "code:gvsp_rx:toggle:*:push_desc.max_pay"
+      - "code:gvsp_rx_block:toggle:*:d.cur.max_pay"
+      - "code:gvsp_rx_block:toggle:*:desc_i.max_pay"
+      - "code:gvsp_rx_block:toggle:*:q.cur.max_pay"
+      - "code:gvsp_rx_desc_q:toggle:*:desc_i.max_pay"
+      - "code:gvsp_rx_desc_q:toggle:*:head_o.max_pay"
+      - "code:gvsp_rx_parse:toggle:*:cfg_max_payload_i"
+      - "code:gvsp_rx_parse:toggle:*:cfg_udp_port_i"
+      - "code:gvsp_rx_parse:toggle:*:fin_desc_o.max_pay"
+    rationale: >-
+      Configuration inputs (rx_udp_port, rx_max_payload) and the copies of
+      rx_max_payload that travel in each packet descriptor.  The front-end environment
+      programs one configuration per run (frontend_top's configuration is a port, written
+      once; a register block for the whole design comes with the pipeline top), so these
+      bits hold their value.  Other ports and payload limits are checked against the model
+      by the block tests in dut/rx/dv (test_gvsp_rx_faults: wrong port, rx_max_payload
+      16383) and by the model tests of REQ-RX-3 and REQ-RX-9.
+    approved_by: verification lead
+  - what:
+      - "code:gvsp_rx_parse:toggle:*:fin_q.dst_port"
+      - "code:gvsp_rx_parse:toggle:*:fin_q.frag"
+      - "code:gvsp_rx_parse:toggle:*:fin_q.proto"
+      - "code:gvsp_rx_parse:toggle:*:fin_q.status"
+      - "code:gvsp_rx_parse:toggle:*:fin_q.u"
+      - "code:gvsp_rx_parse:toggle:*:w_d.frag"
+      - "code:gvsp_rx_parse:toggle:*:w_d.proto"
+      - "code:gvsp_rx_parse:toggle:*:w_d.u"
+      - "code:gvsp_rx_parse:toggle:*:w_q.dst_port"
+      - "code:gvsp_rx_parse:toggle:*:w_q.frag"
+      - "code:gvsp_rx_parse:toggle:*:w_q.proto"
+      - "code:gvsp_rx_parse:toggle:*:w_q.status"
+      - "code:gvsp_rx_parse:toggle:*:w_q.u"
+    rationale: >-
+      Header fields whose bits are those of the stimulus' packets: the UDP destination
+      ports used (the configured one and the wrong_port fault's) share bits 12 and 13, no
+      packet is an IPv4 fragment with offset bits 1, 7, 8 or 12 set, GVSP status values
+      stay below 0x1000, no IP protocol number is 128 or more (UDP is 17), and the UDP
+      header's offset 14 + 4*IHL always has bit 1 set (so u[1] never falls).  The parser
+      compares each field as a whole: a field that differs in one of these bits from the
+      value it is compared with takes the same comparator, whose other bits toggle.
+    approved_by: verification lead
+  - what:
+      - "code:bayer_grey:toggle:*:pr_q"
+      - "code:dog_hpass:toggle:*:rounded"
+      - "code:dog_mac:toggle:*:fold_q"
+      - "code:dog_mac:toggle:*:prod_q"
+      - "code:dog_mac:toggle:*:total"
+      - "code:gvsp_rx_parse:toggle:*:fin_q.ip_sum"
+      - "code:gvsp_rx_parse:toggle:*:fin_q.udp_sum"
+      - "code:gvsp_rx_parse:toggle:*:hl"
+      - "code:gvsp_rx_parse:toggle:*:udp_total"
+      - "code:gvsp_rx_parse:toggle:*:w_d.ip_sum"
+      - "code:gvsp_rx_parse:toggle:*:w_d.udp_sum"
+      - "code:gvsp_rx_parse:toggle:*:w_q.ip_sum"
+      - "code:gvsp_rx_parse:toggle:*:w_q.udp_sum"
+    rationale: >-
+      Arithmetic headroom.  The ones'-complement accumulators are wider than the sums
+      they hold: the IPv4 header sum over at most 60 bytes stays below 2^20, the UDP sum
+      over at most 16 KiB (the receiver's buffer) below 2^28.  hl = 4*IHL has bits 0 and 1
+      always 0 and nothing above bit 5.  In the pyramid's MAC the widths are the exact sums
+      of the largest U8.4 input (4,080) times the taps' constants, plus a carry bit: the
+      products' top bits, the fold's and the total's carry and the rounding carry of
+      dog_hpass need inputs above 4,080.  bayer_grey's pr_q = 9798 * R has bit 0 always 0
+      (9798 is even).  Every value is checked bit-exact against the model.
+    approved_by: verification lead
+  - what:
+      - "code:dog_hpass:toggle:*:age"
+      - "code:dog_hpass:toggle:*:h1_age_q"
+      - "code:dog_mac:toggle:*:unused_total"
+      - "code:dog_octave:toggle:*:centre"
+      - "code:dog_octave:toggle:*:unused_centre"
+      - "code:gvsp_rx:toggle:*:eng_inc"
+      - "code:gvsp_rx:toggle:*:fin_desc.eos"
+      - "code:gvsp_rx_block:toggle:*:inc_o"
+      - "code:gvsp_rx_parse:toggle:*:fin_desc_o.eos"
+    rationale: >-
+      Constant by construction.  The block engine's increment vector has the width of
+      the whole counter set, but the parser's classes (bits 0..7 and 17) are raised by
+      gvsp_rx_parse, never by the engine.  The parser's descriptor carries eos as 0 (the end
+      of stream is marked later, in gvsp_rx).  dog_octave's centre[0] is tied to 0 (the
+      first Gaussian has no DoG below it) and unused_centre, like dog_mac's unused_total,
+      is the lint sink of bits that never change.  dog_hpass's tap ages: tap k's age is at
+      most max(2R - k, R) < 8 for k >= 5 at the largest radius R = 6, so bit 3 of those
+      taps' ages is never set (AgeW holds 2R = 12 for the first taps).
+    approved_by: verification lead
+  - what:
+      - "code:frontend_top:toggle:*:s_tready_o"
+      - "code:gvsp_rx:toggle:*:desc_ok"
+      - "code:gvsp_rx:toggle:*:ring_ok"
+      - "code:gvsp_rx:toggle:*:s_tready_o"
+    rationale: >-
+      The receiver's back-pressure: s_tready_o falls only between frames when the ring or
+      the descriptor queue cannot take a frame's worst case (REQ-RX-18).  At line rate
+      with the main job's packet sizes the receiver drains faster than it fills, which
+      FrontendLineRateTest and FrontendPayloadDropTest require (the source never waits).
+      Back-pressure itself is driven and checked against the model, with no frame lost,
+      by dut/rx/dv test_gvsp_rx.py (back_pressure: 200 short packets behind a big one;
+      back_pressure_jumbo), which make test runs.
+    approved_by: verification lead
+  - what:
+      - "code:bayer_border:branch:dut/bayer/rtl/bayer_border.sv:84:if"
+      - "code:bayer_border:branch:dut/bayer/rtl/bayer_border.sv:87:if"
+      - "code:bayer_demosaic:line:dut/bayer/rtl/bayer_demosaic.sv:362:elsif"
+      - "code:bayer_border:toggle:*:kill_i"
+      - "code:bayer_demosaic:toggle:*:chk_kill_q"
+      - "code:bayer_demosaic:toggle:*:early_sof"
+      - "code:bayer_demosaic:toggle:*:err_sof_o"
+      - "code:bayer_demosaic:toggle:*:kill"
+      - "code:frontend_top:toggle:*:err_sof_o"
+    rationale: >-
+      The demosaic's early-sof reaction (REQ-BAYER-5): an s_sof_i before the frame's last
+      pixel abandons it.  Inside frontend_top the receiver delivers every opened block as
+      exactly W*H pixels (REQ-RX-13), so no early sof reaches the demosaic there.  The
+      reaction is driven and checked against the model by the block test
+      dut/bayer/dv/test_bayer_demosaic.py (early_sof: every position, err_sof_o pulses, the
+      next frame exact), which make test runs.
+    approved_by: verification lead
+  - what:
+      - "code:gvsp_rx_block:branch:dut/rx/rtl/gvsp_rx_block.sv:119:cond_then"
+      - "code:gvsp_rx_block:branch:dut/rx/rtl/gvsp_rx_block.sv:122:cond_then"
+      - "code:gvsp_rx_block:toggle:*:beyond"
+    rationale: >-
+      A payload packet whose offset (packet_id - 1) * P lies at or beyond W*H
+      (REQ-RX-11: filled to the end, OVERSIZE).  The camera faults of the main job's
+      streams never send one; the block test dut/rx/dv/test_gvsp_rx_faults.py sends
+      packet_id 2^24-1 into an open block and checks frame, flags and counters against the
+      model ("packet_id 2^24-1"), in make test.
+    approved_by: verification lead
+  - what:
+      - "code:frontend_top:line:dut/frontend/rtl/frontend_top.sv:146:case"
+      - "code:frontend_top:branch:dut/frontend/rtl/frontend_top.sv:134:else"
+      - "code:frontend_top:branch:dut/frontend/rtl/frontend_top.sv:147:if"
+      - "code:frontend_top:branch:dut/frontend/rtl/frontend_top.sv:147:else"
+      - "code:frontend_top:toggle:*:used_q"
+    rationale: >-
+      frontend_top's metadata queue has two entries, and its second entry (used_q[1], the
+      push into entry 1, a push and a pop in one cycle) is reached only if a frame's last
+      pixel entered the demosaic before the previous frame's last output left it.  A frame
+      lasts at least W*H cycles and the demosaic's latency is 2W + 8 cycles
+      (dut/bayer/README.md), less than a frame at any legal size (REQ-SYS-1), so the
+      queue never holds two entries.  The entry stays for a demosaic with a longer
+      latency.
+    approved_by: verification lead
+  - what:
+      - "code:dog_ring:toggle:*:g_slot"
+      - "code:dog_vpass:toggle:*:v1_zero_q"
+    rationale: >-
+      Data-dependent bits.  dog_ring's words: which line-buffer word of which slot holds
+      a value with a given bit set depends on the image (bit 11 is a grey of 128 or more
+      in that row and column).  dog_vpass's v1_zero_q marks the taps that read the incoming
+      row instead of the ring (the age-0 taps); which taps are age 0 at a 128x64 frame's
+      rows depends on the octave's height against the kernel's radius.  Both feed values
+      that every test checks bit-exact against the model (each layer of each octave), so
+      a wrong word or tap changes a layer value and fails the test.
+    approved_by: verification lead

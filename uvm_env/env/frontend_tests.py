@@ -96,7 +96,7 @@ class FrontendBaseTest(uvm_test):
 
 
 class FrontendSmokeTest(FrontendBaseTest):
-    """REQ-RX-9, REQ-RX-13, REQ-BAYER-1..4, REQ-GREY-1: five photographs in clean
+    """REQ-RX-9, REQ-RX-13, REQ-BAYER-1..5, REQ-GREY-1: five photographs in clean
     captures with payloads of 100, 1000, 1464, 4000 and 8192 bytes (a frame in many
     packets, the last short, and in one), then the end of stream; both stages and
     every counter equal to the model."""
@@ -190,10 +190,10 @@ class FrontendEosTest(FrontendBaseTest):
 
 
 class FrontendResetTest(FrontendBaseTest):
-    """REQ-KPS-3, REQ-RX-13, REQ-RX-15: a clean block, then a reset in the middle of a
-    payload packet with a block open and its frame in delivery (dropped at both
-    stages), and a reset in the middle of a leader; after each the counters restart
-    from 0, frame_count from 0, and the next block is received clean."""
+    """REQ-KPS-3, REQ-RX-13, REQ-RX-15, REQ-RX-19: a clean block, then a reset in the
+    middle of a payload packet with a block open and its frame in delivery (dropped at
+    both stages), and a reset in the middle of a leader; after each the counters
+    restart from 0, frame_count from 0, and the next block is received clean."""
 
     async def stream(self) -> None:
         await self.send(CleanCaptureSeq("before", self.stim, (1000,)))
