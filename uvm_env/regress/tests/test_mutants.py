@@ -1,0 +1,110 @@
+"""RTL mutants fail the regression: what the RTL checks, the regression checks.
+
+Each test copies ``dut/`` into a folder of its own, makes one mutant there and
+runs ``siftqual regress --rtl-root`` on one entry of the smoke profile, as
+``make qualify`` builds it (so the mutant never touches the tree's RTL or a real
+build's cache):
+
+* a parameter-legality check that fires at legal parameters (an elaboration
+  ``$fatal``) fails the build, not only warns (``-Werror-USERFATAL``);
+* a broken assertion stops the simulation and fails the testcase (``--assert``);
+* a handshake that never completes (``eth_udp_tx`` never ready) ends the pyuvm
+  flood test by the progress watchdog within seconds of simulated stall, not at
+  the deadline of its 65,000-beat stimulus (nightly: a build of match_top).
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import time
+from pathlib import Path
+
+import pytest
+
+from siftqual.uvm_env.regress import cli
+
+REPO = Path(__file__).resolve().parents[3]
+
+
+def mutant(tmp_path: Path, rel: str, good: str, bad: str) -> Path:
+    """A copy of dut/ in ``tmp_path`` with ``good`` replaced by ``bad`` once in ``rel``."""
+    rtl = tmp_path / "dut"
+    shutil.copytree(REPO / "dut", rtl, ignore=shutil.ignore_patterns("__pycache__", "dv"))
+    path = rtl / rel
+    text = path.read_text()
+    assert text.count(good) == 1, f"{good!r} is no longer in {rel} once"
+    path.write_text(text.replace(good, bad))
+    return rtl
+
+
+def regress(rtl: Path, out: Path, entry: str, testcase: str) -> tuple[int, list[dict]]:
+    """One testcase of one entry at seed 1 on ``rtl``: exit status and result rows."""
+    rc = cli.main(
+        [
+            *("--test", entry, "--testcase", testcase, "--seed", "1", "-j", "1"),
+            *("--no-rerun", "--rtl-root", str(rtl), "--out", str(out)),
+        ]
+    )
+    return rc, json.loads((out / "summary.json").read_text())["results"]
+
+
+def test_a_parameter_check_that_fires_fails_the_build(tmp_path: Path) -> None:
+    """REQ-SYS-1: match_kp_filter's LimitMax check made to reject the legal 64: the
+    elaboration $fatal is an error, the job an error naming the build."""
+    rtl = mutant(
+        tmp_path,
+        "match/rtl/match_kp_filter.sv",
+        "if (LimitMax < 2 || (LimitMax & (LimitMax - 1)) != 0) begin : g_bad_limit",
+        "if (LimitMax < 128 || (LimitMax & (LimitMax - 1)) != 0) begin : g_bad_limit",
+    )
+    rc, rows = regress(rtl, tmp_path / "out", "kp_filter", "suppression_and_limit")
+    assert rc == 1
+    (row,) = rows
+    assert row["status"] == "error" and "build of match_kp_filter" in row["message"], row
+    log = next((tmp_path / "out" / "builds").glob("*.log"), None)
+    text = log.read_text() if log else row["message"]
+    assert "USERFATAL" in text or "is not a power of two" in text, text[-2000:]
+
+
+def test_a_broken_assertion_fails_the_testcase(tmp_path: Path) -> None:
+    """REQ-MATCH-3: match_kp_filter's legal-state assertion without StIdle fires in the
+    first cycle after reset: the testcase fails and its log names the assertion."""
+    rtl = mutant(
+        tmp_path,
+        "match/rtl/match_kp_filter.sv",
+        "state_q inside {StIdle, StBeat,",
+        "state_q inside {StBeat,",
+    )
+    rc, rows = regress(rtl, tmp_path / "out", "kp_filter", "suppression_and_limit")
+    assert rc == 1
+    (row,) = rows
+    assert row["status"] in ("fail", "error"), row
+    log = Path(row["log"]).read_text(errors="replace")
+    assert "State_A" in log or "illegal state" in log, log[-2000:]
+
+
+@pytest.mark.slow  # a build of match_top from the mutated copy (minutes)
+def test_a_stalled_handshake_ends_by_the_progress_watchdog(tmp_path: Path) -> None:
+    """REQ-TX-1, REQ-KPS-1: eth_udp_tx never ready: match_top's output stalls, its input
+    fills and stops; KeypointFloodTest (65,569 beats, a deadline of millions of cycles)
+    fails by the progress watchdog within a few windows, in seconds of wall time."""
+    rtl = mutant(
+        tmp_path,
+        "eth/rtl/eth_udp_tx.sv",
+        "assign s_tready_o = int_ready_q && (state_q == StPayload || state_q == StDrop);",
+        "assign s_tready_o = 1'b0;",
+    )
+    t0 = time.monotonic()
+    rc, rows = regress(rtl, tmp_path / "out", "uvm_smoke", "KeypointFloodTest")
+    wall = time.monotonic() - t0
+    assert rc == 1
+    (row,) = rows
+    assert row["status"] in ("fail", "error"), row
+    assert "no progress" in row["message"] or "no progress" in Path(row["log"]).read_text(
+        errors="replace"
+    ), row
+    # The simulated stall is a few windows of at most 2 * 16,000 cycles; the rest is the
+    # build and the stimulus before the stall.
+    assert row["sim_time_ns"] is None or row["sim_time_ns"] < 5e6, row
+    assert wall < 600, f"{wall:.0f} s"
