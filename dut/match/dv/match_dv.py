@@ -272,18 +272,6 @@ def stream_timing(
     )
 
 
-def stream_cycles(
-    beats: list[Beat],
-    cfg: PipelineConfig,
-    limit_max: int,
-    ways: int,
-    p_ready: float = 1.0,
-    gap: float = 0.0,
-) -> float:
-    """Cycles match_top is expected to take for ``beats`` (:func:`stream_timing`)."""
-    return stream_timing(beats, cfg, limit_max, ways, p_ready, gap).cycles
-
-
 def hw_variant() -> int:
     """HW_VARIANT of the build under test (bit 0 Tmr, bit 1 Ecc), inside a cocotb test."""
     p = build.params()

@@ -115,10 +115,10 @@ def expect_stream(
 ) -> None:
     """State the watchdog's bound for streaming ``beats`` and draining the output."""
     p = build.params()
-    cycles = match_dv.stream_cycles(
+    timing = match_dv.stream_timing(
         beats, cfg, int(p.get("LimitMax", 4096)), int(p.get("P", 1)), p_ready, gap
     )
-    watchdog.expect(watchdog.bound(cycles), what or f"{len(beats)} beats")
+    watchdog.expect(watchdog.bound(timing.cycles), what or f"{len(beats)} beats")
 
 
 async def program(dut: Any, cfg: PipelineConfig) -> None:

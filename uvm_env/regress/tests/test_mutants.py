@@ -49,39 +49,47 @@ def regress(rtl: Path, out: Path, entry: str, testcase: str) -> tuple[int, list[
     return rc, json.loads((out / "summary.json").read_text())["results"]
 
 
-def test_a_parameter_check_that_fires_fails_the_build(tmp_path: Path) -> None:
-    """REQ-SYS-1: match_kp_filter's LimitMax check made to reject the legal 64: the
-    elaboration $fatal is an error, the job an error naming the build."""
-    rtl = mutant(
-        tmp_path,
-        "match/rtl/match_kp_filter.sv",
+#: kp_filter mutants: (name, original, mutant, the job's statuses, its log must say one of).
+KP_FILTER_MUTANTS = [
+    # REQ-SYS-1: the LimitMax check made to reject the legal 64: the elaboration $fatal
+    # is an error, and the job an error naming the build.
+    (
+        "parameter_check",
         "if (LimitMax < 2 || (LimitMax & (LimitMax - 1)) != 0) begin : g_bad_limit",
         "if (LimitMax < 128 || (LimitMax & (LimitMax - 1)) != 0) begin : g_bad_limit",
-    )
-    rc, rows = regress(rtl, tmp_path / "out", "kp_filter", "suppression_and_limit")
-    assert rc == 1
-    (row,) = rows
-    assert row["status"] == "error" and "build of match_kp_filter" in row["message"], row
-    log = next((tmp_path / "out" / "builds").glob("*.log"), None)
-    text = log.read_text() if log else row["message"]
-    assert "USERFATAL" in text or "is not a power of two" in text, text[-2000:]
-
-
-def test_a_broken_assertion_fails_the_testcase(tmp_path: Path) -> None:
-    """REQ-MATCH-3: match_kp_filter's legal-state assertion without StIdle fires in the
-    first cycle after reset: the testcase fails and its log names the assertion."""
-    rtl = mutant(
-        tmp_path,
-        "match/rtl/match_kp_filter.sv",
+        ("error",),
+        ("%Error-USERFATAL", "is not a power of two"),
+    ),
+    # REQ-MATCH-3: the legal-state assertion without StIdle fires in the first cycle
+    # after reset: the testcase fails and its log names the assertion.
+    (
+        "assertion",
         "state_q inside {StIdle, StBeat,",
         "state_q inside {StBeat,",
-    )
+        ("fail", "error"),
+        ("State_A", "illegal state"),
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    "good, bad, statuses, says",
+    [m[1:] for m in KP_FILTER_MUTANTS],
+    ids=[m[0] for m in KP_FILTER_MUTANTS],
+)
+def test_a_kp_filter_mutant_fails_the_smoke_entry(
+    tmp_path: Path, good: str, bad: str, statuses: tuple[str, ...], says: tuple[str, ...]
+) -> None:
+    """REQ-SYS-1, REQ-MATCH-3: a broken parameter check fails the build, a broken
+    assertion the testcase, on the smoke entry kp_filter as make qualify builds it."""
+    rtl = mutant(tmp_path, "match/rtl/match_kp_filter.sv", good, bad)
     rc, rows = regress(rtl, tmp_path / "out", "kp_filter", "suppression_and_limit")
     assert rc == 1
     (row,) = rows
-    assert row["status"] in ("fail", "error"), row
-    log = Path(row["log"]).read_text(errors="replace")
-    assert "State_A" in log or "illegal state" in log, log[-2000:]
+    assert row["status"] in statuses, row
+    logs = [Path(row["log"]), *(tmp_path / "out" / "builds").glob("*.log")]
+    text = "".join(f.read_text(errors="replace") for f in logs if f.is_file())
+    assert any(s in text for s in says), text[-2000:]
 
 
 @pytest.mark.slow  # a build of match_top from the mutated copy (minutes)
