@@ -688,8 +688,9 @@ waivers:
       programs one configuration per run (frontend_top's configuration is a port, written
       once; a register block for the whole design comes with the pipeline top), so these
       bits hold their value.  Other ports and payload limits are checked against the model
-      by the block tests in dut/rx/dv (test_gvsp_rx_faults: wrong port, rx_max_payload
-      16383) and by the model tests of REQ-RX-3 and REQ-RX-9.
+      by the block tests in dut/rx/dv (test_gvsp_rx_faults: the wrong port, and a port
+      changed between blocks; test_gvsp_rx: rx_max_payload 16383 at line rate) and by
+      the model tests of REQ-RX-3 and REQ-RX-9.
     approved_by: verification lead
   - what:
       - "code:gvsp_rx_parse:toggle:*:fin_q.dst_port"
