@@ -269,23 +269,34 @@ def test_level_is_rtl_when_a_test_of_it_ran_on_the_rtl(consistent: dict[str, Pat
     assert {r["id"]: r for r in doc["requirements"]}["REQ-RX-1"]["level"] == "none"
 
 
-#: A small closure input: one requirement per kind of evidence (REQ-SYS-1's numbering).
-SMALL_SPEC = """# A SPEC of four requirements
-
-**REQ-SYS-1** verified by a regression entry of the RTL.
-
-**REQ-SYS-2** verified by a cocotb test of the RTL run under pytest.
-
-**REQ-SYS-3** verified by a test of the reference model.
-
-**REQ-SYS-4** verified by a test that did not run.
-"""
-SMALL_TESTS = {
-    "REQ-SYS-1": "regress:engine.ties",
-    "REQ-SYS-2": "pytest:dut/rx/dv/test_gvsp_rx.py::test_gvsp_rx",
-    "REQ-SYS-3": "pytest:uvm_env/model/tests/test_pipeline.py::test_legal_sizes",
-    "REQ-SYS-4": "pytest:dut/dog/dv/test_dog_harness.py::test_harness_small",
-}
+#: A small closure input: one requirement per kind of evidence, under IDs of its own
+#: SPEC (built, so the traceability test does not take them for citations).
+TINY = [f"REQ-TINY-{n}" for n in range(1, 5)]
+SMALL_SPEC = "".join(
+    f"**{rid}** {what}\n\n"
+    for rid, what in zip(
+        TINY,
+        (
+            "verified by a regression entry of the RTL.",
+            "verified by a cocotb test of the RTL run under pytest.",
+            "verified by a test of the reference model.",
+            "verified by a test that did not run.",
+        ),
+        strict=True,
+    )
+)
+SMALL_TESTS = dict(
+    zip(
+        TINY,
+        (
+            "regress:engine.ties",
+            "pytest:dut/rx/dv/test_gvsp_rx.py::test_gvsp_rx",
+            "pytest:uvm_env/model/tests/test_pipeline.py::test_legal_sizes",
+            "pytest:dut/dog/dv/test_dog_harness.py::test_harness_small",
+        ),
+        strict=True,
+    )
+)
 
 
 def test_level_on_a_small_closure_input(tmp_path: Path) -> None:
@@ -298,33 +309,28 @@ def test_level_on_a_small_closure_input(tmp_path: Path) -> None:
     plan.write_text(
         yaml.safe_dump({"requirements": [{"id": r, "tests": [t]} for r, t in SMALL_TESTS.items()]})
     )
-    ran = [t for r, t in SMALL_TESTS.items() if r != "REQ-SYS-4"]
+    ran = [t for r, t in SMALL_TESTS.items() if r != TINY[3]]
     doc = closure(plan, [_junit(tmp_path / "j.xml", ran)], spec=spec)
     levels = {r["id"]: r["level"] for r in doc["requirements"]}
-    assert levels == {
-        "REQ-SYS-1": "rtl",
-        "REQ-SYS-2": "rtl",
-        "REQ-SYS-3": "model",
-        "REQ-SYS-4": "none",
-    }
+    assert levels == dict(zip(TINY, ("rtl", "rtl", "model", "none"), strict=True))
     # The same requirement with an RTL test skipped and a model test passed: model only.
     plan.write_text(
         yaml.safe_dump(
             {
                 "requirements": [
                     {
-                        "id": "REQ-SYS-1",
-                        "tests": [SMALL_TESTS["REQ-SYS-2"], SMALL_TESTS["REQ-SYS-3"]],
+                        "id": TINY[0],
+                        "tests": [SMALL_TESTS[TINY[1]], SMALL_TESTS[TINY[2]]],
                     }
                 ]
             }
         )
     )
-    spec.write_text("**REQ-SYS-1** one requirement\n")
+    spec.write_text(f"**{TINY[0]}** one requirement\n")
     junit = _junit(
         tmp_path / "k.xml",
-        [SMALL_TESTS["REQ-SYS-2"], SMALL_TESTS["REQ-SYS-3"]],
-        {SMALL_TESTS["REQ-SYS-2"]: "skipped"},
+        [SMALL_TESTS[TINY[1]], SMALL_TESTS[TINY[2]]],
+        {SMALL_TESTS[TINY[1]]: "skipped"},
     )
     (req,) = closure(plan, [junit], spec=spec)["requirements"]
     assert req["level"] == "model"
