@@ -120,3 +120,23 @@ def cycles(cfg: PipelineConfig, ops: Sequence[EthOp], gap_percent: int = 0) -> i
     if gap_percent:
         n_in = int(n_in * 100 / (100 - min(95, gap_percent)))
     return n_in + model_frames(cfg, ops) * (w * h + 8 * w)
+
+
+def quiet_cycles(cfg: PipelineConfig, ops: Sequence[EthOp], gap_percent: int = 0) -> int:
+    """The longest stretch ``ops`` may leave without a byte taken, for the progress
+    window: the longest gap, end-of-stream delay or reset of the ops (a random idle run
+    at ``gap_percent`` besides), then the receiver's wait between frames (REQ-RX-18:
+    s_tready_o falls only there, until the ring can take a frame), which ends once
+    the frames it holds are out, at most two frames of pixels and their tails."""
+    w, h = cfg.width, cfg.height
+    longest = 0
+    for op in ops:
+        if op.kind == "frame":
+            longest = max(longest, op.gap)
+        elif op.kind == "eos":
+            longest = max(longest, op.delay)
+        else:
+            longest = max(longest, op.cut_at + op.cycles + 64)
+    if gap_percent:
+        longest += 64
+    return longest + 2 * (w * h + 8 * w)

@@ -34,7 +34,7 @@ from .frontend_sequences import (
     FuzzSeq,
     ResetMidPacketSeq,
 )
-from .frontend_stimulus import FrontendStimulus, cycles, frames
+from .frontend_stimulus import FrontendStimulus, cycles, frames, quiet_cycles
 
 #: Filled by the cocotb entry point: transports, cfg, seed, fault, fault_frame.
 CONTEXT: dict[str, Any] = {}
@@ -67,6 +67,15 @@ class FrontendBaseTest(uvm_test):
         ops = seq.ops()
         bound = watchdog.bound(cycles(self.cfg, ops, self.gap_percent))
         watchdog.expect(bound, f"{type(self).__name__} {seq.get_name()}: {len(ops)} operations")
+        # The receiver can push back (s_tready_o): a stall ends in a window or two, not
+        # at the deadline of a long stimulus.
+        src = self.tp.eth_source
+        watchdog.watch_progress(
+            lambda: src.beats + src.resets,
+            watchdog.bound(quiet_cycles(self.cfg, ops, self.gap_percent)),
+            f"{type(self).__name__} {seq.get_name()} (bytes taken)",
+            lambda: not src.is_drained(),
+        )
         await seq.start(self.env.eth.seqr)
         await self.tp.eth_source.drained()
 

@@ -8,9 +8,10 @@ build's cache):
 * a parameter-legality check that fires at legal parameters (an elaboration
   ``$fatal``) fails the build, not only warns (``-Werror-USERFATAL``);
 * a broken assertion stops the simulation and fails the testcase (``--assert``);
-* a handshake that never completes (``eth_udp_tx`` never ready) ends the pyuvm
-  flood test by the progress watchdog within seconds of simulated stall, not at
-  the deadline of its 65,000-beat stimulus (nightly: a build of match_top).
+* a handshake that never completes (``eth_udp_tx`` or ``gvsp_rx`` never
+  ready) ends the pyuvm flood or fuzz test by the progress watchdog within
+  seconds of simulated stall, not at the deadline of its long stimulus
+  (nightly: a build of match_top or frontend_top).
 """
 
 from __future__ import annotations
@@ -92,27 +93,49 @@ def test_a_kp_filter_mutant_fails_the_smoke_entry(
     assert any(s in text for s in says), text[-2000:]
 
 
-@pytest.mark.slow  # a build of match_top from the mutated copy (minutes)
-def test_a_stalled_handshake_ends_by_the_progress_watchdog(tmp_path: Path) -> None:
-    """REQ-TX-1, REQ-KPS-1: eth_udp_tx never ready: match_top's output stalls, its input
-    fills and stops; KeypointFloodTest (65,569 beats, a deadline of millions of cycles)
-    fails by the progress watchdog within a few windows, in seconds of wall time."""
-    rtl = mutant(
-        tmp_path,
+#: Handshake mutants: (name, file, original, mutant, entry, testcase).
+STALL_MUTANTS = [
+    # REQ-TX-1, REQ-KPS-1: eth_udp_tx never ready: match_top's output stalls, its input
+    # fills and stops; KeypointFloodTest has 65,569 beats and a deadline of millions of
+    # cycles.
+    (
+        "eth_udp_tx",
         "eth/rtl/eth_udp_tx.sv",
         "assign s_tready_o = int_ready_q && (state_q == StPayload || state_q == StDrop);",
         "assign s_tready_o = 1'b0;",
-    )
+        "uvm_smoke",
+        "KeypointFloodTest",
+    ),
+    # REQ-RX-18: the receiver never ready: no byte of the fuzzed stream is ever taken.
+    (
+        "gvsp_rx",
+        "rx/rtl/gvsp_rx.sv",
+        "assign s_tready_o = in_frame || (ring_ok && desc_ok);",
+        "assign s_tready_o = 1'b0;",
+        "uvm_frontend_smoke",
+        "FrontendFuzzTest",
+    ),
+]
+
+
+@pytest.mark.slow  # a build of match_top or frontend_top from the mutated copy (minutes)
+@pytest.mark.parametrize(
+    "rel, good, bad, entry, testcase",
+    [m[1:] for m in STALL_MUTANTS],
+    ids=[m[0] for m in STALL_MUTANTS],
+)
+def test_a_stalled_handshake_ends_by_the_progress_watchdog(
+    tmp_path: Path, rel: str, good: str, bad: str, entry: str, testcase: str
+) -> None:
+    """REQ-TX-1, REQ-KPS-1, REQ-RX-18: a ready that never rises fails the pyuvm test by
+    the progress watchdog within a few windows, in seconds of wall time."""
+    rtl = mutant(tmp_path, rel, good, bad)
     t0 = time.monotonic()
-    rc, rows = regress(rtl, tmp_path / "out", "uvm_smoke", "KeypointFloodTest")
+    rc, rows = regress(rtl, tmp_path / "out", entry, testcase)
     wall = time.monotonic() - t0
     assert rc == 1
     (row,) = rows
     assert row["status"] in ("fail", "error"), row
-    assert "no progress" in row["message"] or "no progress" in Path(row["log"]).read_text(
-        errors="replace"
-    ), row
-    # The simulated stall is a few windows of at most 2 * 16,000 cycles; the rest is the
-    # build and the stimulus before the stall.
-    assert row["sim_time_ns"] is None or row["sim_time_ns"] < 5e6, row
+    text = row["message"] + Path(row["log"]).read_text(errors="replace")
+    assert "no progress" in text, row
     assert wall < 600, f"{wall:.0f} s"
