@@ -40,6 +40,7 @@ from typing import Any
 import cocotb_coverage
 from cocotb_coverage import coverage as cc
 
+from siftqual.ground.cocotb_build import PARAMS_ENV
 from siftqual.ground.outcomes import Outcome
 from siftqual.ground.regmap import RESETS
 
@@ -349,7 +350,7 @@ def run_file_name(env: dict[str, str] | None = None) -> str:
     e = os.environ if env is None else env
     test = e.get("COCOTB_TEST_FILTER", "") or e.get("TESTCASE", "") or "run"
     test = re.sub(r"[^A-Za-z0-9_]+", "", test.rsplit(".", 1)[-1]) or "run"
-    params = json.loads(e.get("MATCH_DV_PARAMS", "{}") or "{}")
+    params = json.loads(e.get(PARAMS_ENV, "{}") or "{}")
     shape = "_".join(f"{k}{v}" for k, v in sorted(params.items())) or "default"
     seed = e.get("COCOTB_RANDOM_SEED") or e.get("RANDOM_SEED") or "0"
     return f"{test}.{shape}.s{seed}.{os.getpid()}.xml"

@@ -27,6 +27,16 @@ from siftqual.ground.toolchain import SIM_CHECK_ARGS, run_verilator, verilator_e
 BUILD_ARGS = ("--no-public-flat-rw", *SIM_CHECK_ARGS, "-O3")
 
 
+#: The environment variable a cocotb test reads its build's parameters from (JSON), set
+#: by every runner: the block tests, the pyuvm runners, the regression's jobs.
+PARAMS_ENV = "SIFTQUAL_BUILD_PARAMS"
+
+
+def build_params() -> dict[str, int]:
+    """The parameters of the build under test, inside a cocotb test ({} when unset)."""
+    return dict(json.loads(os.environ.get(PARAMS_ENV) or "{}"))
+
+
 def ports_vlt(build_dir: Path, toplevel: str) -> Path:
     """A Verilator control file making the top module's ports visible to VPI."""
     text = "`verilator_config\n" + f'public -module "{toplevel}"\n'

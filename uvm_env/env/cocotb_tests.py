@@ -3,14 +3,13 @@
 Environment: ``SIFTQUAL_UVM_TRANSPORT`` (``signal``, default, or ``fast``),
 ``SIFTQUAL_UVM_STALL`` (percent, overrides the test's), ``SIFTQUAL_UVM_FAULT``
 and ``SIFTQUAL_UVM_FAULT_FRAME`` (bug-injection for the environment's own
-tests), ``SIFTQUAL_UVM_COVERAGE`` (JSON path), ``MATCH_DV_PARAMS`` (the build's
+tests), ``SIFTQUAL_UVM_COVERAGE`` (JSON path), ``SIFTQUAL_BUILD_PARAMS`` (the build's
 parameters, for LimitMax and P).  The seed is cocotb's RANDOM_SEED.  Every entry point
 runs under the DV library's simulated-time watchdog; the test states its bound from
 its stimulus (tests.MatchBaseTest.send)."""
 
 from __future__ import annotations
 
-import json
 import os
 from typing import Any
 
@@ -18,13 +17,14 @@ import cocotb
 from pyuvm import uvm_root
 
 from siftqual.dut.dv import watchdog
+from siftqual.ground.cocotb_build import build_params
 from siftqual.uvm_env.agents.transport import open_transports
 
 from . import tests as uvm_tests
 
 
 async def _run(dut: Any, test: type) -> None:
-    params = json.loads(os.environ.get("MATCH_DV_PARAMS", "{}"))
+    params = build_params()
     env = os.environ.get
     ctx = uvm_tests.CONTEXT
     ctx.clear()

@@ -1,6 +1,6 @@
 """cocotb entry points of the pyramid's pyuvm tests; the cocotb testcase name selects one.
 
-Environment: ``MATCH_DV_PARAMS`` (the build's parameters: ``W``, ``H``; the RTL's
+Environment: ``SIFTQUAL_BUILD_PARAMS`` (the build's parameters: ``W``, ``H``; the RTL's
 defaults 2048 x 1088 otherwise), ``SIFTQUAL_UVM_TRANSPORT`` (``signal``, the only
 one of the pyramid), ``SIFTQUAL_UVM_FAULT`` and ``SIFTQUAL_UVM_FAULT_FRAME`` (bug
 injection in the monitors and the predictor, for the environment's own tests).
@@ -11,7 +11,6 @@ simulated-time watchdog; the test states its bounds from its stimulus
 
 from __future__ import annotations
 
-import json
 import os
 from typing import Any
 
@@ -19,13 +18,14 @@ import cocotb
 from pyuvm import uvm_root
 
 from siftqual.dut.dv import watchdog
+from siftqual.ground.cocotb_build import build_params
 from siftqual.uvm_env.agents.dog_transport import open_dog_transport
 
 from . import dog_tests as dt
 
 
 async def _run(dut: Any, test: type) -> None:
-    params = json.loads(os.environ.get("MATCH_DV_PARAMS") or "{}")
+    params = build_params()
     env = os.environ.get
     w, h = int(params.get("W", 2048)), int(params.get("H", 1088))
     seed = int(cocotb.RANDOM_SEED)

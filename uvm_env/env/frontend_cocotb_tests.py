@@ -1,6 +1,6 @@
 """cocotb entry points of the front end's pyuvm tests; the cocotb testcase name selects one.
 
-Environment: ``MATCH_DV_PARAMS`` (the build's parameters: ``W``, ``H``; the RTL's
+Environment: ``SIFTQUAL_BUILD_PARAMS`` (the build's parameters: ``W``, ``H``; the RTL's
 defaults 2048 x 1088 otherwise), ``SIFTQUAL_UVM_TRANSPORT`` (``signal``, the only
 one of the front end), ``SIFTQUAL_UVM_FAULT`` and ``SIFTQUAL_UVM_FAULT_FRAME``
 (bug injection in the monitors, for the environment's own tests).  The seed is
@@ -10,7 +10,6 @@ watchdog; the test states its bounds from its stimulus (frontend_tests.FrontendB
 
 from __future__ import annotations
 
-import json
 import os
 from typing import Any
 
@@ -18,6 +17,7 @@ import cocotb
 from pyuvm import uvm_root
 
 from siftqual.dut.dv import watchdog
+from siftqual.ground.cocotb_build import build_params
 from siftqual.uvm_env.agents.frontend_transport import open_frontend_transport
 from siftqual.uvm_env.model.config import PipelineConfig
 
@@ -25,7 +25,7 @@ from . import frontend_tests as ft
 
 
 async def _run(dut: Any, test: type) -> None:
-    params = json.loads(os.environ.get("MATCH_DV_PARAMS") or "{}")
+    params = build_params()
     env = os.environ.get
     cfg = PipelineConfig(width=int(params.get("W", 2048)), height=int(params.get("H", 1088)))
     ctx = ft.CONTEXT

@@ -15,13 +15,12 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from siftqual.ground.cocotb_build import BUILD_ARGS, build_lock, ports_vlt
+from siftqual.ground.cocotb_build import BUILD_ARGS, PARAMS_ENV, build_lock, ports_vlt
 from siftqual.ground.toolchain import verilator_env
 
 REPO = Path(__file__).resolve().parents[2]
 TEST_MODULE = "siftqual.uvm_env.env.cocotb_tests"
 #: Environment variable carrying the build parameters to the cocotb side (as match_dv).
-PARAMS_ENV = "MATCH_DV_PARAMS"
 
 
 def sources() -> list[Path]:

@@ -12,6 +12,8 @@ import re
 import sys
 from pathlib import Path
 
+from siftqual.ground.cocotb_build import PARAMS_ENV
+
 
 def main(argv: list[str]) -> int:
     """Run the spec's testcase on its build; the cocotb results file is the outcome."""
@@ -40,7 +42,7 @@ def main(argv: list[str]) -> int:
         test_filter=rf"\.({'|'.join(map(re.escape, testcases))})$",
         seed=spec["seed"],
         waves=bool(spec.get("waves")),
-        extra_env={"MATCH_DV_PARAMS": json.dumps(spec["params"])},
+        extra_env={PARAMS_ENV: json.dumps(spec["params"])},
         results_xml=str(Path(spec["work_dir"]) / "results.xml"),
     )
     return 0

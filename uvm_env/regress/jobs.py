@@ -28,12 +28,10 @@ from pathlib import Path
 from typing import Any
 
 from siftqual.ground.cocotb_build import BUILD_ARGS as COCOTB_BUILD_ARGS
-from siftqual.ground.cocotb_build import build_lock, ports_vlt
+from siftqual.ground.cocotb_build import PARAMS_ENV, build_lock, ports_vlt
 from siftqual.ground.lifeline import PARENT_ENV
 from siftqual.ground.toolchain import verilator_env
 
-#: Environment variable the dut/match/dv tests read their build parameters from.
-PARAMS_ENV = "MATCH_DV_PARAMS"
 #: The cocotb tests' build options (ports-only VPI access, the RTL's assertions, parameter
 #: checks that fail the build): a regression job simulates exactly what a block test does.
 BUILD_ARGS = list(COCOTB_BUILD_ARGS)

@@ -20,6 +20,7 @@ from siftqual.coverage import functional as fc
 from siftqual.dut.dv import fcov
 from siftqual.fault_injection.faults import Fault
 from siftqual.fault_injection.store import ResultRow, Store
+from siftqual.ground.cocotb_build import PARAMS_ENV
 from siftqual.ground.paths import REPO_ROOT
 
 CFG = {
@@ -231,7 +232,7 @@ def test_run_file_names_are_unique_per_job() -> None:
     """REQ-MATCH-1: one file per testcase, shape and seed (and process)."""
     env = {
         "COCOTB_TEST_FILTER": r"\.SmokeRealImagesTest$",
-        "MATCH_DV_PARAMS": '{"LimitMax": 64, "P": 1}',
+        PARAMS_ENV: '{"LimitMax": 64, "P": 1}',
         "COCOTB_RANDOM_SEED": "3",
     }
     name = fcov.run_file_name(env)
