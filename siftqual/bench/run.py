@@ -142,6 +142,20 @@ def main(out_dir: Path, full: bool = True, sections: Sequence[str] = SECTIONS) -
                 flush=True,
             )
 
+    py_figs: list[pyramid.PyramidFigure] = []
+    if "pyramid" in sections:
+        t0 = time.perf_counter()
+        print(
+            "\nRTL pyramid (dog_pyramid: 4 octaves of 6 Gaussian and 5 DoG layers; Verilator C++"
+            " harness, grey frames of photographs):",
+            flush=True,
+        )
+        py_figs = pyramid.measure() if full else pyramid.measure(640, 480)
+        # the same run's matching-core harness, for the simulation cost side by side
+        match_cps = figs[0].sim_cycles_per_second if figs else pyramid.matcher_speed()
+        elapsed["pyramid"] = time.perf_counter() - t0
+        print(pyramid.format_table(py_figs, match_cps), flush=True)
+
     env_figs: list[dict] = []
     if "env" in sections:
         t0 = time.perf_counter()
@@ -169,28 +183,15 @@ def main(out_dir: Path, full: bool = True, sections: Sequence[str] = SECTIONS) -
         print(fi.format_table(fi_figs), flush=True)
         elapsed["fault_injection"] = time.perf_counter() - t0
 
-    total = time.perf_counter() - t_start
-    elapsed["total"] = total
     targets: list[dict[str, object]] = []
     if q is not None:
         for name, summary in q.sets.items():
             targets += [{**t.to_dict(), "set": name} for t in summary.targets]
     if s is not None:
         targets.append(s.to_dict()["target"])
-    py_figs: list[pyramid.PyramidFigure] = []
-    if "pyramid" in sections:
-        t0 = time.perf_counter()
-        print(
-            "\nRTL pyramid (dog_pyramid: 4 octaves of 6 Gaussian and 5 DoG layers; Verilator C++"
-            " harness, grey frames of photographs):",
-            flush=True,
-        )
-        py_figs = pyramid.measure() if full else pyramid.measure(640, 480)
-        # the same run's matching-core harness, for the simulation cost side by side
-        match_cps = figs[0].sim_cycles_per_second if figs else pyramid.matcher_speed()
-        elapsed["pyramid"] = time.perf_counter() - t0
-        print(pyramid.format_table(py_figs, match_cps), flush=True)
-
+    # Every section has run (the pyramid's too): the total is the whole bench's.
+    total = time.perf_counter() - t_start
+    elapsed["total"] = total
     report: dict[str, object] = {
         "mode": "full" if full else "quick",
         "sections": list(sections),

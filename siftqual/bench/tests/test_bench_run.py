@@ -93,3 +93,23 @@ def test_spread_of_a_real_pair_counts_what_the_pair_reports():
         assert sum(axis["opencv_correct"]) == r.scores["opencv"].correct
     assert all(np.greater_equal(s.rows["detected"], s.rows["stored"]))
     assert r.to_dict()["spread"]["rows"] == s.rows
+
+
+def test_total_time_includes_every_section(tmp_path, monkeypatch):
+    """The bench's total is taken after its last section, the pyramid's included (a
+    stand-in measurement of known length keeps the test free of RTL builds)."""
+    import time
+
+    from siftqual.bench import pyramid
+
+    def slow_measure(*args, **kwargs):
+        time.sleep(0.3)
+        return []
+
+    monkeypatch.setattr(pyramid, "measure", slow_measure)
+    monkeypatch.setattr(pyramid, "matcher_speed", lambda: 1.0)
+    monkeypatch.setattr(pyramid, "format_table", lambda figs, cps: "")
+    report = run.main(tmp_path, full=False, sections=("pyramid",))
+    elapsed = report["elapsed_s"]
+    assert elapsed["pyramid"] >= 0.3
+    assert elapsed["total"] >= elapsed["pyramid"]
