@@ -8,7 +8,8 @@ import os
 import platform
 import subprocess
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 
 import cv2
@@ -79,6 +80,37 @@ def run_quality(full: bool = True) -> quality_table.QualitySummary:
     return quality_table.summarise(pairs + stereo)
 
 
+#: The title each section prints before it runs (none for quality's own table).
+TITLES = {
+    "speed": "",
+    "rtl": "\nRTL matching core (match_top, Verilator C++ harness, no backpressure):",
+    "frontend": (
+        "\nRTL front end (frontend_top: receiver, demosaic, grey; Verilator C++ harness,"
+        " one byte per clock back to back):"
+    ),
+    "pyramid": (
+        "\nRTL pyramid (dog_pyramid: 4 octaves of 6 Gaussian and 5 DoG layers; Verilator C++"
+        " harness, grey frames of photographs):"
+    ),
+    "env": "\nVerification environment vs plain Verilator C++ harness (same DUT, same stimulus):",
+    "fault_injection": (
+        "\nFault injection (2048x1088, 490 features, LimitMax 512, SBU over every bit, 2 jobs):"
+    ),
+}
+
+
+@contextmanager
+def _timed(elapsed: dict[str, float], name: str) -> Iterator[None]:
+    """Time one section into ``elapsed[name]``, its :data:`TITLES` entry printed first."""
+    if name in TITLES:
+        print(TITLES[name], flush=True)
+    t0 = time.perf_counter()
+    try:
+        yield
+    finally:
+        elapsed[name] = time.perf_counter() - t0
+
+
 def main(out_dir: Path, full: bool = True, sections: Sequence[str] = SECTIONS) -> dict[str, object]:
     """Run the benchmark, print the tables, write ``out_dir/bench.json``; return its content.
 
@@ -97,41 +129,28 @@ def main(out_dir: Path, full: bool = True, sections: Sequence[str] = SECTIONS) -
 
     q: quality_table.QualitySummary | None = None
     if "quality" in sections:
-        t0 = time.perf_counter()
-        q = run_quality(full)
-        elapsed["quality"] = time.perf_counter() - t0
+        with _timed(elapsed, "quality"):
+            q = run_quality(full)
         print(f"\nquality: {elapsed['quality']:.1f} s", flush=True)
 
     s: speed.SpeedResult | None = None
     if "speed" in sections:
-        t0 = time.perf_counter()
-        print(flush=True)
-        s = speed.measure(reps)
-        elapsed["speed"] = time.perf_counter() - t0
+        with _timed(elapsed, "speed"):
+            s = speed.measure(reps)
         print(speed.format_table(s), flush=True)
 
     figs: list[rtl.CycleFigure] = []
     if "rtl" in sections:
-        t0 = time.perf_counter()
-        print(
-            "\nRTL matching core (match_top, Verilator C++ harness, no backpressure):", flush=True
-        )
-        figs = rtl.measure(rtl.FEATURES if full else (490, 1000), ways=rtl.DEFAULT_WAYS)
-        if full:  # the speed/area trade-off: four ways next to the default one
-            figs += rtl.measure(rtl.FEATURES, ways=4)
-        elapsed["rtl"] = time.perf_counter() - t0
+        with _timed(elapsed, "rtl"):
+            figs = rtl.measure(rtl.FEATURES if full else (490, 1000), ways=rtl.DEFAULT_WAYS)
+            if full:  # the speed/area trade-off: four ways next to the default one
+                figs += rtl.measure(rtl.FEATURES, ways=4)
         print(rtl.format_table(figs), flush=True)
 
     fe_figs: list[frontend.FrontendFigure] = []
     if "frontend" in sections:
-        t0 = time.perf_counter()
-        print(
-            "\nRTL front end (frontend_top: receiver, demosaic, grey; Verilator C++ harness,"
-            " one byte per clock back to back):",
-            flush=True,
-        )
-        fe_figs = frontend.measure() if full else frontend.measure(640, 480)
-        elapsed["frontend"] = time.perf_counter() - t0
+        with _timed(elapsed, "frontend"):
+            fe_figs = frontend.measure() if full else frontend.measure(640, 480)
         print(frontend.format_table(fe_figs), flush=True)
         if figs:  # the same run's matching-core harness, for the simulation cost side by side
             m = figs[0]
@@ -144,44 +163,28 @@ def main(out_dir: Path, full: bool = True, sections: Sequence[str] = SECTIONS) -
 
     py_figs: list[pyramid.PyramidFigure] = []
     if "pyramid" in sections:
-        t0 = time.perf_counter()
-        print(
-            "\nRTL pyramid (dog_pyramid: 4 octaves of 6 Gaussian and 5 DoG layers; Verilator C++"
-            " harness, grey frames of photographs):",
-            flush=True,
-        )
-        py_figs = pyramid.measure() if full else pyramid.measure(640, 480)
-        # the same run's matching-core harness, for the simulation cost side by side
-        match_cps = figs[0].sim_cycles_per_second if figs else pyramid.matcher_speed()
-        elapsed["pyramid"] = time.perf_counter() - t0
+        with _timed(elapsed, "pyramid"):
+            py_figs = pyramid.measure() if full else pyramid.measure(640, 480)
+            # the same run's matching-core harness, for the simulation cost side by side
+            match_cps = figs[0].sim_cycles_per_second if figs else pyramid.matcher_speed()
         print(pyramid.format_table(py_figs, match_cps), flush=True)
 
     env_figs: list[dict] = []
     if "env" in sections:
-        t0 = time.perf_counter()
-        print(
-            "\nVerification environment vs plain Verilator C++ harness (same DUT, same stimulus):"
-        )
-        env_figs = [envspeed.measure(features=4096, frames=2)] if full else []
-        env_figs.append(envspeed.measure(features=490, frames=3))
-        for d in env_figs:
-            print(envspeed.format_table(d), flush=True)
-        elapsed["env"] = time.perf_counter() - t0
+        with _timed(elapsed, "env"):
+            env_figs = [envspeed.measure(features=4096, frames=2)] if full else []
+            env_figs.append(envspeed.measure(features=490, frames=3))
+            for d in env_figs:
+                print(envspeed.format_table(d), flush=True)
 
     fi_figs: list[dict] = []
     if "fault_injection" in sections:
-        t0 = time.perf_counter()
-        print(
-            "\nFault injection (2048x1088, 490 features, LimitMax 512, SBU over every bit,"
-            " 2 jobs):",
-            flush=True,
-        )
-        fi_figs = [
-            fi.measure("base", n=400 if full else 150),
-            fi.measure("hardened", n=200 if full else 80),
-        ]
-        print(fi.format_table(fi_figs), flush=True)
-        elapsed["fault_injection"] = time.perf_counter() - t0
+        with _timed(elapsed, "fault_injection"):
+            fi_figs = [
+                fi.measure("base", n=400 if full else 150),
+                fi.measure("hardened", n=200 if full else 80),
+            ]
+            print(fi.format_table(fi_figs), flush=True)
 
     targets: list[dict[str, object]] = []
     if q is not None:
