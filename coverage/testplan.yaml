@@ -17,8 +17,8 @@ requirements:
   tests:
   - pytest:siftqual/tests/test_config.py::test_legal_sizes
   - pytest:siftqual/tests/test_config.py::test_illegal_sizes
-  - pytest:uvm_env/model/tests/test_pipeline.py::test_frame_size_must_match_config
-  - pytest:uvm_env/model/tests/test_pipeline.py::test_legal_sizes
+  - pytest:siftqual/model/tests/test_pipeline.py::test_frame_size_must_match_config
+  - pytest:siftqual/model/tests/test_pipeline.py::test_legal_sizes
   - pytest:dut/dog/dv/test_dog_lint.py::test_illegal_size_is_an_error
   - lint:dut/dog/dv/test_dog_lint.py
   also:
@@ -61,11 +61,11 @@ requirements:
   - config.threshold_x_ratio
 - id: REQ-RX-1
   tests:
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
-  - pytest:uvm_env/net/tests/test_packets.py::test_header_dataclasses_round_trip
-  - pytest:uvm_env/net/tests/test_packets.py::test_unpack_rejects_non_udp
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
+  - pytest:siftqual/net/tests/test_packets.py::test_header_dataclasses_round_trip
+  - pytest:siftqual/net/tests/test_packets.py::test_unpack_rejects_non_udp
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
@@ -75,11 +75,11 @@ requirements:
   - code:gvsp_rx_parse
 - id: REQ-RX-2
   tests:
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_accepts_padding_options_short_udp_length_and_zero_checksum
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_udp_length_shorter_than_slot_fills
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_accepts_padding_options_short_udp_length_and_zero_checksum
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_udp_length_shorter_than_slot_fills
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
@@ -89,11 +89,11 @@ requirements:
   - code:gvsp_rx_parse
 - id: REQ-RX-3
   tests:
-  - pytest:uvm_env/camera/tests/test_camera.py::test_udp_checksum_off_and_other_port
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
-  - pytest:uvm_env/net/tests/test_packets.py::test_header_dataclasses_round_trip
+  - pytest:siftqual/camera/tests/test_camera.py::test_udp_checksum_off_and_other_port
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
+  - pytest:siftqual/net/tests/test_packets.py::test_header_dataclasses_round_trip
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
@@ -103,11 +103,11 @@ requirements:
   - code:gvsp_rx_parse
 - id: REQ-RX-4
   tests:
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_accepts_padding_options_short_udp_length_and_zero_checksum
-  - pytest:uvm_env/net/tests/test_checksum.py::test_rfc1071_example
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_accepts_padding_options_short_udp_length_and_zero_checksum
+  - pytest:siftqual/net/tests/test_checksum.py::test_rfc1071_example
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
@@ -117,11 +117,11 @@ requirements:
   - code:gvsp_rx_parse
 - id: REQ-RX-5
   tests:
-  - pytest:uvm_env/camera/tests/test_camera.py::test_udp_checksum_off_and_other_port
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/camera/tests/test_faults.py::test_faults_on_a_stream_without_udp_checksums
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_hand_built_capture_1000_byte_payload_udp_checksum_zero
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
+  - pytest:siftqual/camera/tests/test_camera.py::test_udp_checksum_off_and_other_port
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/camera/tests/test_faults.py::test_faults_on_a_stream_without_udp_checksums
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_hand_built_capture_1000_byte_payload_udp_checksum_zero
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
@@ -131,11 +131,11 @@ requirements:
   - code:gvsp_rx_parse
 - id: REQ-RX-6
   tests:
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
-  - pytest:uvm_env/net/tests/test_packets.py::test_gvsp_header_bit_layout
-  - pytest:uvm_env/net/tests/test_packets.py::test_gvsp_trailer_and_payload_layout
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
+  - pytest:siftqual/net/tests/test_packets.py::test_gvsp_header_bit_layout
+  - pytest:siftqual/net/tests/test_packets.py::test_gvsp_trailer_and_payload_layout
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
@@ -146,10 +146,10 @@ requirements:
 - id: REQ-RX-7
   tests:
   - pytest:siftqual/tests/test_cli.py::test_model_on_hand_built_capture
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_duplicate_leader
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_bad_leader_opens_nothing_and_next_leader_recovers
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_unchecked_leader_fields
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_duplicate_leader
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_bad_leader_opens_nothing_and_next_leader_recovers
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_unchecked_leader_fields
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
@@ -159,9 +159,9 @@ requirements:
   - code:gvsp_rx_block
 - id: REQ-RX-8
   tests:
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_bad_leader_opens_nothing_and_next_leader_recovers
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_packets_without_leader
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_bad_leader_opens_nothing_and_next_leader_recovers
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_packets_without_leader
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
@@ -172,10 +172,10 @@ requirements:
 - id: REQ-RX-9
   tests:
   - pytest:siftqual/tests/test_cli.py::test_model_on_hand_built_capture
-  - pytest:uvm_env/camera/tests/test_camera.py::test_receiver_reassembles_camera_stream
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_hand_built_capture_1000_byte_payload_udp_checksum_zero
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_slot_size_learned_when_packet_1_lost
+  - pytest:siftqual/camera/tests/test_camera.py::test_receiver_reassembles_camera_stream
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_hand_built_capture_1000_byte_payload_udp_checksum_zero
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_slot_size_learned_when_packet_1_lost
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   - regress:uvm_frontend_smoke.FrontendSmokeTest
@@ -186,10 +186,10 @@ requirements:
   - code:gvsp_rx_block
 - id: REQ-RX-10
   tests:
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_slot_size_learned_when_packet_1_lost
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_late_and_duplicate_payload
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_slot_size_learned_when_packet_1_lost
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_late_and_duplicate_payload
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
@@ -199,11 +199,11 @@ requirements:
   - code:gvsp_rx_block
 - id: REQ-RX-11
   tests:
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_udp_length_shorter_than_slot_fills
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_rx_max_payload_caps_slot
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_oversize_within_and_beyond_frame
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_malformed_payload_packet_lost_and_filled
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_udp_length_shorter_than_slot_fills
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_rx_max_payload_caps_slot
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_oversize_within_and_beyond_frame
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
@@ -213,11 +213,11 @@ requirements:
   - code:gvsp_rx_block
 - id: REQ-RX-12
   tests:
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/camera/tests/test_faults.py::test_missing_trailer_on_last_image_closes_at_end_of_stream
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_new_leader_closes_open_block
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_end_of_stream_closes_block
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_trailer_before_end_is_truncated
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/camera/tests/test_faults.py::test_missing_trailer_on_last_image_closes_at_end_of_stream
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_new_leader_closes_open_block
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_end_of_stream_closes_block
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_trailer_before_end_is_truncated
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   - regress:uvm_frontend_smoke.FrontendEosTest
@@ -229,9 +229,9 @@ requirements:
 - id: REQ-RX-13
   tests:
   - pytest:siftqual/tests/test_cli.py::test_model_on_hand_built_capture
-  - pytest:uvm_env/camera/tests/test_camera.py::test_receiver_reassembles_camera_stream
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_clean_blocks
+  - pytest:siftqual/camera/tests/test_camera.py::test_receiver_reassembles_camera_stream
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_clean_blocks
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   - regress:uvm_frontend_smoke.FrontendSmokeTest
@@ -244,8 +244,8 @@ requirements:
   - code:gvsp_rx_block
 - id: REQ-RX-14
   tests:
-  - pytest:uvm_env/camera/tests/test_faults.py::test_flag_values_agree_with_receiver
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/camera/tests/test_faults.py::test_flag_values_agree_with_receiver
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   also:
@@ -255,10 +255,10 @@ requirements:
   - code:gvsp_rx_block
 - id: REQ-RX-15
   tests:
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_clean_blocks
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_counters_saturate
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_clean_blocks
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_extra_malformed_packet_counts_once
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_counters_saturate
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   - regress:uvm_frontend_smoke.FrontendResetTest
@@ -269,7 +269,7 @@ requirements:
   - code:gvsp_rx_cnt
 - id: REQ-RX-16
   tests:
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_mac_error_drops_the_frame_before_any_check
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_mac_error_drops_the_frame_before_any_check
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   coverpoints:
@@ -277,7 +277,7 @@ requirements:
   - code:frontend_top
 - id: REQ-RX-17
   tests:
-  - pytest:uvm_env/model/tests/test_gvsp_rx.py::test_end_of_stream_is_one_event_in_order
+  - pytest:siftqual/model/tests/test_gvsp_rx.py::test_end_of_stream_is_one_event_in_order
   - pytest:siftqual/tests/test_sim_capture.py::test_sim_capture_exits_0
   - regress:uvm_frontend_smoke.FrontendErrorClassesTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
@@ -305,20 +305,20 @@ requirements:
   - code:gvsp_rx
 - id: REQ-BAYER-1
   tests:
-  - pytest:uvm_env/camera/tests/test_fit_mosaic.py::test_mosaic_sampling
-  - pytest:uvm_env/model/tests/test_demosaic.py::test_real_image_mosaic_equals_opencv
-  - pytest:uvm_env/model/tests/test_demosaic.py::test_real_image_sites_keep_their_own_sample
-  - pytest:uvm_env/model/tests/test_demosaic.py::test_tiny_mosaic_by_hand
+  - pytest:siftqual/camera/tests/test_fit_mosaic.py::test_mosaic_sampling
+  - pytest:siftqual/model/tests/test_demosaic.py::test_real_image_mosaic_equals_opencv
+  - pytest:siftqual/model/tests/test_demosaic.py::test_real_image_sites_keep_their_own_sample
+  - pytest:siftqual/model/tests/test_demosaic.py::test_tiny_mosaic_by_hand
   - regress:uvm_frontend_smoke.FrontendSmokeTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
 - id: REQ-BAYER-2
   tests:
   - pytest:dut/bayer/dv/test_bayer_interp.py::test_bayer_interp
-  - pytest:uvm_env/model/tests/test_demosaic.py::test_random_mosaic_equals_opencv
-  - pytest:uvm_env/model/tests/test_demosaic.py::test_extreme_mosaics_equal_opencv
-  - pytest:uvm_env/model/tests/test_demosaic.py::test_real_image_mosaic_equals_opencv
-  - pytest:uvm_env/model/tests/test_demosaic.py::test_real_image_sites_keep_their_own_sample
-  - pytest:uvm_env/model/tests/test_demosaic.py::test_tiny_mosaic_by_hand
+  - pytest:siftqual/model/tests/test_demosaic.py::test_random_mosaic_equals_opencv
+  - pytest:siftqual/model/tests/test_demosaic.py::test_extreme_mosaics_equal_opencv
+  - pytest:siftqual/model/tests/test_demosaic.py::test_real_image_mosaic_equals_opencv
+  - pytest:siftqual/model/tests/test_demosaic.py::test_real_image_sites_keep_their_own_sample
+  - pytest:siftqual/model/tests/test_demosaic.py::test_tiny_mosaic_by_hand
   - regress:uvm_frontend_smoke.FrontendSmokeTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   coverpoints:
@@ -326,11 +326,11 @@ requirements:
 - id: REQ-BAYER-3
   tests:
   - pytest:dut/bayer/dv/test_bayer_border.py::test_bayer_border
-  - pytest:uvm_env/model/tests/test_demosaic.py::test_random_mosaic_equals_opencv
-  - pytest:uvm_env/model/tests/test_demosaic.py::test_extreme_mosaics_equal_opencv
-  - pytest:uvm_env/model/tests/test_demosaic.py::test_real_image_mosaic_equals_opencv
-  - pytest:uvm_env/model/tests/test_demosaic.py::test_tiny_mosaic_by_hand
-  - pytest:uvm_env/model/tests/test_demosaic.py::test_border_rule
+  - pytest:siftqual/model/tests/test_demosaic.py::test_random_mosaic_equals_opencv
+  - pytest:siftqual/model/tests/test_demosaic.py::test_extreme_mosaics_equal_opencv
+  - pytest:siftqual/model/tests/test_demosaic.py::test_real_image_mosaic_equals_opencv
+  - pytest:siftqual/model/tests/test_demosaic.py::test_tiny_mosaic_by_hand
+  - pytest:siftqual/model/tests/test_demosaic.py::test_border_rule
   - regress:uvm_frontend_smoke.FrontendSmokeTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   coverpoints:
@@ -338,8 +338,8 @@ requirements:
 - id: REQ-BAYER-4
   tests:
   - pytest:siftqual/tests/test_cli.py::test_rgb_stage_is_the_rgb_output
-  - pytest:uvm_env/model/tests/test_pipeline.py::test_chain_against_independent_oracles
-  - pytest:uvm_env/model/tests/test_pipeline.py::test_rgb_is_an_output
+  - pytest:siftqual/model/tests/test_pipeline.py::test_chain_against_independent_oracles
+  - pytest:siftqual/model/tests/test_pipeline.py::test_rgb_is_an_output
   - regress:uvm_frontend_smoke.FrontendSmokeTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
 - id: REQ-BAYER-5
@@ -357,22 +357,22 @@ requirements:
 - id: REQ-GREY-1
   tests:
   - pytest:dut/bayer/dv/test_bayer_grey.py::test_bayer_grey
-  - pytest:uvm_env/model/tests/test_grey.py::test_all_2_24_inputs_equal_opencv
-  - pytest:uvm_env/model/tests/test_grey.py::test_formula_spot_values
-  - pytest:uvm_env/model/tests/test_grey.py::test_q14_set_would_differ
-  - pytest:uvm_env/model/tests/test_grey.py::test_real_image_equals_opencv
-  - pytest:uvm_env/model/tests/test_pipeline.py::test_chain_against_independent_oracles
+  - pytest:siftqual/model/tests/test_grey.py::test_all_2_24_inputs_equal_opencv
+  - pytest:siftqual/model/tests/test_grey.py::test_formula_spot_values
+  - pytest:siftqual/model/tests/test_grey.py::test_q14_set_would_differ
+  - pytest:siftqual/model/tests/test_grey.py::test_real_image_equals_opencv
+  - pytest:siftqual/model/tests/test_pipeline.py::test_chain_against_independent_oracles
   - regress:uvm_frontend_smoke.FrontendSmokeTest
   - regress:uvm_frontend_smoke.FrontendFuzzTest
   coverpoints:
   - code:bayer_grey
 - id: REQ-DOG-1
   tests:
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_real_image_every_layer
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_tiny_octaves_kernel_wider_than_image
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_octave_geometry_and_decimation
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_layer_scales_follow_sigma_i
-  - pytest:uvm_env/model/tests/test_spec_tables.py::test_kernel_taps_from_the_stated_formula
+  - pytest:siftqual/model/tests/test_pyramid.py::test_real_image_every_layer
+  - pytest:siftqual/model/tests/test_pyramid.py::test_tiny_octaves_kernel_wider_than_image
+  - pytest:siftqual/model/tests/test_pyramid.py::test_octave_geometry_and_decimation
+  - pytest:siftqual/model/tests/test_pyramid.py::test_layer_scales_follow_sigma_i
+  - pytest:siftqual/model/tests/test_spec_tables.py::test_kernel_taps_from_the_stated_formula
   - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_small
   - pytest:dut/dog/dv/test_dog_harness.py::test_harness_small
   - pytest:dut/dog/dv/test_dog_pkg.py::test_counts_and_widths
@@ -400,10 +400,10 @@ requirements:
   - code:dog_octave
 - id: REQ-DOG-2
   tests:
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_real_image_every_layer
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_extreme_images_every_layer
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_value_ranges
-  - pytest:uvm_env/model/tests/test_spec_tables.py::test_octave_layer_counts_and_scale
+  - pytest:siftqual/model/tests/test_pyramid.py::test_real_image_every_layer
+  - pytest:siftqual/model/tests/test_pyramid.py::test_extreme_images_every_layer
+  - pytest:siftqual/model/tests/test_pyramid.py::test_value_ranges
+  - pytest:siftqual/model/tests/test_spec_tables.py::test_octave_layer_counts_and_scale
   - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_small
   - pytest:dut/dog/dv/test_dog_harness.py::test_harness_small
   - pytest:dut/dog/dv/test_dog_pkg.py::test_counts_and_widths
@@ -428,10 +428,10 @@ requirements:
   - pytest:uvm_env/agents/tests/test_dog_transport.py::test_all_streams_decode_and_assemble
 - id: REQ-DOG-3
   tests:
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_real_image_every_layer
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_random_every_layer
-  - pytest:uvm_env/model/tests/test_spec_tables.py::test_kernel_table_equals_constants
-  - pytest:uvm_env/model/tests/test_spec_tables.py::test_kernel_taps_from_the_stated_formula
+  - pytest:siftqual/model/tests/test_pyramid.py::test_real_image_every_layer
+  - pytest:siftqual/model/tests/test_pyramid.py::test_random_every_layer
+  - pytest:siftqual/model/tests/test_spec_tables.py::test_kernel_table_equals_constants
+  - pytest:siftqual/model/tests/test_spec_tables.py::test_kernel_taps_from_the_stated_formula
   - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_small
   - pytest:dut/dog/dv/test_dog_harness.py::test_harness_small
   - pytest:dut/dog/dv/test_dog_blur.py::test_dog_blur
@@ -459,11 +459,11 @@ requirements:
   - code:dog_mac
 - id: REQ-DOG-4
   tests:
-  - pytest:uvm_env/model/tests/test_pipeline.py::test_chain_against_independent_oracles
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_real_image_every_layer
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_random_every_layer
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_extreme_images_every_layer
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_tiny_octaves_kernel_wider_than_image
+  - pytest:siftqual/model/tests/test_pipeline.py::test_chain_against_independent_oracles
+  - pytest:siftqual/model/tests/test_pyramid.py::test_real_image_every_layer
+  - pytest:siftqual/model/tests/test_pyramid.py::test_random_every_layer
+  - pytest:siftqual/model/tests/test_pyramid.py::test_extreme_images_every_layer
+  - pytest:siftqual/model/tests/test_pyramid.py::test_tiny_octaves_kernel_wider_than_image
   - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_small
   - pytest:dut/dog/dv/test_dog_harness.py::test_harness_small
   - pytest:dut/dog/dv/test_dog_blur.py::test_dog_blur
@@ -498,10 +498,10 @@ requirements:
   - code:dog_mac
 - id: REQ-DOG-5
   tests:
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_real_image_every_layer
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_random_every_layer
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_tiny_octaves_kernel_wider_than_image
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_octave_geometry_and_decimation
+  - pytest:siftqual/model/tests/test_pyramid.py::test_real_image_every_layer
+  - pytest:siftqual/model/tests/test_pyramid.py::test_random_every_layer
+  - pytest:siftqual/model/tests/test_pyramid.py::test_tiny_octaves_kernel_wider_than_image
+  - pytest:siftqual/model/tests/test_pyramid.py::test_octave_geometry_and_decimation
   - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_small
   - pytest:dut/dog/dv/test_dog_harness.py::test_harness_small
   also:
@@ -526,7 +526,7 @@ requirements:
   - code:dog_decimate
 - id: REQ-DOG-6
   tests:
-  - pytest:uvm_env/model/tests/test_pyramid.py::test_a_frame_pyramid_depends_on_itself_only
+  - pytest:siftqual/model/tests/test_pyramid.py::test_a_frame_pyramid_depends_on_itself_only
   - pytest:dut/dog/dv/test_dog_pyramid.py::test_dog_pyramid_small
   - pytest:dut/dog/dv/test_dog_harness.py::test_harness_small
   also:
@@ -545,126 +545,126 @@ requirements:
   - code:dog_hpass
 - id: REQ-KP-1
   tests:
-  - pytest:uvm_env/model/tests/test_detect.py::test_margin
-  - pytest:uvm_env/model/tests/test_detect.py::test_octave_smaller_than_margin_has_no_keypoints
-  - pytest:uvm_env/model/tests/test_detect.py::test_margin_is_descriptor_radius_plus_one
-  - pytest:uvm_env/model/tests/test_detect.py::test_real_image_exhaustive
-  - pytest:uvm_env/model/tests/test_detect.py::test_real_image_keypoints_loop_check
+  - pytest:siftqual/model/tests/test_detect.py::test_margin
+  - pytest:siftqual/model/tests/test_detect.py::test_octave_smaller_than_margin_has_no_keypoints
+  - pytest:siftqual/model/tests/test_detect.py::test_margin_is_descriptor_radius_plus_one
+  - pytest:siftqual/model/tests/test_detect.py::test_real_image_exhaustive
+  - pytest:siftqual/model/tests/test_detect.py::test_real_image_keypoints_loop_check
 - id: REQ-KP-2
   tests:
-  - pytest:uvm_env/model/tests/test_detect.py::test_contrast_threshold_boundary
-  - pytest:uvm_env/model/tests/test_detect.py::test_contrast_threshold_is_a_parameter
-  - pytest:uvm_env/model/tests/test_detect.py::test_contrast_sign_of_maxima_and_minima
-  - pytest:uvm_env/model/tests/test_detect.py::test_contrast_sign_positive_cases
-  - pytest:uvm_env/model/tests/test_detect.py::test_real_image_exhaustive
+  - pytest:siftqual/model/tests/test_detect.py::test_contrast_threshold_boundary
+  - pytest:siftqual/model/tests/test_detect.py::test_contrast_threshold_is_a_parameter
+  - pytest:siftqual/model/tests/test_detect.py::test_contrast_sign_of_maxima_and_minima
+  - pytest:siftqual/model/tests/test_detect.py::test_contrast_sign_positive_cases
+  - pytest:siftqual/model/tests/test_detect.py::test_real_image_exhaustive
 - id: REQ-KP-3
   tests:
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_rotation_by_90_degrees
-  - pytest:uvm_env/model/tests/test_detect.py::test_gaussian_blob_found_at_centre
-  - pytest:uvm_env/model/tests/test_detect.py::test_contrast_sign_of_maxima_and_minima
-  - pytest:uvm_env/model/tests/test_detect.py::test_contrast_sign_positive_cases
-  - pytest:uvm_env/model/tests/test_detect.py::test_strictness_plateaus_give_nothing
+  - pytest:siftqual/model/tests/test_descriptor.py::test_rotation_by_90_degrees
+  - pytest:siftqual/model/tests/test_detect.py::test_gaussian_blob_found_at_centre
+  - pytest:siftqual/model/tests/test_detect.py::test_contrast_sign_of_maxima_and_minima
+  - pytest:siftqual/model/tests/test_detect.py::test_contrast_sign_positive_cases
+  - pytest:siftqual/model/tests/test_detect.py::test_strictness_plateaus_give_nothing
 - id: REQ-KP-4
   tests:
-  - pytest:uvm_env/model/tests/test_detect.py::test_edge_test_boundary
-  - pytest:uvm_env/model/tests/test_detect.py::test_edge_test_mixed_derivative
-  - pytest:uvm_env/model/tests/test_detect.py::test_real_image_exhaustive
-  - pytest:uvm_env/model/tests/test_detect.py::test_real_image_keypoints_loop_check
-  - pytest:uvm_env/model/tests/test_detect.py::test_random_dog_model_keypoints_are_spec_keypoints
+  - pytest:siftqual/model/tests/test_detect.py::test_edge_test_boundary
+  - pytest:siftqual/model/tests/test_detect.py::test_edge_test_mixed_derivative
+  - pytest:siftqual/model/tests/test_detect.py::test_real_image_exhaustive
+  - pytest:siftqual/model/tests/test_detect.py::test_real_image_keypoints_loop_check
+  - pytest:siftqual/model/tests/test_detect.py::test_random_dog_model_keypoints_are_spec_keypoints
 - id: REQ-KP-5
   tests:
-  - pytest:uvm_env/model/tests/test_detect.py::test_gaussian_blob_found_at_centre
-  - pytest:uvm_env/model/tests/test_detect.py::test_refinement_half_rounds_away_from_zero
-  - pytest:uvm_env/model/tests/test_detect.py::test_refinement_independent_formula_random
-  - pytest:uvm_env/model/tests/test_detect.py::test_div_round_convention
-  - pytest:uvm_env/model/tests/test_detect.py::test_scale_step_by_hand
-  - pytest:uvm_env/model/tests/test_detect.py::test_scale_step_is_within_one
-  - pytest:uvm_env/model/tests/test_detect.py::test_real_image_exhaustive
+  - pytest:siftqual/model/tests/test_detect.py::test_gaussian_blob_found_at_centre
+  - pytest:siftqual/model/tests/test_detect.py::test_refinement_half_rounds_away_from_zero
+  - pytest:siftqual/model/tests/test_detect.py::test_refinement_independent_formula_random
+  - pytest:siftqual/model/tests/test_detect.py::test_div_round_convention
+  - pytest:siftqual/model/tests/test_detect.py::test_scale_step_by_hand
+  - pytest:siftqual/model/tests/test_detect.py::test_scale_step_is_within_one
+  - pytest:siftqual/model/tests/test_detect.py::test_real_image_exhaustive
 - id: REQ-KP-6
   tests:
-  - pytest:uvm_env/model/tests/test_detect.py::test_order_emission_line_then_octave_column_layer
-  - pytest:uvm_env/model/tests/test_detect.py::test_real_image_exhaustive
-  - pytest:uvm_env/model/tests/test_detect.py::test_random_dog_model_keypoints_are_spec_keypoints
-  - pytest:uvm_env/model/tests/test_pipeline.py::test_chain_against_independent_oracles
-  - pytest:uvm_env/model/tests/test_spec_tables.py::test_detector_constants
+  - pytest:siftqual/model/tests/test_detect.py::test_order_emission_line_then_octave_column_layer
+  - pytest:siftqual/model/tests/test_detect.py::test_real_image_exhaustive
+  - pytest:siftqual/model/tests/test_detect.py::test_random_dog_model_keypoints_are_spec_keypoints
+  - pytest:siftqual/model/tests/test_pipeline.py::test_chain_against_independent_oracles
+  - pytest:siftqual/model/tests/test_spec_tables.py::test_detector_constants
 - id: REQ-ORI-1
   tests:
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_rotation_by_90_degrees
-  - pytest:uvm_env/model/tests/test_gradient.py::test_isqrt_exhaustive_over_gradient_range
-  - pytest:uvm_env/model/tests/test_gradient.py::test_isqrt_boundaries_and_random_vs_math_isqrt
-  - pytest:uvm_env/model/tests/test_gradient.py::test_window_gradients_match_scalar_definition
+  - pytest:siftqual/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
+  - pytest:siftqual/model/tests/test_descriptor.py::test_rotation_by_90_degrees
+  - pytest:siftqual/model/tests/test_gradient.py::test_isqrt_exhaustive_over_gradient_range
+  - pytest:siftqual/model/tests/test_gradient.py::test_isqrt_boundaries_and_random_vs_math_isqrt
+  - pytest:siftqual/model/tests/test_gradient.py::test_window_gradients_match_scalar_definition
 - id: REQ-ORI-2
   tests:
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_rotation_by_90_degrees
-  - pytest:uvm_env/model/tests/test_gradient.py::test_atan2q_scalar_oracle_small_grid
-  - pytest:uvm_env/model/tests/test_gradient.py::test_atan2q_large_grid_equals_spec_definition
-  - pytest:uvm_env/model/tests/test_gradient.py::test_atan2q_is_nearest_unit
-  - pytest:uvm_env/model/tests/test_gradient.py::test_atan2q_axes_origin_diagonals
+  - pytest:siftqual/model/tests/test_descriptor.py::test_rotation_by_90_degrees
+  - pytest:siftqual/model/tests/test_gradient.py::test_atan2q_scalar_oracle_small_grid
+  - pytest:siftqual/model/tests/test_gradient.py::test_atan2q_large_grid_equals_spec_definition
+  - pytest:siftqual/model/tests/test_gradient.py::test_atan2q_is_nearest_unit
+  - pytest:siftqual/model/tests/test_gradient.py::test_atan2q_axes_origin_diagonals
 - id: REQ-ORI-3
   tests:
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_weight_tables
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_window_tables
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_orientation_oracle_on_random_layers
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_rotation_by_90_degrees
+  - pytest:siftqual/model/tests/test_descriptor.py::test_weight_tables
+  - pytest:siftqual/model/tests/test_descriptor.py::test_window_tables
+  - pytest:siftqual/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
+  - pytest:siftqual/model/tests/test_descriptor.py::test_orientation_oracle_on_random_layers
+  - pytest:siftqual/model/tests/test_descriptor.py::test_rotation_by_90_degrees
 - id: REQ-ORI-4
   tests:
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_orientation_oracle_on_random_layers
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_dominant_orientation_random_histograms
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_dominant_orientation_by_hand
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_rotation_by_90_degrees
+  - pytest:siftqual/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
+  - pytest:siftqual/model/tests/test_descriptor.py::test_orientation_oracle_on_random_layers
+  - pytest:siftqual/model/tests/test_descriptor.py::test_dominant_orientation_random_histograms
+  - pytest:siftqual/model/tests/test_descriptor.py::test_dominant_orientation_by_hand
+  - pytest:siftqual/model/tests/test_descriptor.py::test_rotation_by_90_degrees
 - id: REQ-ORI-5
   tests:
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_second_orientation_random_histograms
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_second_orientation_by_hand
-  - pytest:uvm_env/model/tests/test_pipeline.py::test_chain_against_independent_oracles
+  - pytest:siftqual/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
+  - pytest:siftqual/model/tests/test_descriptor.py::test_second_orientation_random_histograms
+  - pytest:siftqual/model/tests/test_descriptor.py::test_second_orientation_by_hand
+  - pytest:siftqual/model/tests/test_pipeline.py::test_chain_against_independent_oracles
   - regress:kp_filter.second_orientations
 - id: REQ-DESC-1
   tests:
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_window_geometry_rule
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_window_tables
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_rotation_by_90_degrees
-  - pytest:uvm_env/model/tests/test_spec_tables.py::test_descriptor_geometry_table
+  - pytest:siftqual/model/tests/test_descriptor.py::test_window_geometry_rule
+  - pytest:siftqual/model/tests/test_descriptor.py::test_window_tables
+  - pytest:siftqual/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
+  - pytest:siftqual/model/tests/test_descriptor.py::test_rotation_by_90_degrees
+  - pytest:siftqual/model/tests/test_spec_tables.py::test_descriptor_geometry_table
 - id: REQ-DESC-2
   tests:
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_window_tables
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_constant_gradient_layout
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_sector_rotates_with_theta_k
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_rotation_by_90_degrees
+  - pytest:siftqual/model/tests/test_descriptor.py::test_window_tables
+  - pytest:siftqual/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
+  - pytest:siftqual/model/tests/test_descriptor.py::test_constant_gradient_layout
+  - pytest:siftqual/model/tests/test_descriptor.py::test_sector_rotates_with_theta_k
+  - pytest:siftqual/model/tests/test_descriptor.py::test_rotation_by_90_degrees
 - id: REQ-DESC-3
   tests:
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_weight_tables
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_constant_gradient_layout
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_rotation_by_90_degrees
-  - pytest:uvm_env/model/tests/test_spec_tables.py::test_descriptor_layout_and_quantisation
+  - pytest:siftqual/model/tests/test_descriptor.py::test_weight_tables
+  - pytest:siftqual/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
+  - pytest:siftqual/model/tests/test_descriptor.py::test_constant_gradient_layout
+  - pytest:siftqual/model/tests/test_descriptor.py::test_rotation_by_90_degrees
+  - pytest:siftqual/model/tests/test_spec_tables.py::test_descriptor_layout_and_quantisation
 - id: REQ-DESC-4
   tests:
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_normalise_random_against_oracle
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_normalise_properties
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_real_descriptors_properties
-  - pytest:uvm_env/model/tests/test_descriptor.py::test_rotation_by_90_degrees
+  - pytest:siftqual/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle
+  - pytest:siftqual/model/tests/test_descriptor.py::test_normalise_random_against_oracle
+  - pytest:siftqual/model/tests/test_descriptor.py::test_normalise_properties
+  - pytest:siftqual/model/tests/test_descriptor.py::test_real_descriptors_properties
+  - pytest:siftqual/model/tests/test_descriptor.py::test_rotation_by_90_degrees
 - id: REQ-REC-1
   tests:
   - pytest:siftqual/tests/test_cli.py::test_keypoint_lines_are_consistent
-  - pytest:uvm_env/model/tests/test_pipeline.py::test_records_decode_to_detections
-  - pytest:uvm_env/model/tests/test_record.py::test_sizes
+  - pytest:siftqual/model/tests/test_pipeline.py::test_records_decode_to_detections
+  - pytest:siftqual/model/tests/test_record.py::test_sizes
   - regress:bank_ram.random_traffic
   also:
   - pytest:dut/match/dv/test_match_bank_ram.py::test_match_bank_ram
 - id: REQ-REC-2
   tests:
   - pytest:siftqual/tests/test_cli.py::test_keypoint_lines_are_consistent
-  - pytest:uvm_env/model/tests/test_pipeline.py::test_records_decode_to_detections
-  - pytest:uvm_env/model/tests/test_record.py::test_sizes
-  - pytest:uvm_env/model/tests/test_record.py::test_byte_zero_holds_top_bits
-  - pytest:uvm_env/model/tests/test_record.py::test_hex_is_450_digits_msb_first
+  - pytest:siftqual/model/tests/test_pipeline.py::test_records_decode_to_detections
+  - pytest:siftqual/model/tests/test_record.py::test_sizes
+  - pytest:siftqual/model/tests/test_record.py::test_byte_zero_holds_top_bits
+  - pytest:siftqual/model/tests/test_record.py::test_hex_is_450_digits_msb_first
 - id: REQ-KPS-1
   tests:
   - regress:uvm_smoke.MalformedStreamTest
@@ -718,10 +718,10 @@ requirements:
   - regress:kp_filter.suppression_and_limit
   - regress:kp_filter.select_corners
   - regress:kp_filter.second_orientations
-  - pytest:uvm_env/model/tests/test_budget.py::test_suppression_history_includes_dropped_candidates
-  - pytest:uvm_env/model/tests/test_budget.py::test_second_orientation_shares_its_firsts_fate
-  - pytest:uvm_env/model/tests/test_budget.py::test_second_orientation_as_a_frames_first_kp_is_compared
-  - pytest:uvm_env/model/tests/test_budget.py::test_second_orientations_stay_out_of_the_history
+  - pytest:siftqual/model/tests/test_budget.py::test_suppression_history_includes_dropped_candidates
+  - pytest:siftqual/model/tests/test_budget.py::test_second_orientation_shares_its_firsts_fate
+  - pytest:siftqual/model/tests/test_budget.py::test_second_orientation_as_a_frames_first_kp_is_compared
+  - pytest:siftqual/model/tests/test_budget.py::test_second_orientations_stay_out_of_the_history
   also:
   - regress:uvm.RandomStreamTest
   coverpoints:
@@ -735,11 +735,11 @@ requirements:
   - regress:kp_filter.select_corners
   - regress:kp_filter.feature_budget
   - regress:uvm_smoke.KeypointFloodTest
-  - pytest:uvm_env/model/tests/test_budget.py::test_band_edges_are_eighths_of_the_rows
-  - pytest:uvm_env/model/tests/test_budget.py::test_held_set_is_each_bands_strongest_then_the_rest
-  - pytest:uvm_env/model/tests/test_budget.py::test_every_band_keeps_its_guarantee
-  - pytest:uvm_env/model/tests/test_budget.py::test_victim_is_the_lowest_score_at_the_highest_slot
-  - pytest:uvm_env/model/tests/test_budget.py::test_a_band_under_its_guarantee_evicts_whatever_its_score
+  - pytest:siftqual/model/tests/test_budget.py::test_band_edges_are_eighths_of_the_rows
+  - pytest:siftqual/model/tests/test_budget.py::test_held_set_is_each_bands_strongest_then_the_rest
+  - pytest:siftqual/model/tests/test_budget.py::test_every_band_keeps_its_guarantee
+  - pytest:siftqual/model/tests/test_budget.py::test_victim_is_the_lowest_score_at_the_highest_slot
+  - pytest:siftqual/model/tests/test_budget.py::test_a_band_under_its_guarantee_evicts_whatever_its_score
   also:
   - regress:uvm.RandomStreamTest
   - pytest:dut/match/dv/test_match_kp_filter.py::test_match_kp_filter
@@ -956,29 +956,29 @@ requirements:
   - code:match_top
 - id: REQ-CAM-1
   tests:
-  - pytest:uvm_env/camera/tests/test_capture.py::test_images_to_pcap_round_trip
-  - pytest:uvm_env/camera/tests/test_capture.py::test_load_image_formats
-  - pytest:uvm_env/camera/tests/test_capture.py::test_load_image_errors
-  - pytest:uvm_env/camera/tests/test_capture.py::test_builtin_images
-  - pytest:uvm_env/camera/tests/test_fit_mosaic.py::test_fit_geometry
+  - pytest:siftqual/camera/tests/test_capture.py::test_images_to_pcap_round_trip
+  - pytest:siftqual/camera/tests/test_capture.py::test_load_image_formats
+  - pytest:siftqual/camera/tests/test_capture.py::test_load_image_errors
+  - pytest:siftqual/camera/tests/test_capture.py::test_builtin_images
+  - pytest:siftqual/camera/tests/test_fit_mosaic.py::test_fit_geometry
 - id: REQ-CAM-2
   tests:
-  - pytest:uvm_env/camera/tests/test_capture.py::test_images_to_pcap_round_trip
-  - pytest:uvm_env/camera/tests/test_fit_mosaic.py::test_mosaic_sampling
+  - pytest:siftqual/camera/tests/test_capture.py::test_images_to_pcap_round_trip
+  - pytest:siftqual/camera/tests/test_fit_mosaic.py::test_mosaic_sampling
 - id: REQ-CAM-3
   tests:
-  - pytest:uvm_env/camera/tests/test_camera.py::test_packets_cross_checked_with_dpkt
-  - pytest:uvm_env/camera/tests/test_camera.py::test_gvsp_layout_of_a_block
-  - pytest:uvm_env/camera/tests/test_camera.py::test_block_id_wraps_skipping_zero_and_ids_continue
-  - pytest:uvm_env/camera/tests/test_camera.py::test_line_rate_schedule
-  - pytest:uvm_env/camera/tests/test_camera.py::test_receiver_reassembles_camera_stream
+  - pytest:siftqual/camera/tests/test_camera.py::test_packets_cross_checked_with_dpkt
+  - pytest:siftqual/camera/tests/test_camera.py::test_gvsp_layout_of_a_block
+  - pytest:siftqual/camera/tests/test_camera.py::test_block_id_wraps_skipping_zero_and_ids_continue
+  - pytest:siftqual/camera/tests/test_camera.py::test_line_rate_schedule
+  - pytest:siftqual/camera/tests/test_camera.py::test_receiver_reassembles_camera_stream
 - id: REQ-CAM-4
   tests:
-  - pytest:uvm_env/camera/tests/test_capture.py::test_images_to_pcap_round_trip
-  - pytest:uvm_env/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
-  - pytest:uvm_env/camera/tests/test_faults.py::test_missing_trailer_on_last_image_closes_at_end_of_stream
-  - pytest:uvm_env/camera/tests/test_faults.py::test_faults_are_pure_and_seeded
-  - pytest:uvm_env/camera/tests/test_faults.py::test_faults_compose
+  - pytest:siftqual/camera/tests/test_capture.py::test_images_to_pcap_round_trip
+  - pytest:siftqual/camera/tests/test_faults.py::test_fault_produces_its_counter_and_flag
+  - pytest:siftqual/camera/tests/test_faults.py::test_missing_trailer_on_last_image_closes_at_end_of_stream
+  - pytest:siftqual/camera/tests/test_faults.py::test_faults_are_pure_and_seeded
+  - pytest:siftqual/camera/tests/test_faults.py::test_faults_compose
 - id: REQ-HARD-1
   tests:
   - pytest:dut/prim/dv/test_prim_tmr_reg.py::test_prim_tmr_reg

@@ -142,7 +142,7 @@ def cmd_campaign(args: argparse.Namespace) -> int:
         summarise,
     )
     from siftqual.fault_injection.workload import WorkloadSpec
-    from siftqual.uvm_env.model.config import parse_size
+    from siftqual.model.config import parse_size
 
     if args.hang_factor <= 1.0:
         raise SiftqualError(f"--hang-factor {args.hang_factor}: must exceed 1")

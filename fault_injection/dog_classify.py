@@ -32,7 +32,7 @@ what comes of it is known bad, as a flagged frame of the front end is
 reaches the detector as it is, and so does a complete frame of wrong values.
 
 The keypoint level (:func:`keypoint_effect`) runs the model's detector
-(uvm_env/model/keypoints.py ``detect``, REQ-KP-1..5) on the faulty run's DoG
+(siftqual/model/keypoints.py ``detect``, REQ-KP-1..5) on the faulty run's DoG
 layers of every (frame, octave) whose DoG differs and compares its keypoints
 with the golden run's, a keypoint named by (octave, layer, row, column,
 polarity): ``unusable`` (a DoG frame of the octave is not complete and in
@@ -57,9 +57,9 @@ from siftqual.dut.dog.dv.dog_harness import parse_result
 from siftqual.fault_injection.dog_sim import N_GAUSS, N_OCTAVES, DogRaw, LayerDiff
 from siftqual.ground.errors import SiftqualError
 from siftqual.ground.outcomes import Outcome
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.keypoints import detect
-from siftqual.uvm_env.model.pyramid import Octave
+from siftqual.model.config import PipelineConfig
+from siftqual.model.keypoints import detect
+from siftqual.model.pyramid import Octave
 
 #: Layer-level effects, in the order of the rules above.
 EFFECTS = ("crash", "hang", "flagged", "stream", "layers", "none")

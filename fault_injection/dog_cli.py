@@ -32,7 +32,7 @@ def cmd_campaign_dog(args: argparse.Namespace) -> int:
     )
     from siftqual.fault_injection.dog_workload import DEFAULT_SIZE, DogWorkload
     from siftqual.fault_injection.report import format_outcomes
-    from siftqual.uvm_env.model.config import parse_size
+    from siftqual.model.config import parse_size
 
     if args.variant != "base":
         raise SiftqualError("--block dog: the pyramid has one variant, base")

@@ -26,8 +26,8 @@ from siftqual.dut.dog.dv import dog_harness
 from siftqual.fault_injection.frontend_workload import FrontendWorkload, mosaics
 from siftqual.ground.errors import SiftqualError
 from siftqual.ground.paths import REPO_ROOT
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.demosaic import demosaic_rggb, rgb_to_grey
+from siftqual.model.config import PipelineConfig
+from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
 
 #: The pyramid's default campaign shape: small enough that a run to the end
 #: costs about 51,000 cycles, large enough that octave 1 (80x48) has room for

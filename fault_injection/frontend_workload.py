@@ -22,13 +22,13 @@ from pathlib import Path
 
 import numpy as np
 
+from siftqual.camera.camera import GvspCamera
+from siftqual.camera.mosaic import mosaic_rggb
 from siftqual.dut.frontend.dv import frontend_harness
 from siftqual.fault_injection.workload import PHOTOS, _panorama
 from siftqual.ground.errors import SiftqualError
 from siftqual.ground.paths import REPO_ROOT
-from siftqual.uvm_env.camera.camera import GvspCamera
-from siftqual.uvm_env.camera.mosaic import mosaic_rggb
-from siftqual.uvm_env.model.config import PipelineConfig
+from siftqual.model.config import PipelineConfig
 
 #: The front end's default campaign shape: small frames (the ring of the
 #: receiver is two 16 KiB buffers whatever the size, so at 256x128 a frame is

@@ -19,14 +19,14 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from siftqual.camera.mosaic import mosaic_rggb
 from siftqual.dut.match.dv import match_harness as harness
 from siftqual.ground.errors import SiftqualError
 from siftqual.ground.paths import REPO_ROOT
-from siftqual.uvm_env.camera.mosaic import mosaic_rggb
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.match_core import Beat
-from siftqual.uvm_env.model.pipeline import FramePipeline
-from siftqual.uvm_env.model.types import RxFrame
+from siftqual.model.config import PipelineConfig
+from siftqual.model.match_core import Beat
+from siftqual.model.pipeline import FramePipeline
+from siftqual.model.types import RxFrame
 
 #: Photographs a campaign may fly over (scikit-image bundled data).
 PHOTOS = ("astronaut", "coffee", "rocket", "chelsea", "hubble_deep_field")

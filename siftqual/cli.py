@@ -28,7 +28,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _size(text: str) -> tuple[int, int]:
-    from siftqual.uvm_env.model.config import parse_size
+    from siftqual.model.config import parse_size
 
     try:
         return parse_size(text)
@@ -54,7 +54,7 @@ def _add_registers(p: argparse.ArgumentParser) -> None:
 
 
 def _config(args: argparse.Namespace, width: int, height: int):
-    from siftqual.uvm_env.model.config import PipelineConfig
+    from siftqual.model.config import PipelineConfig
 
     regs = {
         k: getattr(args, k)
@@ -74,8 +74,8 @@ def _config(args: argparse.Namespace, width: int, height: int):
 
 def cmd_camera(args: argparse.Namespace) -> int:
     """Images to a BayerRG8 GVSP capture."""
-    from siftqual.uvm_env.camera.capture import images_to_pcap, load_image
-    from siftqual.uvm_env.camera.faults import FAULTS
+    from siftqual.camera.capture import images_to_pcap, load_image
+    from siftqual.camera.faults import FAULTS
 
     w, h = args.size
     cfg = _config(args, w, h)
@@ -102,8 +102,8 @@ def cmd_camera(args: argparse.Namespace) -> int:
 
 def cmd_model(args: argparse.Namespace) -> int:
     """The reference model on a capture."""
-    from siftqual.uvm_env.model.run import run_packets
-    from siftqual.uvm_env.net.pcap import read_frames
+    from siftqual.model.run import run_packets
+    from siftqual.net.pcap import read_frames
 
     packets = [d for _, d in read_frames(args.pcap)]
     w, h = _capture_size(args, packets)
@@ -132,7 +132,7 @@ def cmd_model(args: argparse.Namespace) -> int:
 
 def _capture_size(args: argparse.Namespace, packets: list[bytes]) -> tuple[int, int]:
     """The sensor size of a capture: --size, or 'auto' from its first image leader."""
-    from siftqual.uvm_env.model.run import sniff_size
+    from siftqual.model.run import sniff_size
 
     if args.size != "auto":
         return _size(args.size)
@@ -147,8 +147,8 @@ def _capture_size(args: argparse.Namespace, packets: list[bytes]) -> tuple[int, 
 
 def cmd_sim_capture(args: argparse.Namespace) -> int:
     """The RTL front end (receiver, demosaic, grey) on a GVSP capture."""
+    from siftqual.net.pcap import read_frames
     from siftqual.sim_frontend import simulate_capture
-    from siftqual.uvm_env.net.pcap import read_frames
 
     packets = [d for _, d in read_frames(args.pcap)]
     w, h = _capture_size(args, packets)

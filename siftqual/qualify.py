@@ -33,12 +33,12 @@ from pathlib import Path
 import numpy as np
 
 from siftqual.bench import datasets, quality, speed
+from siftqual.camera.capture import images_to_pcap
 from siftqual.ground.paths import REPO_ROOT
 from siftqual.ground.step_pool import Command, Step, StepLog, run_steps
-from siftqual.uvm_env.camera.capture import images_to_pcap
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.demosaic import demosaic_rggb, rgb_to_grey
-from siftqual.uvm_env.model.run import run_capture
+from siftqual.model.config import PipelineConfig
+from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
+from siftqual.model.run import run_capture
 
 QUICK_PHOTOS = ("astronaut", "chelsea", "camera")
 #: Faults shown in the robustness capture: frame index -> classes.

@@ -19,13 +19,13 @@ from pathlib import Path
 
 from siftqual.dut.match.dv import match_harness as harness
 from siftqual.ground.errors import SiftqualError
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.match_core import Beat, MatchCore
-from siftqual.uvm_env.model.record import from_hex
-from siftqual.uvm_env.model.tx import parse_output
-from siftqual.uvm_env.model.tx_fields import first_difference
-from siftqual.uvm_env.model.types import MATCH_COLUMNS
-from siftqual.uvm_env.net.pcap import read_frames, write_frames
+from siftqual.model.config import PipelineConfig
+from siftqual.model.match_core import Beat, MatchCore
+from siftqual.model.record import from_hex
+from siftqual.model.tx import parse_output
+from siftqual.model.tx_fields import first_difference
+from siftqual.model.types import MATCH_COLUMNS
+from siftqual.net.pcap import read_frames, write_frames
 
 _CONFIG_KEYS = (
     "feature_limit",

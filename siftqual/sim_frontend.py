@@ -23,9 +23,9 @@ import numpy as np
 from siftqual.dut.dog.dv.dog_run import PyramidOutcome, dump_layers, run_grey
 from siftqual.dut.frontend.dv import frontend_harness as harness
 from siftqual.dut.frontend.dv.frontend_run import FrontendOutcome, run_frames
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.demosaic import demosaic_rggb, rgb_to_grey
-from siftqual.uvm_env.model.gvsp_rx import flag_names, receive
+from siftqual.model.config import PipelineConfig
+from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
+from siftqual.model.gvsp_rx import flag_names, receive
 
 #: The first bytes of a pcap (either byte order, micro- or nanosecond) or pcapng file.
 CAPTURE_MAGICS = (

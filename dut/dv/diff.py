@@ -2,7 +2,7 @@
 
 A failing comparison of long streams is only useful when it names the first
 difference; the packet and field naming is the model's
-(``uvm_env/model/tx_fields.first_difference``), this module adds the
+(``siftqual/model/tx_fields.first_difference``), this module adds the
 caller's context (which image frame a packet belongs to) and the same for
 arrays.
 """
@@ -13,7 +13,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from siftqual.uvm_env.model.tx_fields import first_difference
+from siftqual.model.tx_fields import first_difference
 
 
 def packets(

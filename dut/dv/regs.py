@@ -14,7 +14,7 @@ from typing import Any
 from cocotb.triggers import FallingEdge
 
 from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, config_writes
-from siftqual.uvm_env.model.config import PipelineConfig
+from siftqual.model.config import PipelineConfig
 
 
 async def write(dut: Any, addr: int, value: int) -> None:

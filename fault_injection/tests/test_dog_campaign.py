@@ -25,7 +25,7 @@ from siftqual.fault_injection.dog_classify import classify, effect, keypoint_eff
 from siftqual.fault_injection.dog_workload import greys
 from siftqual.fault_injection.simulator import FaultLine
 from siftqual.ground.outcomes import Outcome
-from siftqual.uvm_env.model.pyramid import build_pyramid
+from siftqual.model.pyramid import build_pyramid
 
 from .dog_fixtures import DOG_WORKLOAD, DogBuilt, dog_built
 

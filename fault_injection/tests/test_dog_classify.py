@@ -24,7 +24,7 @@ from siftqual.fault_injection.dog_classify import (
 from siftqual.fault_injection.dog_sim import DogRaw, LayerDiff
 from siftqual.fault_injection.dog_workload import DogWorkload, greys
 from siftqual.ground.outcomes import FAILURES, Outcome
-from siftqual.uvm_env.model.pyramid import build_pyramid
+from siftqual.model.pyramid import build_pyramid
 
 
 def raw(*diffs: LayerDiff, marks: int = 0, missing: int = 0, state_eq: bool = True) -> DogRaw:

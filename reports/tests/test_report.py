@@ -241,7 +241,7 @@ def _qualify(root: Path, failed: bool = False, upper: float = 0.0005) -> Path:
             "tests": [
                 {"id": "regress:engine.ties", "status": "pass"}
                 if rid.split("-")[1] in CORE
-                else {"id": "pytest:uvm_env/model/tests/test_x.py::test_y", "status": "pass"}
+                else {"id": "pytest:siftqual/model/tests/test_x.py::test_y", "status": "pass"}
             ],
             "coverpoints": [{"name": "cg_threshold", "covered": True, "percent": 100.0}],
             "status": "pass",
@@ -317,8 +317,8 @@ def _qualify(root: Path, failed: bool = False, upper: float = 0.0005) -> Path:
     (root / "pytest").mkdir()
     (root / "pytest" / "junit.xml").write_text(
         '<?xml version="1.0"?><testsuites><testsuite name="pytest" tests="2">'
-        '<testcase classname="uvm_env.model.tests.test_match" name="test_threshold" time="0.1"/>'
-        '<testcase classname="uvm_env.model.tests.test_match" name="test_slow" time="0">'
+        '<testcase classname="siftqual.model.tests.test_match" name="test_threshold" time="0.1"/>'
+        '<testcase classname="siftqual.model.tests.test_match" name="test_slow" time="0">'
         '<skipped message="slow"/></testcase></testsuite></testsuites>'
     )
     return root

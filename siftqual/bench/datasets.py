@@ -25,9 +25,9 @@ import numpy as np
 from skimage import data
 
 # The camera simulator's own fitting and mosaic (REQ-CAM-1, REQ-CAM-2), re-exported.
-from siftqual.uvm_env.camera.fit import fit_image as fit  # noqa: F401  (re-export)
-from siftqual.uvm_env.camera.fit import to_rgb8
-from siftqual.uvm_env.camera.mosaic import mosaic_rggb as mosaic_rggb
+from siftqual.camera.fit import fit_image as fit  # noqa: F401  (re-export)
+from siftqual.camera.fit import to_rgb8
+from siftqual.camera.mosaic import mosaic_rggb as mosaic_rggb
 
 from .pairs import FramePair, PairSpec, Transform, make_pair
 

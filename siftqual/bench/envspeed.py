@@ -202,11 +202,11 @@ def measure(
     """
     from siftqual.bench.rtl import workload
     from siftqual.dut.match.dv import match_harness as harness
+    from siftqual.model.config import PipelineConfig
+    from siftqual.model.match_core import MatchCore
+    from siftqual.model.tx_fields import first_difference
     from siftqual.uvm_env.fastpath.bridge import encode_beats
     from siftqual.uvm_env.fastpath.build import TB_TOP, build_dir, runner
-    from siftqual.uvm_env.model.config import PipelineConfig
-    from siftqual.uvm_env.model.match_core import MatchCore
-    from siftqual.uvm_env.model.tx_fields import first_difference
 
     cfg = PipelineConfig(width=2048, height=1088, feature_limit=features)
     beats = workload(features, frames)

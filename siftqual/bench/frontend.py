@@ -19,14 +19,14 @@ from pathlib import Path
 
 import numpy as np
 
+from siftqual.camera.camera import GvspCamera
+from siftqual.camera.capture import builtin_image
+from siftqual.camera.faults import apply_faults
+from siftqual.camera.fit import fit_image
+from siftqual.camera.mosaic import mosaic_rggb
 from siftqual.dut.frontend.dv.frontend_run import run_frames
 from siftqual.ground.paths import REPO_ROOT
-from siftqual.uvm_env.camera.camera import GvspCamera
-from siftqual.uvm_env.camera.capture import builtin_image
-from siftqual.uvm_env.camera.faults import apply_faults
-from siftqual.uvm_env.camera.fit import fit_image
-from siftqual.uvm_env.camera.mosaic import mosaic_rggb
-from siftqual.uvm_env.model.config import PipelineConfig
+from siftqual.model.config import PipelineConfig
 
 CLOCK_HZ = 125e6
 PHOTOS = ("astronaut", "coffee")

@@ -20,13 +20,13 @@ from pathlib import Path
 
 import numpy as np
 
+from siftqual.camera.capture import builtin_image
+from siftqual.camera.fit import fit_image
+from siftqual.camera.mosaic import mosaic_rggb
 from siftqual.dut.dog.dv.dog_harness import Result, build
 from siftqual.dut.dog.dv.dog_run import run_grey
 from siftqual.ground.paths import REPO_ROOT
-from siftqual.uvm_env.camera.capture import builtin_image
-from siftqual.uvm_env.camera.fit import fit_image
-from siftqual.uvm_env.camera.mosaic import mosaic_rggb
-from siftqual.uvm_env.model.demosaic import demosaic_rggb, rgb_to_grey
+from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
 
 from . import rtl
 

@@ -25,10 +25,10 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.pipeline import FramePipeline, FrameResult
-from siftqual.uvm_env.model.record import unpack
-from siftqual.uvm_env.model.types import RxFrame
+from siftqual.model.config import PipelineConfig
+from siftqual.model.pipeline import FramePipeline, FrameResult
+from siftqual.model.record import unpack
+from siftqual.model.types import RxFrame
 
 from . import datasets, spread
 from .pairs import PairSpec

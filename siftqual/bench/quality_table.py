@@ -18,7 +18,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from siftqual.uvm_env.model.config import PipelineConfig
+from siftqual.model.config import PipelineConfig
 
 from . import spread
 from .quality import CV_GREY, METHODS, TOL_PX, PairResult, Score, aggregate, model_reset_values

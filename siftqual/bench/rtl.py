@@ -18,10 +18,10 @@ import numpy as np
 
 from siftqual.dut.match.dv import match_harness as harness
 from siftqual.ground.paths import REPO_ROOT
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.match_core import Beat, MatchCore
-from siftqual.uvm_env.model.record import pack
-from siftqual.uvm_env.model.tx_fields import first_difference
+from siftqual.model.config import PipelineConfig
+from siftqual.model.match_core import Beat, MatchCore
+from siftqual.model.record import pack
+from siftqual.model.tx_fields import first_difference
 
 CLOCK_HZ = 125e6
 #: match_top's default P (dut/match/README.md).

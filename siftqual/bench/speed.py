@@ -19,13 +19,13 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.demosaic import demosaic_rggb, rgb_to_grey
-from siftqual.uvm_env.model.keypoints import detect
-from siftqual.uvm_env.model.pipeline import FramePipeline, describe_all
-from siftqual.uvm_env.model.pyramid import build_pyramid
-from siftqual.uvm_env.model.record import pack
-from siftqual.uvm_env.model.types import RxFrame
+from siftqual.model.config import PipelineConfig
+from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
+from siftqual.model.keypoints import detect
+from siftqual.model.pipeline import FramePipeline, describe_all
+from siftqual.model.pyramid import build_pyramid
+from siftqual.model.record import pack
+from siftqual.model.types import RxFrame
 
 from . import datasets
 

@@ -8,7 +8,7 @@ dut/SPEC.md::
         desc: keypoints beyond feature_limit are not stored   # optional
         tests:
           - regress:kp_filter.suppression_and_limit   # testlist entry . cocotb testcase
-          - pytest:uvm_env/model/tests/test_matcher.py::test_limit
+          - pytest:siftqual/model/tests/test_matcher.py::test_limit
         coverpoints:
           - features.count              # functional: group, group.coverpoint, group.coverpoint.bin
           - code:match_kp_filter        # code coverage of one RTL module

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from siftqual.cli import main
-from siftqual.uvm_env.model.record import from_hex, unpack
-from siftqual.uvm_env.net.pcap import read_frames
+from siftqual.model.record import from_hex, unpack
+from siftqual.net.pcap import read_frames
 
 SIZE = "160x96"
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from siftqual.ground.errors import SiftqualError
-from siftqual.uvm_env.model.config import FEATURE_LIMIT_MAX, PipelineConfig, parse_size
+from siftqual.model.config import FEATURE_LIMIT_MAX, PipelineConfig, parse_size
 
 
 @pytest.mark.parametrize("size", [(128, 64), (2048, 1088), (2048, 2048), (160, 96), (1024, 544)])

@@ -30,13 +30,28 @@ TOPS = {
     "reports": "siftqual.reports",
 }
 GROUND = "siftqual.ground"
+#: The commands: every module straight under ``siftqual/`` (``siftqual.cli``,
+#: ``siftqual.sim_frontend``, ...), found on disk so that a new one is never
+#: missed, and the bench and the package's own tests.
 COMMANDS = (
-    "siftqual.cli",
-    "siftqual.qualify",
-    "siftqual.synth",
-    "siftqual.sim",
+    *sorted(f"siftqual.{p.stem}" for p in (ROOT / "siftqual").glob("*.py") if p.stem != "__init__"),
     "siftqual.bench",
     "siftqual.tests",
+)
+#: The areas of the package, lowest first: each may import only those before it
+#: (and itself).  The reference model, the codecs and the camera sit below both
+#: the blocks' DV libraries (``dut``) and the environment (``uvm_env``), so those
+#: two never import each other both ways.
+AREAS = (
+    "siftqual.ground",
+    "siftqual.net",
+    "siftqual.model",
+    "siftqual.camera",
+    "siftqual.dut",
+    "siftqual.uvm_env",
+    "siftqual.fault_injection",
+    "siftqual.coverage",
+    "siftqual.reports",
 )
 
 
@@ -150,6 +165,30 @@ def test_no_folder_cycle() -> None:
             if folder[m] != folder[t] and not (_is_package(t, mods) and t in m):
                 fgraph[folder[m]].add(folder[t])
     assert _cycles(fgraph) == []
+
+
+def _area(m: str) -> str | None:
+    return next((a for a in AREAS if m == a or m.startswith(a + ".")), None)
+
+
+def test_areas_import_only_lower_areas() -> None:
+    """Each area imports only areas below it: dut/*/dv and uvm_env/env share the
+    model, the codecs and the camera below them and never import each other both ways."""
+    _, graph = _graph()
+    bad = {}
+    for m, ts in graph.items():
+        a = _area(m)
+        if a is None or ".tests" in m:
+            continue
+        up = sorted(t for t in ts if (b := _area(t)) and AREAS.index(b) > AREAS.index(a))
+        if up:
+            bad[m] = up
+    assert bad == {}
+
+
+def test_commands_are_found_on_disk() -> None:
+    """The command list holds every module straight under siftqual/."""
+    assert {"siftqual.cli", "siftqual.sim_frontend", "siftqual.qualify"} <= set(COMMANDS)
 
 
 def test_ground_imports_only_ground() -> None:

@@ -11,10 +11,10 @@ import dataclasses
 import pytest
 
 from siftqual.ground import rdl, rdl_gen, rdl_md, regmap
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.constants import N_OCTAVES
-from siftqual.uvm_env.model.match_core import CORE_COUNTERS, HARDENED_COUNTERS, MatchCore
-from siftqual.uvm_env.model.types import RxCounters
+from siftqual.model.config import PipelineConfig
+from siftqual.model.constants import N_OCTAVES
+from siftqual.model.match_core import CORE_COUNTERS, HARDENED_COUNTERS, MatchCore
+from siftqual.model.types import RxCounters
 
 
 @pytest.fixture(scope="module")

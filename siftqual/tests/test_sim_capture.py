@@ -94,7 +94,7 @@ def test_a_differing_layer_exits_1_naming_it(
 ) -> None:
     """REQ-DOG-4: a model that differs in one value of D[2][3] is named by layer and pixel."""
     from siftqual.dut.dog.dv import dog_run
-    from siftqual.uvm_env.model.pyramid import build_pyramid
+    from siftqual.model.pyramid import build_pyramid
 
     def off_by_one(grey: np.ndarray) -> list:
         octaves = build_pyramid(grey)

@@ -11,13 +11,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from siftqual.camera.camera import GvspCamera
 from siftqual.dut.frontend.dv.frontend_compare import compare
 from siftqual.dut.frontend.dv.frontend_harness import Frame, Result
+from siftqual.model.config import PipelineConfig
+from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
+from siftqual.model.gvsp_rx import counters_dict, receive
 from siftqual.sim_frontend import is_capture
-from siftqual.uvm_env.camera.camera import GvspCamera
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.demosaic import demosaic_rggb, rgb_to_grey
-from siftqual.uvm_env.model.gvsp_rx import counters_dict, receive
 
 W, H = 128, 64
 

@@ -23,7 +23,7 @@ import numpy as np
 from pyuvm import uvm_sequence_item
 
 from siftqual.dut.dog.dv.dog_harness import LayerFrame, OrderError
-from siftqual.uvm_env.model.pyramid import Octave
+from siftqual.model.pyramid import Octave
 
 
 def _check_idle(percent: int) -> None:

@@ -4,7 +4,7 @@ SOURCE (the front end's GVSP input, frontend_top).
 ConfigDB ``eth_mode``: ``"sink"`` (default) or ``"source"``.  As a sink the
 monitor numbers and publishes every complete frame the transport's EthSink
 delivers (REQ-TX-1); the decoded view (:attr:`EthFrameItem.view`) uses the
-uvm_env/net codecs.  As a source the driver performs each item on the
+siftqual/net codecs.  As a source the driver performs each item on the
 transport's ``eth_source`` and publishes it on its ``ap`` (the predictor's
 input): an :class:`EthFrameItem` is pushed and waited for (``push([data])``,
 ``await drained()``); an :class:`EthOpItem` (a frame with the MAC's bad-frame

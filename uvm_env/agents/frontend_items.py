@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from pyuvm import uvm_sequence_item
 
 from siftqual.dut.frontend.dv.frontend_harness import Frame
-from siftqual.uvm_env.model.types import RxFrame
+from siftqual.model.types import RxFrame
 
 
 @dataclass(frozen=True)

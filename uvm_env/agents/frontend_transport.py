@@ -29,8 +29,8 @@ from cocotb.clock import Clock
 from cocotb.queue import Queue
 from cocotb.triggers import FallingEdge, Timer
 
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.types import RxCounters
+from siftqual.model.config import PipelineConfig
+from siftqual.model.types import RxCounters
 
 from .eth_source import SignalEthSource
 from .frontend_items import StatusItem

@@ -7,8 +7,8 @@ from functools import cached_property
 
 from pyuvm import uvm_sequence_item
 
-from siftqual.uvm_env.model.match_core import Beat, Kind
-from siftqual.uvm_env.net.packets import GvspHeader, UdpFrame
+from siftqual.model.match_core import Beat, Kind
+from siftqual.net.packets import GvspHeader, UdpFrame
 
 
 class KpBeatItem(uvm_sequence_item):
@@ -70,7 +70,7 @@ class EthFrameItem(uvm_sequence_item):
 
     @cached_property
     def view(self) -> EthView:
-        """Ethernet/IPv4/UDP decode with uvm_env.net; GVSP when the payload is long enough."""
+        """Ethernet/IPv4/UDP decode with siftqual.net; GVSP when the payload is long enough."""
         try:
             udp = UdpFrame.unpack(self.data)
         except ValueError as e:

@@ -22,7 +22,7 @@ from cocotb.clock import Clock
 from cocotb.queue import Queue
 from cocotb.triggers import Event, FallingEdge, Timer
 
-from siftqual.uvm_env.model.match_core import Beat, beat_data
+from siftqual.model.match_core import Beat, beat_data
 
 
 async def start_clock_and_reset(dut: Any) -> None:

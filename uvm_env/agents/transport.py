@@ -13,7 +13,7 @@ import inspect
 from dataclasses import dataclass
 from typing import Any, Protocol
 
-from siftqual.uvm_env.model.match_core import Beat
+from siftqual.model.match_core import Beat
 
 
 class KpSource(Protocol):

@@ -20,9 +20,9 @@ from pathlib import Path
 from pyuvm import ConfigDB, uvm_subscriber
 
 from siftqual.dut.dv.fcov import FunctionalCoverage, export_run
+from siftqual.model.match_core import CoreFrame
+from siftqual.model.matcher import OVER_LIMIT, SUPPRESSED
 from siftqual.uvm_env.agents.items import RegItem
-from siftqual.uvm_env.model.match_core import CoreFrame
-from siftqual.uvm_env.model.matcher import OVER_LIMIT, SUPPRESSED
 
 #: REQ-REG-1 addresses of the hardened registers sampled at the end of a run.
 ECC_CORRECTED, TMR_MISMATCH, SCRUB_PASSES, HW_VARIANT = 0x6C, 0x74, 0x78, 0x7C

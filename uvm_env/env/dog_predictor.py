@@ -8,7 +8,7 @@ input side of dog_pyramid's rules (its error reaction included):
   still open then is abandoned by that ``s_sof_i`` (``err_sof_o`` is due);
 * pixels without ``s_sof_i`` continue the open frame; with none open (after a
   frame's last pixel, after reset) they are dropped;
-* a frame is complete at its W*H-th pixel: :func:`~siftqual.uvm_env.model.pyramid.build_pyramid`
+* a frame is complete at its W*H-th pixel: :func:`~siftqual.model.pyramid.build_pyramid`
   on it (REQ-DOG-1..6) goes out on ``ap`` as an :class:`ExpectedPyramidItem`;
 * a reset cuts the open frame (no further output, REQ-KPS-3) and starts a new
   epoch.  A reset without ``settle`` may also cut the outputs of the epoch's
@@ -27,9 +27,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from pyuvm import ConfigDB, uvm_analysis_port, uvm_subscriber
 
+from siftqual.model.pyramid import build_pyramid
 from siftqual.uvm_env.agents.dog_items import ExpectedPyramidItem, GreyOpItem
 from siftqual.uvm_env.agents.dog_monitors import FAULT_COL, FAULT_ROW, cfg_get
-from siftqual.uvm_env.model.pyramid import build_pyramid
 
 #: An input frame's fate: complete (its layers are due), abandoned (at most a cut
 #: raster prefix of each layer, never a complete one), or complete with its

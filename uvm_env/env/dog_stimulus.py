@@ -16,8 +16,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
 from siftqual.uvm_env.agents.dog_items import GreyOp
-from siftqual.uvm_env.model.demosaic import demosaic_rggb, rgb_to_grey
 
 from .frontend_stimulus import PHOTOS, photo_mosaic
 

@@ -18,8 +18,8 @@ from pyuvm import uvm_root
 
 from siftqual.dut.dv import watchdog
 from siftqual.ground.cocotb_build import build_params
+from siftqual.model.config import PipelineConfig
 from siftqual.uvm_env.agents.frontend_transport import open_frontend_transport
-from siftqual.uvm_env.model.config import PipelineConfig
 
 from . import frontend_tests as ft
 

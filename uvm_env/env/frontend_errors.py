@@ -16,9 +16,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from siftqual.camera.faults import FAULTS
+from siftqual.net.packets import GvspHeader, UdpFrame
 from siftqual.uvm_env.agents.frontend_items import EthOp, Ops
-from siftqual.uvm_env.camera.faults import FAULTS
-from siftqual.uvm_env.net.packets import GvspHeader, UdpFrame
 
 from . import frontend_packets as pk
 from .frontend_stimulus import FrontendStimulus, frames
@@ -32,7 +32,7 @@ def _fault(name: str) -> Builder:
     def build(st: FrontendStimulus) -> Ops:
         return frames(st.block(PAYLOAD, faults=[name]))
 
-    build.__doc__ = f"The camera's fault {name} (uvm_env/camera/faults.py)."
+    build.__doc__ = f"The camera's fault {name} (siftqual/camera/faults.py)."
     return build
 
 

@@ -12,9 +12,9 @@ AXI-Stream frames; the model decides what each frame means (REQ-RX-1..17).
 
 from __future__ import annotations
 
+from siftqual.camera.faults import FAULTS
 from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.agents.frontend_items import EthOp, Ops
-from siftqual.uvm_env.camera.faults import FAULTS
 
 from . import frontend_packets as pk
 from .frontend_errors import ERROR_CLASSES

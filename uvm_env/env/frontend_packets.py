@@ -1,10 +1,10 @@
 """Hand-made Ethernet frames for the front end's error classes (dut/SPEC.md section 2).
 
-The camera (uvm_env/camera) makes well-formed blocks and its fault injectors one
+The camera (siftqual/camera) makes well-formed blocks and its fault injectors one
 error each; these are the frames and edits those do not make: IPv4 options, foreign
 traffic (VLAN-tagged, IPv6, ARP, GVCP, TCP, fragments), runts, every REQ-RX-2 length
 and REQ-RX-6 header variant, Ethernet padding, oversize data.  Built with the
-project's header classes (uvm_env/net), so a field is wrong only where a case says.
+project's header classes (siftqual/net), so a field is wrong only where a case says.
 """
 
 from __future__ import annotations
@@ -14,10 +14,10 @@ import struct
 
 import numpy as np
 
-from siftqual.uvm_env.camera.camera import CAMERA_IP, CAMERA_MAC, CAMERA_PORT, DUT_IP, DUT_MAC
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.net.checksum import internet_checksum
-from siftqual.uvm_env.net.packets import (
+from siftqual.camera.camera import CAMERA_IP, CAMERA_MAC, CAMERA_PORT, DUT_IP, DUT_MAC
+from siftqual.model.config import PipelineConfig
+from siftqual.net.checksum import internet_checksum
+from siftqual.net.packets import (
     ETHERTYPE_IPV4,
     GVSP_PAYLOAD,
     IP_FLAG_MF,

@@ -2,7 +2,7 @@
 
 Every :class:`~siftqual.uvm_env.agents.frontend_items.EthOpItem` the eth agent's
 driver performed arrives here in input order: a frame is fed to
-:class:`~siftqual.uvm_env.model.gvsp_rx.GvspReceiver` (with the MAC's flag,
+:class:`~siftqual.model.gvsp_rx.GvspReceiver` (with the MAC's flag,
 REQ-RX-16), the end-of-stream strobe is ``finish()`` (REQ-RX-17), a reset starts
 a new epoch with a fresh receiver (REQ-KPS-3: every counter 0, frame_count 0;
 the cut frame and the open block yield nothing).  Each frame the model delivers
@@ -20,10 +20,10 @@ from dataclasses import dataclass
 
 from pyuvm import ConfigDB, uvm_analysis_port, uvm_subscriber
 
+from siftqual.model.config import PipelineConfig
+from siftqual.model.gvsp_rx import GvspReceiver, counters_dict
 from siftqual.uvm_env.agents.frontend_items import EthOp, EthOpItem, ExpectedFrameItem
 from siftqual.uvm_env.agents.items import EthFrameItem
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.gvsp_rx import GvspReceiver, counters_dict
 
 
 @dataclass

@@ -14,14 +14,14 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
+from siftqual.camera.camera import GvspCamera
+from siftqual.camera.capture import builtin_image
+from siftqual.camera.faults import apply_faults
+from siftqual.camera.fit import fit_image
+from siftqual.camera.mosaic import mosaic_rggb
+from siftqual.model.config import PipelineConfig
+from siftqual.model.gvsp_rx import GvspReceiver
 from siftqual.uvm_env.agents.frontend_items import EthOp, Ops
-from siftqual.uvm_env.camera.camera import GvspCamera
-from siftqual.uvm_env.camera.capture import builtin_image
-from siftqual.uvm_env.camera.faults import apply_faults
-from siftqual.uvm_env.camera.fit import fit_image
-from siftqual.uvm_env.camera.mosaic import mosaic_rggb
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.gvsp_rx import GvspReceiver
 
 #: Colour photographs bundled with scikit-image (no download).
 PHOTOS = ("astronaut", "coffee", "chelsea", "rocket", "motorcycle_left")

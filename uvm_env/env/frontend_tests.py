@@ -20,9 +20,9 @@ from cocotb.triggers import FallingEdge
 from pyuvm import ConfigDB, uvm_test
 
 from siftqual.dut.dv import watchdog
+from siftqual.model.config import PipelineConfig
 from siftqual.uvm_env.agents.frontend_items import EthOp
 from siftqual.uvm_env.agents.frontend_transport import FrontendSignalTransport
-from siftqual.uvm_env.model.config import PipelineConfig
 
 from .frontend_env import FrontendEnv
 from .frontend_errors import ERROR_CLASSES

@@ -17,10 +17,10 @@ from __future__ import annotations
 from pyuvm import ConfigDB, uvm_analysis_port, uvm_subscriber
 
 from siftqual.ground.regmap import CONFIG_REGS, REG, REGISTERS, config_values, config_writes
+from siftqual.model.config import PipelineConfig
+from siftqual.model.match_core import Kind, MatchCore
+from siftqual.model.tx import Transmitter
 from siftqual.uvm_env.agents.items import EthFrameItem, KpBeatItem, RegItem
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.match_core import Kind, MatchCore
-from siftqual.uvm_env.model.tx import Transmitter
 
 #: REQ-REG-1 addresses of the saturating configuration registers and the value each sets.
 _SCALAR = {REG[n]: REGISTERS[n].fields[0].model_name for n in CONFIG_REGS if REGISTERS[n].write_sat}

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from pyuvm import uvm_component, uvm_tlm_analysis_fifo
 
+from siftqual.model.match_core import MatchCore
+from siftqual.model.tx_fields import describe_byte
 from siftqual.uvm_env.agents.items import EthFrameItem, RegItem
-from siftqual.uvm_env.model.match_core import MatchCore
-from siftqual.uvm_env.model.tx_fields import describe_byte
 
 from .sequences import (
     COUNTER_ADDRS,

@@ -5,9 +5,9 @@ from __future__ import annotations
 from pyuvm import uvm_sequence
 
 from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, REGISTERS, config_writes
+from siftqual.model.config import PipelineConfig
+from siftqual.model.match_core import CORE_COUNTERS
 from siftqual.uvm_env.agents.items import KpFrameItem, RegItem
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.match_core import CORE_COUNTERS
 
 from .stimulus import Frames
 

@@ -10,14 +10,14 @@ from __future__ import annotations
 import numpy as np
 from skimage import data
 
-from siftqual.uvm_env.camera.fit import fit_image
-from siftqual.uvm_env.camera.mosaic import mosaic_rggb
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.constants import DESC_BITS, DESC_LEN, SCORE_BITS
-from siftqual.uvm_env.model.match_core import Beat, Kind
-from siftqual.uvm_env.model.pipeline import FramePipeline
-from siftqual.uvm_env.model.record import pack
-from siftqual.uvm_env.model.types import RxFrame
+from siftqual.camera.fit import fit_image
+from siftqual.camera.mosaic import mosaic_rggb
+from siftqual.model.config import PipelineConfig
+from siftqual.model.constants import DESC_BITS, DESC_LEN, SCORE_BITS
+from siftqual.model.match_core import Beat, Kind
+from siftqual.model.pipeline import FramePipeline
+from siftqual.model.record import pack
+from siftqual.model.types import RxFrame
 
 Frames = list[list[Beat]]
 

@@ -22,9 +22,9 @@ from pyuvm import ConfigDB, uvm_test
 from siftqual.dut.dv import watchdog
 from siftqual.dut.match.dv.match_dv import stream_timing
 from siftqual.ground.regmap import RESETS
+from siftqual.model.config import PipelineConfig
+from siftqual.model.constants import DESC_BITS, DESC_LEN
 from siftqual.uvm_env.agents.transport import Transports
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.constants import DESC_BITS, DESC_LEN
 
 from .env import MatchEnv
 from .predictor import CONFIG_ADDRS, held_register

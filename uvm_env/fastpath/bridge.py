@@ -20,7 +20,7 @@ from cocotb.triggers import RisingEdge, Timer, ValueChange
 if TYPE_CHECKING:
     # The model (numpy, scipy) costs seconds of simulator start-up; only
     # encode_beats needs it, and only for SOF beats.
-    from siftqual.uvm_env.model.match_core import Beat
+    from siftqual.model.match_core import Beat
 
 RECORD_BYTES = 225
 #: One queued beat: kind byte, score (u16 little-endian), the 1800-bit word MSB first.
@@ -73,7 +73,7 @@ def encode_beats(beats: Iterable[Beat]) -> bytes:
         if kind == 0:  # KP: the data word is the record's bytes
             parts.append(b.record)
         else:
-            from siftqual.uvm_env.model.match_core import beat_data
+            from siftqual.model.match_core import beat_data
 
             parts.append(beat_data(b).to_bytes(RECORD_BYTES, "big"))
     return b"".join(parts)

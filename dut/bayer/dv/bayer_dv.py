@@ -1,7 +1,7 @@
 """bayer_demosaic's bench: stimulus, the model's expectation, the cycle model, the checks.
 
 REQ-BAYER-1..3, REQ-GREY-1: every output pixel is compared with the model
-(``siftqual.uvm_env.model.demosaic``); REQ-SYS-2: every output pixel's clock
+(``siftqual.model.demosaic``); REQ-SYS-2: every output pixel's clock
 period is compared with the block's cycle model (:func:`out_periods`,
 dut/bayer/README.md), which also fixes the latency and shows that the output
 of back-to-back frames is one pixel per clock without a gap.
@@ -23,12 +23,12 @@ from typing import Any
 import numpy as np
 from cocotb.triggers import FallingEdge
 
+from siftqual.camera.capture import builtin_image
+from siftqual.camera.fit import fit_image
+from siftqual.camera.mosaic import mosaic_rggb
 from siftqual.dut.dv import diff
 from siftqual.ground.paths import REPO_ROOT
-from siftqual.uvm_env.camera.capture import builtin_image
-from siftqual.uvm_env.camera.fit import fit_image
-from siftqual.uvm_env.camera.mosaic import mosaic_rggb
-from siftqual.uvm_env.model.demosaic import demosaic_rggb, rgb_to_grey
+from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
 
 #: Cycle model (README "Timing"): output (j, 0) is on the ports this many
 #: periods after input (j+2, 2), output (j, k) for 1 <= k <= W-2 one more

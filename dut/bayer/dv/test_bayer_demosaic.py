@@ -1,7 +1,7 @@
 """bayer_demosaic: RGGB demosaic and grey, bit-exact with the model, at one pixel per clock.
 
 REQ-BAYER-1..3, REQ-GREY-1: every output pixel of every frame equals the
-model's (``uvm_env/model/demosaic.py``) in R, G, B and grey; REQ-SYS-2: every
+model's (``siftqual/model/demosaic.py``) in R, G, B and grey; REQ-SYS-2: every
 output pixel is on the ports in the period the cycle model of
 ``bayer_dv.out_periods`` says (a fixed latency after the input pixel that
 completes it; rows H-2 and H-1 at one per clock after the frame's last input

@@ -16,7 +16,7 @@ from cocotb.triggers import FallingEdge
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.ground import sources as manifest
-from siftqual.uvm_env.model.demosaic import GREY_B, GREY_G, GREY_R, GREY_SHIFT, rgb_to_grey
+from siftqual.model.demosaic import GREY_B, GREY_G, GREY_R, GREY_SHIFT, rgb_to_grey
 
 DV = Path(__file__).resolve().parent
 TOP = "bayer_grey"

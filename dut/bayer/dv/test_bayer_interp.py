@@ -16,7 +16,7 @@ from cocotb.triggers import Timer
 
 from siftqual.dut.dv import build, watchdog
 from siftqual.ground import sources as manifest
-from siftqual.uvm_env.model.demosaic import demosaic_rggb
+from siftqual.model.demosaic import demosaic_rggb
 
 DV = Path(__file__).resolve().parent
 TOP = "bayer_interp"

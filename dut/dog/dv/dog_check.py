@@ -1,7 +1,7 @@
 """dog_pyramid's checks: the monitor's records decoded, assigned to frames, compared.
 
 REQ-DOG-1..5: every value of every Gaussian and DoG layer stream, with its
-row and column, is compared with the model (``uvm_env/model/pyramid.py``
+row and column, is compared with the model (``siftqual/model/pyramid.py``
 ``build_pyramid``).  A stream's values are cut into segments at each (0, 0)
 and at each reset, and the segments are given to the input frames in order
 (:func:`assign`): a complete frame takes one segment of W_k*H_k values; a
@@ -33,7 +33,7 @@ from siftqual.dut.dog.dv.dog_dv import (
     Schedule,
     Sent,
 )
-from siftqual.uvm_env.model.pyramid import Octave, build_pyramid
+from siftqual.model.pyramid import Octave, build_pyramid
 
 
 @dataclass

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from siftqual.dut.dog.dv.dog_harness import N_GAUSS, N_OCTAVES, Result
-from siftqual.uvm_env.model.pyramid import Octave
+from siftqual.model.pyramid import Octave
 
 
 def layer_names() -> list[tuple[str, int, int]]:

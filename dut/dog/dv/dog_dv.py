@@ -233,10 +233,10 @@ def photos_file(W: int, H: int) -> Path:
 
 def grey_photo(name: str, W: int, H: int) -> np.ndarray:
     """Photograph ``name`` fitted to W x H, mosaicked, demosaicked and grey (the front end's)."""
-    from siftqual.uvm_env.camera.capture import builtin_image
-    from siftqual.uvm_env.camera.fit import fit_image
-    from siftqual.uvm_env.camera.mosaic import mosaic_rggb
-    from siftqual.uvm_env.model.demosaic import demosaic_rggb, rgb_to_grey
+    from siftqual.camera.capture import builtin_image
+    from siftqual.camera.fit import fit_image
+    from siftqual.camera.mosaic import mosaic_rggb
+    from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
 
     img = np.asarray(builtin_image(name))
     if img.ndim == 2:

@@ -17,7 +17,7 @@ import numpy as np
 
 from siftqual.dut.dog.dv import dog_harness as harness
 from siftqual.dut.dog.dv.dog_compare import first_mismatch, rtl_layer
-from siftqual.uvm_env.model.pyramid import Octave, build_pyramid
+from siftqual.model.pyramid import Octave, build_pyramid
 
 
 @dataclass

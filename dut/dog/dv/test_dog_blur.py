@@ -3,7 +3,7 @@
 The oracle is independent of the model's cv2 path: ``scipy.ndimage.correlate1d``
 in int64 with ``mode="nearest"`` (border replicated), vertical then
 horizontal, then ``(S + 2^(shift-1)) >> shift``, with the taps of
-``uvm_env/model/constants.py``.  dog_blur_tb.sv puts the six blurs side by
+``siftqual/model/constants.py``.  dog_blur_tb.sv puts the six blurs side by
 side on one input stream: K_init on the low 8 bits with shift 16, K_1..K_5
 on all 12 bits (0..4095, beyond the U8.4 range the pyramid feeds) with
 shift 20.  Every output of every blur is checked with its row and column,
@@ -42,7 +42,7 @@ CASE_ENV = "DOG_BLUR_CASE"
 
 def _kernels() -> list[tuple[tuple[int, ...], int, int]]:
     """(taps, input bits, shift) of blur b = 0..5 of dog_blur_tb."""
-    from siftqual.uvm_env.model.constants import K_INIT, K_LAYER
+    from siftqual.model.constants import K_INIT, K_LAYER
 
     return [(K_INIT, 8, 16), *((K_LAYER[i], 12, 20) for i in range(1, 6))]
 

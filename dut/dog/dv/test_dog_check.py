@@ -17,7 +17,7 @@ import pytest
 
 from siftqual.dut.dog.dv import dog_check as dck
 from siftqual.dut.dog.dv import dog_dv as ddv
-from siftqual.uvm_env.model.pyramid import build_pyramid
+from siftqual.model.pyramid import build_pyramid
 
 #: Small enough to pack in a moment; the checker takes any size.
 W, H = 32, 16

@@ -19,7 +19,7 @@ import pytest
 
 from siftqual.dut.dog.dv import dog_compare, dog_dv
 from siftqual.dut.dog.dv import dog_harness as harness
-from siftqual.uvm_env.model.pyramid import build_pyramid
+from siftqual.model.pyramid import build_pyramid
 
 NAMES = ("astronaut", "coffee", "rocket")
 IDLE = 25

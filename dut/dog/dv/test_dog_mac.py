@@ -6,7 +6,7 @@ vertical sums), K_1..K_5 on 12 (U8.4) and K_5 on 22 (the widest vertical
 sums: the result fills 32 bits).  Random windows, all-maximum windows (the
 bound of the result's width) and 0/maximum mixes, with random valid:
 valid_o is valid_i three clocks later and sum_o then equals the Python sum
-of that window with the taps of ``uvm_env/model/constants.py``.  The taps
+of that window with the taps of ``siftqual/model/constants.py``.  The taps
 reach the simulator as JSON (importing numpy there costs seconds).
 """
 
@@ -37,7 +37,7 @@ TAPS_ENV = "DOG_MAC_TAPS"
 
 def _taps() -> list[tuple[int, ...]]:
     """Each case's full kernel, from the model's constants."""
-    from siftqual.uvm_env.model.constants import K_INIT, K_LAYER
+    from siftqual.model.constants import K_INIT, K_LAYER
 
     return [K_INIT if k == 0 else K_LAYER[k] for k, _ in CASES]
 

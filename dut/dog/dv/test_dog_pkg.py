@@ -1,7 +1,7 @@
 """dog_pkg.sv carries the model's kernels and shifts, so the fact lives in one place.
 
 REQ-DOG-1..4: the SystemVerilog package is parsed as text and every
-constant the RTL takes from it is compared with ``uvm_env/model/constants.py``
+constant the RTL takes from it is compared with ``siftqual/model/constants.py``
 (which test_spec_tables.py compares with the SPEC's table): the octave and
 layer counts, the value widths, the tap width, each kernel's radius and its
 half kernel (centre tap first, the unused high taps zero), the two final
@@ -13,7 +13,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from siftqual.uvm_env.model import constants
+from siftqual.model import constants
 
 PKG = Path(__file__).resolve().parents[1] / "rtl" / "dog_pkg.sv"
 

@@ -3,7 +3,7 @@
 // The kernels are stored as half kernels, centre tap first: tap u of a
 // kernel of radius R is bits [10*u +: 10] of its vector (the kernels are
 // symmetric, REQ-DOG-3, so taps -u and u are one value).  The same numbers
-// are uvm_env/model/constants.py's K_INIT and K_LAYER; dut/dog/dv/test_dog_pkg.py
+// are siftqual/model/constants.py's K_INIT and K_LAYER; dut/dog/dv/test_dog_pkg.py
 // checks the two against each other.
 package dog_pkg;
 

@@ -26,8 +26,8 @@ from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.dv.axis import AxisSink, AxisSource
 from siftqual.ground import sources as manifest
 from siftqual.ground import toolchain
-from siftqual.uvm_env.net.checksum import ones_complement_sum
-from siftqual.uvm_env.net.packets import build_udp_frame
+from siftqual.net.checksum import ones_complement_sum
+from siftqual.net.packets import build_udp_frame
 
 DV = Path(__file__).resolve().parent
 ROOT = DV.parents[2]

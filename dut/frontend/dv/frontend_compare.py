@@ -13,8 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 from siftqual.dut.frontend.dv.frontend_harness import Result
-from siftqual.uvm_env.model.demosaic import demosaic_rggb, rgb_to_grey
-from siftqual.uvm_env.model.types import RxFrame
+from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
+from siftqual.model.types import RxFrame
 
 
 def _first_pixel(expected: np.ndarray, actual: np.ndarray, w: int, what: str) -> str | None:

@@ -26,7 +26,7 @@ from siftqual.ground.lifeline import die_with_parent
 from siftqual.ground.paths import REPO_ROOT
 from siftqual.ground.sources import cpp_sources, digest, sources
 from siftqual.ground.toolchain import verilator_version
-from siftqual.uvm_env.model.types import RxCounters
+from siftqual.model.types import RxCounters
 
 HARNESS_CORE = "siftqual:frontend:harness"
 TOP_CORE = "siftqual:frontend:top"

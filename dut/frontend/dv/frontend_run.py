@@ -13,8 +13,8 @@ from pathlib import Path
 
 from siftqual.dut.frontend.dv import frontend_harness as harness
 from siftqual.dut.frontend.dv.frontend_compare import compare
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.gvsp_rx import counters_dict, receive
+from siftqual.model.config import PipelineConfig
+from siftqual.model.gvsp_rx import counters_dict, receive
 
 
 @dataclass

@@ -13,16 +13,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from siftqual.camera.camera import GvspCamera
+from siftqual.camera.capture import builtin_image
+from siftqual.camera.faults import FAULTS, apply_faults
+from siftqual.camera.fit import fit_image
+from siftqual.camera.mosaic import mosaic_rggb
 from siftqual.dut.dv import build
 from siftqual.dut.frontend.dv import frontend_harness as harness
 from siftqual.dut.frontend.dv.frontend_run import FrontendOutcome, run_frames
 from siftqual.ground import sources as manifest
-from siftqual.uvm_env.camera.camera import GvspCamera
-from siftqual.uvm_env.camera.capture import builtin_image
-from siftqual.uvm_env.camera.faults import FAULTS, apply_faults
-from siftqual.uvm_env.camera.fit import fit_image
-from siftqual.uvm_env.camera.mosaic import mosaic_rggb
-from siftqual.uvm_env.model.config import PipelineConfig
+from siftqual.model.config import PipelineConfig
 
 W, H = 128, 64
 PHOTOS = ("astronaut", "coffee", "chelsea")

@@ -25,11 +25,11 @@ from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, cfg_pack, c
 
 # re-exported for the block tests
 __all__ = ["COUNTER_REGS", "HARDENED_REGS", "REG", "config_writes"]
-from siftqual.uvm_env.model import budget
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.constants import DESC_BITS, DESC_LEN
-from siftqual.uvm_env.model.match_core import Beat, MatchCore, beat_data
-from siftqual.uvm_env.model.record import pack, unpack
+from siftqual.model import budget
+from siftqual.model.config import PipelineConfig
+from siftqual.model.constants import DESC_BITS, DESC_LEN
+from siftqual.model.match_core import Beat, MatchCore, beat_data
+from siftqual.model.record import pack, unpack
 
 DV = Path(__file__).resolve().parent
 RTL = DV.parent / "rtl"

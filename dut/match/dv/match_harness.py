@@ -29,8 +29,8 @@ from siftqual.ground.toolchain import (
     verilator_version,
 )
 from siftqual.ground.variants import parameters
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.match_core import Beat, beat_data
+from siftqual.model.config import PipelineConfig
+from siftqual.model.match_core import Beat, beat_data
 
 HARNESS_CORE = "siftqual:match:harness"
 #: The harness .cpp and the stimulus replay both C++ harnesses include (this

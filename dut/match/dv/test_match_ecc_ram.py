@@ -2,7 +2,7 @@
 
 Upsets are injected into the RAM array itself (opened to VPI), the way a
 particle would flip a stored bit; the expected stored codewords come from the
-model (uvm_env/model/secded.py).
+model (siftqual/model/secded.py).
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from cocotb.triggers import FallingEdge
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.match.dv import match_dv
-from siftqual.uvm_env.model import secded
+from siftqual.model import secded
 
 DV = Path(__file__).resolve().parent
 TOP = "match_ecc_ram"

@@ -13,9 +13,9 @@ from cocotb.triggers import FallingEdge, Timer
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.match.dv import match_dv
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.constants import DESC_LEN
-from siftqual.uvm_env.model.matcher import Matcher, search
+from siftqual.model.config import PipelineConfig
+from siftqual.model.constants import DESC_LEN
+from siftqual.model.matcher import Matcher, search
 
 DV = Path(__file__).resolve().parent
 TOP = "match_engine"

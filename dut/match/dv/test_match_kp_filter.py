@@ -19,9 +19,9 @@ from cocotb.triggers import FallingEdge, Timer
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.match.dv import match_dv
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.match_core import Beat, Kind, MatchCore
-from siftqual.uvm_env.model.matcher import select
+from siftqual.model.config import PipelineConfig
+from siftqual.model.match_core import Beat, Kind, MatchCore
+from siftqual.model.matcher import select
 
 DV = Path(__file__).resolve().parent
 TOP = "match_kp_filter"

@@ -11,8 +11,8 @@ from cocotb.triggers import FallingEdge
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.match.dv import match_dv
-from siftqual.uvm_env.model.constants import DESC_BITS, DESC_LEN
-from siftqual.uvm_env.model.matcher import search
+from siftqual.model.constants import DESC_BITS, DESC_LEN
+from siftqual.model.matcher import search
 
 DV = Path(__file__).resolve().parent
 TOP = "match_l1_dist"

@@ -12,8 +12,8 @@ from cocotb.triggers import FallingEdge
 from siftqual.dut.dv import build, clock, regs, watchdog
 from siftqual.dut.match.dv import match_dv
 from siftqual.ground.regmap import REG
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.match_core import MatchCore
+from siftqual.model.config import PipelineConfig
+from siftqual.model.match_core import MatchCore
 
 reg_read, reg_write = regs.read, regs.write
 

@@ -22,20 +22,20 @@ from cocotb.handle import HierarchyArrayObject, HierarchyObject
 from cocotb.triggers import FallingEdge
 from skimage import data
 
+from siftqual.camera.mosaic import mosaic_rggb
 from siftqual.dut.dv import build, clock, diff, regs, watchdog
 from siftqual.dut.dv.axis import AxisSink
 from siftqual.dut.dv.fcov import FunctionalCoverage, export_run
 from siftqual.dut.match.dv import match_dv
 from siftqual.ground import variants
 from siftqual.ground.regmap import COUNTER_REGS, REG
-from siftqual.uvm_env.camera.mosaic import mosaic_rggb
-from siftqual.uvm_env.model import secded
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.constants import DESC_LEN
-from siftqual.uvm_env.model.match_core import Beat, Kind, MatchCore
-from siftqual.uvm_env.model.pipeline import FramePipeline
-from siftqual.uvm_env.model.tx import Transmitter
-from siftqual.uvm_env.model.types import RxFrame
+from siftqual.model import secded
+from siftqual.model.config import PipelineConfig
+from siftqual.model.constants import DESC_LEN
+from siftqual.model.match_core import Beat, Kind, MatchCore
+from siftqual.model.pipeline import FramePipeline
+from siftqual.model.tx import Transmitter
+from siftqual.model.types import RxFrame
 
 reg_read, reg_write = regs.read, regs.write
 

@@ -22,8 +22,8 @@ import pytest
 from siftqual.dut.match.dv import match_dv
 from siftqual.dut.match.dv import match_harness as harness
 from siftqual.ground import variants
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.match_core import MatchCore
+from siftqual.model.config import PipelineConfig
+from siftqual.model.match_core import MatchCore
 
 LIMIT_MAX = 64
 #: The flight candidates (siftqual/variants.py), built by every run of the suite.

@@ -30,10 +30,10 @@ from siftqual.dut.dv.axis import AxisSink
 from siftqual.ground import sources as manifest
 from siftqual.ground import toolchain
 from siftqual.ground.regmap import CFG_FIELDS
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.record import RECORD_BYTES
-from siftqual.uvm_env.model.tx import Transmitter, pack_matches, parse_output
-from siftqual.uvm_env.model.types import TxFrame
+from siftqual.model.config import PipelineConfig
+from siftqual.model.record import RECORD_BYTES
+from siftqual.model.tx import Transmitter, pack_matches, parse_output
+from siftqual.model.types import TxFrame
 
 DV = Path(__file__).resolve().parent
 ROOT = DV.parents[2]

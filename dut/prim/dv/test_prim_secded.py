@@ -1,7 +1,7 @@
-"""prim_secded_enc / prim_secded_dec against the model (uvm_env/model/secded.py), REQ-HARD-3.
+"""prim_secded_enc / prim_secded_dec against the model (siftqual/model/secded.py), REQ-HARD-3.
 
 The model itself is checked exhaustively (every single and double error of a
-lane) in uvm_env/model/tests/test_secded.py; here the RTL of both lane codes
+lane) in siftqual/model/tests/test_secded.py; here the RTL of both lane codes
 of the core must equal it on random words, every single-bit error of some
 of them and a sample of double-bit errors.
 """
@@ -15,7 +15,7 @@ from cocotb.triggers import Timer
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.prim.dv import prim_dv
-from siftqual.uvm_env.model import secded
+from siftqual.model import secded
 
 CODES = [secded.BANK_LANE, secded.FIFO_LANE]
 

@@ -1,6 +1,6 @@
 // Hsiao SECDED codes by construction (dut/SPEC.md REQ-HARD-3), shared by
 // prim_secded_enc and prim_secded_dec and mirrored bit for bit by the model
-// uvm_env/model/secded.py.
+// siftqual/model/secded.py.
 //
 // A (K + R, K) code: codeword = {check[R-1:0], data[K-1:0]}.  The parity
 // check matrix H has one R-bit column per codeword bit; the R check-bit

@@ -24,16 +24,16 @@ import cocotb
 import numpy as np
 from cocotb.triggers import Edge, FallingEdge
 
+from siftqual.camera.camera import GvspCamera
+from siftqual.camera.capture import builtin_image
+from siftqual.camera.faults import apply_faults
+from siftqual.camera.fit import fit_image
+from siftqual.camera.mosaic import mosaic_rggb
 from siftqual.dut.dv import build, diff, watchdog
 from siftqual.ground import sources as manifest
-from siftqual.uvm_env.camera.camera import GvspCamera
-from siftqual.uvm_env.camera.capture import builtin_image
-from siftqual.uvm_env.camera.faults import apply_faults
-from siftqual.uvm_env.camera.fit import fit_image
-from siftqual.uvm_env.camera.mosaic import mosaic_rggb
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.gvsp_rx import GvspReceiver, counters_dict
-from siftqual.uvm_env.model.types import RxCounters, RxFrame
+from siftqual.model.config import PipelineConfig
+from siftqual.model.gvsp_rx import GvspReceiver, counters_dict
+from siftqual.model.types import RxCounters, RxFrame
 
 TOP = "gvsp_rx"
 SRCS = manifest.sources("siftqual:rx:gvsp")

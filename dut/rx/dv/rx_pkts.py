@@ -1,6 +1,6 @@
 """Hand-made packets for the receiver's corner cases (dut/SPEC.md section 2).
 
-The camera (uvm_env/camera) makes well-formed blocks and its fault injectors
+The camera (siftqual/camera) makes well-formed blocks and its fault injectors
 one error each; the frames here are the cases those do not make: IPv4
 options, a zero UDP checksum with corrupted data, Ethernet padding and IPv4
 bytes after the UDP datagram, jumbo payloads beyond the 16 KiB buffer,
@@ -13,10 +13,10 @@ from __future__ import annotations
 import dataclasses
 import struct
 
-from siftqual.uvm_env.camera.camera import CAMERA_IP, CAMERA_MAC, CAMERA_PORT, DUT_IP, DUT_MAC
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.net.checksum import internet_checksum
-from siftqual.uvm_env.net.packets import (
+from siftqual.camera.camera import CAMERA_IP, CAMERA_MAC, CAMERA_PORT, DUT_IP, DUT_MAC
+from siftqual.model.config import PipelineConfig
+from siftqual.net.checksum import internet_checksum
+from siftqual.net.packets import (
     ETHERTYPE_IPV4,
     IP_FLAG_DF,
     EthernetHeader,

@@ -1,6 +1,6 @@
 """gvsp_rx on Verilator: clean captures, end of stream, reset, back-pressure, lint.
 
-Every check compares with the reference model (uvm_env/model/gvsp_rx.py)
+Every check compares with the reference model (siftqual/model/gvsp_rx.py)
 fed the same events: every pixel, frame_count, block_id, flags and every
 counter.  The fault classes are in test_gvsp_rx_faults.py, the fuzz test in
 test_gvsp_rx_fuzz.py; all share rx_dv's bench and one build.

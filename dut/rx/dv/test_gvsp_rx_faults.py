@@ -3,7 +3,7 @@
 Each group of events is run and then every frame so far and every counter
 must equal the model's run of the same events (rx_dv.check_groups), so a
 difference names the case that made it.  The camera's fault injectors
-(uvm_env/camera/faults.py) give one fault per block, alone and mixed, each
+(siftqual/camera/faults.py) give one fault per block, alone and mixed, each
 followed by a clean block that must come out bit-exact; rx_pkts makes the
 cases they do not.
 """
@@ -14,12 +14,12 @@ import dataclasses
 import random
 from pathlib import Path
 
+from siftqual.camera.faults import FAULTS
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.rx.dv import rx_dv
 from siftqual.dut.rx.dv import rx_pkts as pk
 from siftqual.dut.rx.dv.rx_dv import Bench, Eos, Frame, Group
-from siftqual.uvm_env.camera.faults import FAULTS
-from siftqual.uvm_env.net.packets import (
+from siftqual.net.packets import (
     ETHERTYPE_VLAN,
     IP_FLAG_MF,
     PIXEL_FORMAT_MONO8,

@@ -21,15 +21,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from siftqual.camera.camera import GvspCamera
+from siftqual.camera.faults import FAULTS, apply_faults
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.rx.dv import rx_dv
 from siftqual.dut.rx.dv import rx_pkts as pk
 from siftqual.dut.rx.dv.rx_dv import Bench, Eos, Frame, Group
 from siftqual.ground.errors import SiftqualError
-from siftqual.uvm_env.camera.camera import GvspCamera
-from siftqual.uvm_env.camera.faults import FAULTS, apply_faults
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.net.packets import UdpFrame, add_vlan_tag
+from siftqual.model.config import PipelineConfig
+from siftqual.net.packets import UdpFrame, add_vlan_tag
 
 DV = Path(__file__).resolve().parent
 #: Environment variable with the fuzz knobs (JSON: seed, frames).

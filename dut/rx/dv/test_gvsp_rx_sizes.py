@@ -17,7 +17,7 @@ from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.rx.dv import rx_dv
 from siftqual.dut.rx.dv import rx_pkts as pk
 from siftqual.dut.rx.dv.rx_dv import Bench, Eos
-from siftqual.uvm_env.model.config import PipelineConfig
+from siftqual.model.config import PipelineConfig
 
 DV = Path(__file__).resolve().parent
 RING_PARAMS = {"W": 256, "H": 128}

@@ -12,7 +12,7 @@ package gvsp_rx_pkg;
 
   localparam int unsigned NumCnt = 18;
 
-  // Counter indices: the order of RxCounters (uvm_env/model/types.py).
+  // Counter indices: the order of RxCounters (siftqual/model/types.py).
   typedef enum logic [4:0] {
     CntPackets         = 5'd0,
     CntAccepted        = 5'd1,

@@ -130,8 +130,8 @@ def test_stage_times_runs_the_pipelines_stages_on_a_small_frame() -> None:
     """The speed table's per-stage loop drives the model as FramePipeline.process does."""
     from siftqual.bench import datasets
     from siftqual.bench.speed import STAGES, stage_times
-    from siftqual.uvm_env.model.config import PipelineConfig
-    from siftqual.uvm_env.model.pipeline import FramePipeline
+    from siftqual.model.config import PipelineConfig
+    from siftqual.model.pipeline import FramePipeline
 
     rgb = datasets.fit(datasets.load_photo("astronaut"), 320, 240)
     pipe = FramePipeline(PipelineConfig(width=320, height=240))

@@ -5,7 +5,7 @@ import pytest
 
 from siftqual.bench import quality_table, spread
 from siftqual.bench.quality import PairResult, Score
-from siftqual.uvm_env.model.config import PipelineConfig
+from siftqual.model.config import PipelineConfig
 
 LIMIT = PipelineConfig().feature_limit
 

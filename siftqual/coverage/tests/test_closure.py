@@ -291,7 +291,7 @@ SMALL_TESTS = dict(
         (
             "regress:engine.ties",
             "pytest:dut/rx/dv/test_gvsp_rx.py::test_gvsp_rx",
-            "pytest:uvm_env/model/tests/test_pipeline.py::test_legal_sizes",
+            "pytest:siftqual/model/tests/test_pipeline.py::test_legal_sizes",
             "pytest:dut/dog/dv/test_dog_harness.py::test_harness_small",
         ),
         strict=True,
@@ -344,7 +344,9 @@ def test_verification_level_rules() -> None:
     assert level_of_test("pytest:dut/rx/dv/test_gvsp_rx.py::test_gvsp_rx") == "rtl"
     assert level_of_test(normalise_test("lint:dut/dog/dv/test_dog_lint.py")) == "rtl"
     assert level_of_test(normalise_test("synth:test_bank_ram_maps_to_ramb36")) == "rtl"
-    assert level_of_test("pytest:uvm_env/model/tests/test_pipeline.py::test_legal_sizes") == "model"
+    assert (
+        level_of_test("pytest:siftqual/model/tests/test_pipeline.py::test_legal_sizes") == "model"
+    )
     assert verification_level([(rtl, "fail"), (model, "pass")]) == "rtl"
     assert verification_level([(rtl, "skipped"), (model, "pass")]) == "model"
     assert verification_level([(rtl, "not_run"), (model, "not_run")]) == "none"

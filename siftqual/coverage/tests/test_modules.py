@@ -95,7 +95,7 @@ def test_model_tests_build_nothing(tmp_path: Path) -> None:
         [
             {
                 "id": "REQ-RX-1",
-                "tests": ["pytest:uvm_env/model/tests/test_gvsp_rx.py::test_x"],
+                "tests": ["pytest:siftqual/model/tests/test_gvsp_rx.py::test_x"],
             }
         ],
     )

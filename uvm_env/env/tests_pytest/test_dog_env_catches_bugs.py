@@ -20,11 +20,11 @@ import numpy as np
 import pytest
 
 from siftqual.dut.dog.dv.dog_harness import N_GAUSS, N_OCTAVES, LayerFrame, OrderError
+from siftqual.model.pyramid import build_pyramid
 from siftqual.uvm_env.agents.dog_items import ErrSofItem, ExpectedPyramidItem, LayerFrameItem
 from siftqual.uvm_env.env.dog_predictor import ABANDONED, COMPLETE, MAY_CUT, EpochInputs
 from siftqual.uvm_env.env.dog_runner import SMALL, Result, run
 from siftqual.uvm_env.env.dog_scoreboard import compare_epoch
-from siftqual.uvm_env.model.pyramid import build_pyramid
 
 W, H = SMALL["W"], SMALL["H"]
 

@@ -1,15 +1,15 @@
-"""Transactions outside a simulation: the Ethernet item's decoded view (uvm_env/net)
+"""Transactions outside a simulation: the Ethernet item's decoded view (siftqual/net)
 and the stimulus generators' SPEC corners (REQ-KPS-2, REQ-MATCH-3)."""
 
 from __future__ import annotations
 
 import numpy as np
 
+from siftqual.model.match_core import Kind, MatchCore
+from siftqual.model.tx import Transmitter
+from siftqual.model.types import TxFrame
 from siftqual.uvm_env.agents.items import EthFrameItem
 from siftqual.uvm_env.env.stimulus import MALFORMED_ERRORS, SMALL, corner_frames, malformed_frames
-from siftqual.uvm_env.model.match_core import Kind, MatchCore
-from siftqual.uvm_env.model.tx import Transmitter
-from siftqual.uvm_env.model.types import TxFrame
 
 
 def test_eth_item_view_decodes_a_core_packet() -> None:

@@ -17,10 +17,10 @@ from cocotb.triggers import RisingEdge, with_timeout
 
 from siftqual.bench.rtl import workload
 from siftqual.ground.regmap import COUNTER_REGS, REG, config_writes
+from siftqual.model.config import PipelineConfig
+from siftqual.model.match_core import Beat, MatchCore
+from siftqual.model.tx_fields import first_difference
 from siftqual.uvm_env.fastpath.bridge import FastPath, lib
-from siftqual.uvm_env.model.config import PipelineConfig
-from siftqual.uvm_env.model.match_core import Beat, MatchCore
-from siftqual.uvm_env.model.tx_fields import first_difference
 
 LIMIT_MAX, WAYS = 4096, 1
 CFG = PipelineConfig(width=2048, height=1088)
