@@ -24,7 +24,7 @@ $(1); rc=$$?; $(BIN)/sccache --stop-server >/dev/null 2>&1; exit $$rc
 endef
 
 ## make test-fast: the inner loop (< 3 min on 2 cores): every test that builds no RTL
-## (siftqual/ground/test_tiers.py lists those that do) and one small RTL build
+## (a test that does is marked sim in its own file) and one small RTL build
 test-fast: $(STAMP)
 	$(call and_stop_cache,$(BIN)/python -m pytest -m "(not sim and not slow) or fast_rtl" -n auto --dist loadscope)
 

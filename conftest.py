@@ -1,6 +1,5 @@
-"""Marks the test tiers of siftqual/ground/test_tiers.py on every collected test:
-``sim`` for the tests that build or run RTL, ``fast_rtl`` for the one small RTL
-build of ``make test-fast``."""
+"""Marks ``fast_rtl`` on the one small RTL build of ``make test-fast``
+(siftqual/ground/test_tiers.py); a test marks ``sim`` itself."""
 
 from __future__ import annotations
 
@@ -8,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from siftqual.ground.test_tiers import FAST_RTL, is_rtl_test
+from siftqual.ground.test_tiers import FAST_RTL
 
 ROOT = Path(__file__).resolve().parent
 
@@ -21,10 +20,8 @@ def _rel(item: pytest.Item) -> str:
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Mark ``sim`` and ``fast_rtl`` from the lists of siftqual.ground.test_tiers."""
+    """Mark ``fast_rtl`` from siftqual.ground.test_tiers."""
     for item in items:
         rel = _rel(item)
-        if is_rtl_test(rel, item.name):
-            item.add_marker(pytest.mark.sim)
         if rel in FAST_RTL:
             item.add_marker(pytest.mark.fast_rtl)

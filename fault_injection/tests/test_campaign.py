@@ -15,6 +15,9 @@ from siftqual.fault_injection.faults import Fault, write_csv
 
 from .conftest import SHAPE_ARGS, Built
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 CLI = [sys.executable, "-m", "siftqual.cli"]
 
 

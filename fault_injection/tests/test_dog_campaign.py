@@ -29,6 +29,9 @@ from siftqual.model.pyramid import build_pyramid
 
 from .dog_fixtures import DOG_WORKLOAD, DogBuilt, dog_built
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 CLI = [sys.executable, "-m", "siftqual.cli"]
 RING = "g_oct[0].u_octave.g_layer[1].u_blur.u_vpass.u_ring.g_slot[0].mem"
 

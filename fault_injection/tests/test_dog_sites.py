@@ -21,6 +21,9 @@ from siftqual.fault_injection.sites import (
 
 from .dog_fixtures import DOG_WORKLOAD
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 RTLIL = r"""
 module \dog_pyramid
   attribute \src "dog_hpass.sv:120.3"

@@ -27,6 +27,9 @@ from siftqual.ground.outcomes import Outcome
 
 from .conftest import FRONTEND_WORKLOAD, FrontendBuilt
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 CLI = [sys.executable, "-m", "siftqual.cli"]
 
 

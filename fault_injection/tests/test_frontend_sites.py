@@ -7,6 +7,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from siftqual.fault_injection.sites import (
     CLASS_RULES,
     CLASSES,
@@ -19,6 +21,9 @@ from siftqual.fault_injection.sites import (
 )
 
 from .conftest import LIMIT_MAX, FrontendBuilt
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 RTLIL = r"""
 module \frontend_top

@@ -5,12 +5,16 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from siftqual.fault_injection import simulator
 from siftqual.fault_injection.classify import classify, hang_bound
 from siftqual.fault_injection.simulator import FaultLine
 
 from .conftest import Built
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 
 def test_read_only_sites_inject_as_writable_ones(base: Built, tmp_path: Path) -> None:

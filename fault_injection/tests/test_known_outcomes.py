@@ -10,11 +10,16 @@ from __future__ import annotations
 import itertools
 from pathlib import Path
 
+import pytest
+
 from siftqual.fault_injection.classify import classify
 from siftqual.fault_injection.simulator import FaultLine
 from siftqual.ground.outcomes import Outcome
 
 from .conftest import LIMIT_MAX, Built
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 
 def _ram(b: Built) -> int:

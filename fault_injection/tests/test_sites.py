@@ -4,9 +4,14 @@ from __future__ import annotations
 
 import fnmatch
 
+import pytest
+
 from siftqual.fault_injection.sites import CLASS_RULES, CLASSES, classify, parse_rtlil
 
 from .conftest import LIMIT_MAX, Built
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 RTLIL = r"""
 module \match_top

@@ -1,60 +1,70 @@
-"""Test tiers: which tests build or run RTL, in one place.
+"""Test tiers: a test file says itself whether it builds or runs RTL.
 
 ``make test-fast`` runs the tests that build no RTL (the model, the codecs,
 the statistics, the report, the tooling's own logic) and one small RTL
-build; ``make test`` adds every test marked ``sim`` (conftest.py marks them
-from :data:`SIM_FILES`); ``make test-slow`` runs the ``slow`` ones (full
-2048x1088 frames, long streams), which a test marks itself.  A test is
-``sim`` when its file is listed below: it builds a Verilator model, runs a
-simulation or runs Yosys.  A new test file that builds RTL belongs in this
-list (the tiers of the README say why).
+build; ``make test`` adds every test marked ``sim``; ``make test-slow`` runs
+the ``slow`` ones (full 2048x1088 frames, long streams).  A test is ``sim``
+when it builds a Verilator model, runs a simulation or runs Yosys, and says
+so where it is written: ``pytestmark = pytest.mark.sim`` for a whole file,
+``@pytest.mark.sim`` on one test.  No central list names them, so a new
+block's tests need no edit here.
 
-The same list tells the coverage closure where a pytest test verifies a
+The same marks tell the coverage closure where a pytest test verifies a
 requirement (:func:`is_rtl_test`): a ``sim`` test produced its evidence from
 the RTL (a cocotb test, a C++ harness, a synthesis or lint of it), any other
-from the reference model or the tools alone.
+from the reference model or the tools alone.  The marks are read from the
+file's syntax tree, so the closure needs no pytest collection.
 """
 
 from __future__ import annotations
 
-from fnmatch import fnmatch
+import ast
+import functools
+from pathlib import Path
 
-#: Test files (or ``file::test`` nodes) that build or simulate RTL, or synthesize
-#: it: repository-relative globs.
-SIM_FILES = (
-    "dut/*",
-    "uvm_env/env/tests_pytest/test_env.py",
-    "uvm_env/env/tests_pytest/test_env_catches_bugs.py",
-    "uvm_env/env/tests_pytest/test_frontend_env.py",
-    "uvm_env/env/tests_pytest/test_frontend_env_catches_bugs.py",
-    "uvm_env/env/tests_pytest/test_dog_env.py",
-    "uvm_env/env/tests_pytest/test_dog_env_catches_bugs.py::test_fault_is_reported",
-    "uvm_env/fastpath/tests/*",
-    "uvm_env/regress/tests/*",
-    "fault_injection/tests/test_campaign.py",
-    "fault_injection/tests/test_injection.py",
-    "fault_injection/tests/test_known_outcomes.py",
-    "fault_injection/tests/test_sites.py",
-    "fault_injection/tests/test_frontend_sites.py",
-    "fault_injection/tests/test_frontend_campaign.py",
-    "fault_injection/tests/test_dog_sites.py",
-    "fault_injection/tests/test_dog_campaign.py",
-    "siftqual/coverage/tests/test_code.py",
-    "siftqual/coverage/tests/test_closure.py::test_real_regression_junit_is_read",
-    "siftqual/tests/test_synth.py",
-    "siftqual/tests/test_sim.py",
-    "siftqual/tests/test_sim_capture.py",
-    "siftqual/tests/test_full_size.py",
-    "siftqual/tests/test_toolchain.py",
-    "siftqual/bench/tests/*",
-    "siftqual/coverage/tests/test_functional.py::test_a_real_pyuvm_run_writes_its_database",
-)
+from siftqual.ground.paths import REPO_ROOT
+
 #: The one small RTL build of ``make test-fast``: the toolchain works end to end.
 FAST_RTL = ("dut/prim/dv/test_prim_tmr_reg.py",)
 
 
-def is_rtl_test(path: str, name: str = "") -> bool:
+def _is_sim_mark(node: ast.expr) -> bool:
+    """``pytest.mark.sim`` (or a list or tuple holding it)."""
+    if isinstance(node, (ast.List, ast.Tuple)):
+        return any(_is_sim_mark(e) for e in node.elts)
+    if isinstance(node, ast.Call):
+        node = node.func
+    return (
+        isinstance(node, ast.Attribute)
+        and node.attr == "sim"
+        and isinstance(node.value, ast.Attribute)
+        and node.value.attr == "mark"
+    )
+
+
+@functools.cache
+def sim_marks(path: Path) -> tuple[bool, frozenset[str]]:
+    """(whole file is ``sim``, the tests marked ``sim`` one by one) of a test file."""
+    try:
+        tree = ast.parse(path.read_text(), str(path))
+    except (OSError, SyntaxError):
+        return False, frozenset()
+    whole = False
+    tests: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Assign) and any(
+            isinstance(t, ast.Name) and t.id == "pytestmark" for t in node.targets
+        ):
+            whole = whole or _is_sim_mark(node.value)
+        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)) and any(
+            _is_sim_mark(d) for d in node.decorator_list
+        ):
+            tests.add(node.name)
+    return whole, frozenset(tests)
+
+
+def is_rtl_test(path: str, name: str = "", root: Path = REPO_ROOT) -> bool:
     """True when the test ``path::name`` (repository-relative path, test name without
-    parameters) is in :data:`SIM_FILES`: it builds, simulates or synthesizes RTL."""
-    node = f"{path}::{name.split('[')[0]}" if name else path
-    return any(fnmatch(path, g) or fnmatch(node, g) for g in SIM_FILES)
+    parameters) is marked ``sim``: it builds, simulates or synthesizes RTL."""
+    whole, tests = sim_marks(root / path)
+    return whole or (name.split("[")[0] in tests if name else False)

@@ -9,6 +9,9 @@ import pytest
 
 from siftqual.cli import main
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 
 @pytest.mark.slow
 def test_full_size_stream(tmp_path: Path) -> None:

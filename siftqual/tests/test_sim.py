@@ -15,6 +15,9 @@ import pytest
 
 from siftqual.cli import main
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 SIZE = "256x192"
 # Limit 32 keeps the run short and makes real frames overflow it (REQ-MATCH-3).
 REGS = ["--feature-limit", "32"]

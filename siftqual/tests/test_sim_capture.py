@@ -20,6 +20,9 @@ import pytest
 
 from siftqual.cli import main
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 SIZE = "256x128"
 
 

@@ -30,6 +30,9 @@ from siftqual.synth import (
     top_parameters,
 )
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 LIMIT_MAX = 64
 SHAPE = {"LimitMax": LIMIT_MAX, "P": 1}
 RECORD_W = 1800

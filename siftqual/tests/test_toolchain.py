@@ -20,6 +20,9 @@ from siftqual.ground.toolchain import (
     verilator_version,
 )
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 COUNTER = """\
 module counter #(parameter int Width = 8) (
   input  logic             clk_i,

@@ -14,10 +14,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 from cocotb.triggers import FallingEdge
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.ground import sources as manifest
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 TOP = "bayer_border"

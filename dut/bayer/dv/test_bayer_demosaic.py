@@ -16,11 +16,15 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from siftqual.dut.bayer.dv import bayer_dv as bdv
 from siftqual.dut.bayer.dv.bayer_dv import Frame, Idle, Reset, Stray
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.ground import sources as manifest
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 TOP = "bayer_demosaic"

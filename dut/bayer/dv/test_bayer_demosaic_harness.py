@@ -17,6 +17,9 @@ import pytest
 from siftqual.dut.bayer.dv import bayer_dv as bdv
 from siftqual.dut.bayer.dv import bayer_harness as harness
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 
 def _run(W: int, H: int, work: Path) -> tuple[harness.Result, list[bdv.Frame]]:
     names = bdv.PHOTOS[:3]

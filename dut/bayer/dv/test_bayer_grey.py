@@ -12,11 +12,15 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 from cocotb.triggers import FallingEdge
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.ground import sources as manifest
 from siftqual.model.demosaic import GREY_B, GREY_G, GREY_R, GREY_SHIFT, rgb_to_grey
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 TOP = "bayer_grey"

@@ -12,11 +12,15 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 from cocotb.triggers import Timer
 
 from siftqual.dut.dv import build, watchdog
 from siftqual.ground import sources as manifest
 from siftqual.model.demosaic import demosaic_rggb
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 TOP = "bayer_interp"

@@ -23,11 +23,15 @@ import json
 import os
 from pathlib import Path
 
+import pytest
 from cocotb.triggers import FallingEdge
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.ground import sources as manifest
 from siftqual.ground.paths import REPO_ROOT
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 TOP = "dog_blur_tb"

@@ -19,6 +19,9 @@ from siftqual.dut.dog.dv import dog_check as dck
 from siftqual.dut.dog.dv import dog_dv as ddv
 from siftqual.model.pyramid import build_pyramid
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 #: Small enough to pack in a moment; the checker takes any size.
 W, H = 32, 16
 #: (period offset, stream) -> (row, col, G, D) of one frame's values.

@@ -21,6 +21,9 @@ from siftqual.dut.dog.dv import dog_compare, dog_dv
 from siftqual.dut.dog.dv import dog_harness as harness
 from siftqual.model.pyramid import build_pyramid
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 NAMES = ("astronaut", "coffee", "rocket")
 IDLE = 25
 

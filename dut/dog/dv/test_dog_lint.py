@@ -15,6 +15,9 @@ import pytest
 from siftqual.dut.dv import build
 from siftqual.ground import sources as manifest
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 TOP = "dog_pyramid"
 SRCS = manifest.sources("siftqual:dog:pyramid")
 #: The smallest, no power of two, the default, and each dimension at its largest.

@@ -13,7 +13,12 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import pytest
+
 from siftqual.model import constants
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 PKG = Path(__file__).resolve().parents[1] / "rtl" / "dog_pkg.sv"
 

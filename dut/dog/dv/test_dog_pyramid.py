@@ -27,6 +27,9 @@ from siftqual.dut.dog.dv.dog_dv import Frame, Idle, Reset, Stray
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.ground import sources as manifest
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 DV = Path(__file__).resolve().parent
 TOP = "dog_pyramid"
 SRCS = manifest.sources("siftqual:dog:pyramid")

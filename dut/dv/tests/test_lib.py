@@ -8,6 +8,9 @@ import pytest
 from siftqual.dut.dv import diff, watchdog
 from siftqual.dut.dv.axis import HoldRule
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 
 def test_hold_rule_accepts_a_held_beat_and_a_handshake() -> None:
     rule = HoldRule("eth")

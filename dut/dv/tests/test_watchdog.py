@@ -24,6 +24,9 @@ from siftqual.ground import sources as manifest
 from siftqual.ground.cocotb_build import build_and_test
 from siftqual.ground.paths import REPO_ROOT
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 TX_DV = REPO_ROOT / "dut" / "match" / "dv"
 #: The loop bound of the KEYPOINTS packets in match_tx's packet plan.
 GOOD = "kp_next < (CntW + 1)'(n_rec_q)"

@@ -29,6 +29,9 @@ from siftqual.ground import toolchain
 from siftqual.net.checksum import ones_complement_sum
 from siftqual.net.packets import build_udp_frame
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 DV = Path(__file__).resolve().parent
 ROOT = DV.parents[2]
 SOURCES = manifest.sources("siftqual:eth:udp_tx")

@@ -21,6 +21,9 @@ from siftqual.ground import sources as manifest
 from siftqual.ground import toolchain
 from siftqual.ground.cocotb_build import build_and_test, build_dir_for
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 DV = Path(__file__).resolve().parent
 SOURCES = manifest.sources("siftqual:eth:udp_tx")
 TOP = "eth_udp_tx"

@@ -24,6 +24,9 @@ from siftqual.dut.frontend.dv.frontend_run import FrontendOutcome, run_frames
 from siftqual.ground import sources as manifest
 from siftqual.model.config import PipelineConfig
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 W, H = 128, 64
 PHOTOS = ("astronaut", "coffee", "chelsea")
 

@@ -6,10 +6,14 @@ import random
 from pathlib import Path
 
 import cocotb
+import pytest
 from cocotb.triggers import RisingEdge
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.match.dv import match_dv
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 TOP = "match_bank_ram"

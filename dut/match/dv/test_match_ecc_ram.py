@@ -17,6 +17,9 @@ from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.match.dv import match_dv
 from siftqual.model import secded
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 DV = Path(__file__).resolve().parent
 TOP = "match_ecc_ram"
 SRCS = match_dv.sources()

@@ -9,6 +9,7 @@ from typing import Any
 
 import cocotb
 import numpy as np
+import pytest
 from cocotb.triggers import FallingEdge, Timer
 
 from siftqual.dut.dv import build, clock, watchdog
@@ -16,6 +17,9 @@ from siftqual.dut.match.dv import match_dv
 from siftqual.model.config import PipelineConfig
 from siftqual.model.constants import DESC_LEN
 from siftqual.model.matcher import Matcher, search
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 TOP = "match_engine"

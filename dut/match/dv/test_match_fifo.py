@@ -6,10 +6,14 @@ import random
 from collections import deque
 from pathlib import Path
 
+import pytest
 from cocotb.triggers import ClockCycles, FallingEdge
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.match.dv import match_dv
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 TOP = "match_fifo"

@@ -15,6 +15,7 @@ from typing import Any
 
 import cocotb
 import numpy as np
+import pytest
 from cocotb.triggers import FallingEdge, Timer
 
 from siftqual.dut.dv import build, clock, watchdog
@@ -22,6 +23,9 @@ from siftqual.dut.match.dv import match_dv
 from siftqual.model.config import PipelineConfig
 from siftqual.model.match_core import Beat, Kind, MatchCore
 from siftqual.model.matcher import select
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 TOP = "match_kp_filter"

@@ -7,12 +7,16 @@ from collections import deque
 from pathlib import Path
 
 import numpy as np
+import pytest
 from cocotb.triggers import FallingEdge
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.match.dv import match_dv
 from siftqual.model.constants import DESC_BITS, DESC_LEN
 from siftqual.model.matcher import search
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 TOP = "match_l1_dist"

@@ -7,6 +7,7 @@ import random
 from pathlib import Path
 from typing import Any
 
+import pytest
 from cocotb.triggers import FallingEdge
 
 from siftqual.dut.dv import build, clock, regs, watchdog
@@ -14,6 +15,9 @@ from siftqual.dut.match.dv import match_dv
 from siftqual.ground.regmap import REG
 from siftqual.model.config import PipelineConfig
 from siftqual.model.match_core import MatchCore
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 reg_read, reg_write = regs.read, regs.write
 

@@ -37,6 +37,9 @@ from siftqual.model.pipeline import FramePipeline
 from siftqual.model.tx import Transmitter
 from siftqual.model.types import RxFrame
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 reg_read, reg_write = regs.read, regs.write
 
 DV = Path(__file__).resolve().parent

@@ -25,6 +25,9 @@ from siftqual.ground import variants
 from siftqual.model.config import PipelineConfig
 from siftqual.model.match_core import MatchCore
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 LIMIT_MAX = 64
 #: The flight candidates (siftqual/variants.py), built by every run of the suite.
 VARIANTS = ("base", "hardened")

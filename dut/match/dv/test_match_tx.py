@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import pytest
 from cocotb.triggers import FallingEdge, RisingEdge
 
 from siftqual.dut.dv import build, clock, diff, watchdog
@@ -34,6 +35,9 @@ from siftqual.model.config import PipelineConfig
 from siftqual.model.record import RECORD_BYTES
 from siftqual.model.tx import Transmitter, pack_matches, parse_output
 from siftqual.model.types import TxFrame
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 ROOT = DV.parents[2]

@@ -17,6 +17,9 @@ from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.prim.dv import prim_dv
 from siftqual.model import secded
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 CODES = [secded.BANK_LANE, secded.FIFO_LANE]
 
 

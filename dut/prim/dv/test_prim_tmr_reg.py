@@ -9,10 +9,14 @@ from __future__ import annotations
 
 import random
 
+import pytest
 from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.prim.dv import prim_dv
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 TOP = "prim_tmr_reg"
 SRCS = prim_dv.sources(TOP)

@@ -11,9 +11,14 @@ from __future__ import annotations
 import itertools
 from pathlib import Path
 
+import pytest
+
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.rx.dv import rx_dv
 from siftqual.dut.rx.dv.rx_dv import Bench, Eos, Frame
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 

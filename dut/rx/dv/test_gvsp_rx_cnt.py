@@ -10,10 +10,14 @@ from __future__ import annotations
 import random
 from pathlib import Path
 
+import pytest
 from cocotb.triggers import FallingEdge
 
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.ground import sources as manifest
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 TOP = "gvsp_rx_cnt"

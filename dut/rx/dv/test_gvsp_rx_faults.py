@@ -14,6 +14,8 @@ import dataclasses
 import random
 from pathlib import Path
 
+import pytest
+
 from siftqual.camera.faults import FAULTS
 from siftqual.dut.dv import build, clock, watchdog
 from siftqual.dut.rx.dv import rx_dv
@@ -26,6 +28,9 @@ from siftqual.net.packets import (
     UdpFrame,
     add_vlan_tag,
 )
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 CFG = rx_dv.config()

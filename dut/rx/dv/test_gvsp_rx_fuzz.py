@@ -31,6 +31,9 @@ from siftqual.ground.errors import SiftqualError
 from siftqual.model.config import PipelineConfig
 from siftqual.net.packets import UdpFrame, add_vlan_tag
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 DV = Path(__file__).resolve().parent
 #: Environment variable with the fuzz knobs (JSON: seed, frames).
 KNOBS_ENV = "RX_FUZZ"

@@ -19,6 +19,9 @@ from siftqual.dut.rx.dv import rx_pkts as pk
 from siftqual.dut.rx.dv.rx_dv import Bench, Eos
 from siftqual.model.config import PipelineConfig
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 DV = Path(__file__).resolve().parent
 RING_PARAMS = {"W": 256, "H": 128}
 FULL_PARAMS = {"W": 2048, "H": 1088}

@@ -8,6 +8,9 @@ import pytest
 
 from siftqual.bench import datasets, quality, quality_table
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 W, H = 640, 480
 
 

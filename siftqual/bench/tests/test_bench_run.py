@@ -10,6 +10,9 @@ import pytest
 from siftqual.bench import datasets, quality, run, sets
 from siftqual.bench.pairs import PairSpec, Transform
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 
 @pytest.fixture(scope="module")
 def quick(tmp_path_factory):

@@ -7,6 +7,9 @@ import pytest
 from siftqual.bench import datasets, pairs, quality, sets
 from siftqual.bench.pairs import PairSpec, Transform
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 W, H = 640, 480
 
 #: Dot centres of the synthetic photo (x, y), away from its edges.

@@ -7,6 +7,9 @@ from siftqual.bench import quality_table, spread
 from siftqual.bench.quality import PairResult, Score
 from siftqual.model.config import PipelineConfig
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 LIMIT = PipelineConfig().feature_limit
 
 

@@ -476,6 +476,7 @@ def test_junit_matching_rules(tmp_path: Path) -> None:
         normalise_test("regress:no_testcase")
 
 
+@pytest.mark.sim
 def test_real_regression_junit_is_read(tmp_path: Path) -> None:
     """REQ-MATCH-6: the JUnit of a real regression run (the engine's corner testcase on
     its RTL, built here) is read: the testcase passes and verifies at RTL level."""

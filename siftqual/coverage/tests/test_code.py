@@ -15,6 +15,9 @@ import pytest
 from siftqual.coverage import code
 from siftqual.uvm_env.regress import jobs, runner, testlist
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 # Shares the regress tests' build root; one pytest worker builds it.
 
 TOOL = code.tool_path()

@@ -239,6 +239,7 @@ def test_run_file_names_are_unique_per_job() -> None:
     assert name.startswith("SmokeRealImagesTest.LimitMax64_P1.s3.") and name.endswith(".xml")
 
 
+@pytest.mark.sim
 @pytest.mark.slow  # a whole pyuvm regression job; make qualify writes the real database
 def test_a_real_pyuvm_run_writes_its_database(tmp_path: Path) -> None:
     """REQ-MATCH-1, REQ-MATCH-3, REQ-TX-1: `siftqual regress` with SIFTQUAL_COVERAGE_DIR set

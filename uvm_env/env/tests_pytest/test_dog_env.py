@@ -16,6 +16,9 @@ import pytest
 
 from siftqual.uvm_env.env.dog_runner import SMALL, Result, run
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 TESTS = [
     "DogSmokeTest",
     "DogBackToBackTest",

@@ -34,6 +34,7 @@ def _run(test: str, fault: str) -> Result:
     return run([test], SMALL, seed=3, env=env, tag=f"fault-{fault}")
 
 
+@pytest.mark.sim
 @pytest.mark.parametrize(
     ("test", "fault", "expected"),
     [

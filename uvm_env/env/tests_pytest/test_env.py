@@ -15,6 +15,9 @@ import pytest
 
 from siftqual.uvm_env.env.runner import Result, build_dir_for, run
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 PARAMS = {"LimitMax": 64, "P": 1}
 TESTS = [
     "SmokeRealImagesTest",

@@ -12,6 +12,9 @@ import pytest
 
 from siftqual.uvm_env.env.runner import Result, run
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 PARAMS = {"LimitMax": 64, "P": 1}
 TEST = "RandomStreamTest"
 

@@ -12,6 +12,9 @@ import pytest
 
 from siftqual.uvm_env.env.frontend_runner import SMALL, Result, run
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 TEST = "FrontendSmokeTest"
 
 

@@ -13,6 +13,7 @@ import os
 from typing import Any
 
 import cocotb
+import pytest
 from cocotb.triggers import RisingEdge, with_timeout
 
 from siftqual.bench.rtl import workload
@@ -21,6 +22,9 @@ from siftqual.model.config import PipelineConfig
 from siftqual.model.match_core import Beat, MatchCore
 from siftqual.model.tx_fields import first_difference
 from siftqual.uvm_env.fastpath.bridge import FastPath, lib
+
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
 
 LIMIT_MAX, WAYS = 4096, 1
 CFG = PipelineConfig(width=2048, height=1088)

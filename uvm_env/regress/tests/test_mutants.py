@@ -25,6 +25,9 @@ import pytest
 
 from siftqual.uvm_env.regress import cli
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 REPO = Path(__file__).resolve().parents[3]
 
 

@@ -19,6 +19,9 @@ from junitparser import Error, Failure, JUnitXml
 
 from siftqual.uvm_env.regress import cli, runner, testlist
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 # The tests share one smoke run and its builds: keep them on one pytest worker.
 
 REPO = Path(__file__).resolve().parents[3]

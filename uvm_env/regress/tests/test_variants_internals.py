@@ -18,6 +18,9 @@ from junitparser import JUnitXml, Skipped
 from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.regress import cli, jobs, runner, testlist
 
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
+pytestmark = pytest.mark.sim
+
 REPO = Path(__file__).resolve().parents[3]
 _ENTRY = "{name: a, module: m, toplevel: t, sources: [x.sv], testcases: [c]"
 
