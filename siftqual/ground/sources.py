@@ -25,7 +25,7 @@ from pathlib import Path
 import yaml
 
 from siftqual.ground.errors import SiftqualError
-from siftqual.ground.paths import REPO_ROOT
+from siftqual.ground.paths import REPO_ROOT, extra_block_roots
 
 #: Where core files live (searched recursively; build outputs are skipped).
 CORE_ROOTS = ("dut", "uvm_env", "fault_injection", "coverage")
@@ -96,13 +96,18 @@ def _parse(path: Path) -> Core:
     return Core(name.rsplit(":", 1)[0], path.parent, filesets, targets)
 
 
-@functools.cache
 def cores(root: Path = REPO_ROOT) -> dict[str, Core]:
-    """Every core of the repository by name."""
+    """Every core of the repository by name, and those of the extra block folders
+    (siftqual.ground.paths.BLOCK_PATH_ENV)."""
+    return _cores(root, extra_block_roots())
+
+
+@functools.cache
+def _cores(root: Path, extra: tuple[Path, ...]) -> dict[str, Core]:
     found: dict[str, Core] = {}
-    for top in CORE_ROOTS:
-        for path in sorted((root / top).rglob("*.core")):
-            if "build" in path.relative_to(root).parts:
+    for base in (*(root / top for top in CORE_ROOTS), *extra):
+        for path in sorted(base.rglob("*.core")):
+            if "build" in path.relative_to(base).parts:
                 continue
             core = _parse(path)
             if core.name in found:

@@ -1,0 +1,11 @@
+# The block description (siftqual/ground/blocks.py): every layer reads it.
+name: bayer
+title: the demosaic and grey (bayer_demosaic)
+core: siftqual:bayer:demosaic
+model: siftqual.model.demosaic
+requirements: [BAYER, GREY]
+parameters: {W: 2048, H: 1088}
+scoreboard: [rgb, grey]
+synthesis:
+  # The paper's Table 3 reports on NG-Ultra just its Bayer module.
+  paper: {nx_ram: 12, lut: 2514, lut_percent: 0.43}
