@@ -4,7 +4,7 @@ title: the front end (frontend_top, the GVSP receiver into the demosaic and grey
 core: siftqual:frontend:top
 model: siftqual.model.gvsp_rx
 requirements: [RX, BAYER, GREY]
-parameters: {W: 160, H: 96, NumBufs: 2}
+parameters: {W: 256, H: 128, NumBufs: 2}
 variants: [base]
 # Its campaign's parts: the same build and workload, the sites under a prefix.
 parts: {rx: u_rx., bayer: u_bayer.}

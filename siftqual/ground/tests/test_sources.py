@@ -58,7 +58,7 @@ def test_digest_follows_every_file(tmp_path: Path, monkeypatch: pytest.MonkeyPat
         "    file_type: systemVerilogSource\ntargets:\n  default:\n    filesets: [f]\n",
     )
     (tmp_path / "dut/a/a.sv").write_text("module a; endmodule\n")
-    found = manifest.cores.__wrapped__(tmp_path)
+    found = manifest._cores.__wrapped__(tmp_path, ())
     assert list(found) == ["x:y:a"]
     monkeypatch.setattr(manifest, "cores", lambda root=tmp_path: found)
     before = manifest.digest("x:y:a")
@@ -88,7 +88,7 @@ def test_unknown_core_and_cycle(tmp_path: Path, monkeypatch: pytest.MonkeyPatch)
             f"CAPI=2:\nname: x:y:{n}:0\nfilesets:\n  f:\n"
             f"    depend: [{dep}]\ntargets:\n  default:\n    filesets: [f]\n",
         )
-    found = manifest.cores.__wrapped__(tmp_path)
+    found = manifest._cores.__wrapped__(tmp_path, ())
     monkeypatch.setattr(manifest, "cores", lambda root=tmp_path: found)
     with pytest.raises(SiftqualError, match="cycle"):
         manifest.files("x:y:a")
