@@ -226,6 +226,7 @@ def cmd_synth(args: argparse.Namespace) -> int:
     """Synthesis resources of the matching core with Yosys, per target and variant."""
     import json
 
+    from siftqual.ground import blocks
     from siftqual.ground.variants import VARIANTS
     from siftqual.synth import (
         QUICK_LIMIT_MAX,
@@ -236,9 +237,14 @@ def cmd_synth(args: argparse.Namespace) -> int:
         synthesize_many,
     )
 
+    shape = dict(blocks.by_top(args.top).parameters)  # the block's build, then the options
     if args.limit_max is None:
-        args.limit_max = QUICK_LIMIT_MAX if args.quick else 512
-    check_shape(args.limit_max, args.ways)
+        args.limit_max = QUICK_LIMIT_MAX if args.quick else shape.get("LimitMax", 512)
+    if "LimitMax" in shape:
+        check_shape(args.limit_max, args.ways)
+        shape.update(LimitMax=args.limit_max, P=args.ways)
+    if args.size is not None and "W" in shape:  # the sensor shapes the image blocks
+        shape.update(W=args.size[0], H=args.size[1])
     if args.jobs is not None and args.jobs < 1:
         raise SiftqualError(f"--jobs {args.jobs}: at least 1")
     if args.run:
@@ -259,11 +265,6 @@ def cmd_synth(args: argparse.Namespace) -> int:
         targets = _all_or(args.target or ["xc7k410t"], TARGETS)
         variants = _all_or(args.variant or ["base"], tuple(VARIANTS))
         runs = [(t, v) for t in targets for v in variants]
-    if args.top == "match_top":
-        shape = {"LimitMax": args.limit_max, "P": args.ways}
-    else:  # the front-end blocks are shaped by the sensor (REQ-SYS-1)
-        w, h = args.size or (2048, 1088)
-        shape = {"W": w, "H": h}
     what = " ".join(f"{k}={v}" for k, v in shape.items())
     print(f"siftqual synth: {len(runs)} run(s) of {args.top}, {what}", file=sys.stderr)
     mapper = args.lut_mapper or ("abc" if args.quick else "abc9")
@@ -298,9 +299,10 @@ def cmd_qualify(args: argparse.Namespace) -> int:
 
 def cmd_bench(args: argparse.Namespace) -> int:
     """Quality and speed benchmarks, side by side."""
+    from siftqual.bench.run import SECTIONS
     from siftqual.bench.run import main as bench_main
 
-    bench_main(args.out, full=not args.quick)
+    bench_main(args.out, full=not args.quick, sections=args.only or SECTIONS)
     return 0
 
 
@@ -373,12 +375,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     synth_targets = ("xc7k410t", "ng-ultra")  # siftqual.synth.TARGETS
     y = sub.add_parser("synth", help="synthesis resources of an RTL block (Yosys)")
+    from siftqual.ground.blocks import synth_tops  # light: the block descriptions
+
+    tops = list(synth_tops())
     y.add_argument(
         "--top",
         default="match_top",
-        # synth.TOP_CORES
-        choices=("match_top", "gvsp_rx", "bayer_demosaic", "frontend_top", "dog_pyramid"),
-        help="the block: match_top (default), gvsp_rx, bayer_demosaic, frontend_top or dog_pyramid",
+        choices=tops,
+        help=f"the block's top: {', '.join(tops)} (match_top)",
     )
     y.add_argument("--size", type=_size, help="W x H of a front-end block (2048x1088)")
     y.add_argument(
@@ -442,6 +446,11 @@ def build_parser() -> argparse.ArgumentParser:
     b = sub.add_parser("bench", help="quality and speed figures, measured side by side")
     b.add_argument("--out", type=Path, default=Path("build/bench"))
     b.add_argument("--quick", action="store_true")
+    from siftqual.bench.section import names as bench_sections  # light: no plugin imported
+
+    b.add_argument(
+        "--only", nargs="+", choices=bench_sections(), help="sections to run (every one)"
+    )
     b.set_defaults(func=cmd_bench)
     return p
 

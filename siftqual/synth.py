@@ -44,6 +44,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from siftqual.ground import blocks
 from siftqual.ground import sources as manifest
 from siftqual.ground.errors import SiftqualError
 from siftqual.ground.paths import REPO_ROOT
@@ -117,35 +118,39 @@ DEVICES: dict[str, dict] = {
     },
 }
 
-#: The paper's Table 3.  Its matching-module figures are for the Kintex-7
-#: 410T only; on NG-Ultra the paper reports just its Bayer module.
-PAPER_MATCHING = {"bram18_percent": 36.0, "ff": 2781, "lut_percent": 5.0, "features": 490}
-PAPER_BAYER_NG_ULTRA = {"nx_ram": 12, "lut": 2514, "lut_percent": 0.43}
-#: Table 3's whole image pipeline on the Kintex-7 410T (receiver to matching).
-PAPER_PIPELINE = {"bram_percent": 61.0, "ff": 57548, "lut_percent": 90.0}
 
-#: The tops ``siftqual synth --top`` takes, each with the core file of its sources.
-TOP_CORES = {
-    "match_top": manifest.MATCH_TOP,
-    "gvsp_rx": "siftqual:rx:gvsp",
-    "bayer_demosaic": "siftqual:bayer:demosaic",
-    "frontend_top": "siftqual:frontend:top",
-    "dog_pyramid": "siftqual:dog:pyramid",
-}
+def paper_figures(tops: Iterable[str] | None = None) -> dict[str, dict]:
+    """The paper's figures (Table 3) by key, from the block descriptions'
+    ``synthesis: paper`` (and ``paper_from``: another block's figures shown beside
+    this one's); only those of ``tops`` when given."""
+    bs = blocks.blocks()
+    out: dict[str, dict] = {}
+    for b in bs.values():
+        if tops is not None and b.top not in tops:
+            continue
+        out.update(b.synthesis.get("paper", {}))
+        for other in b.synthesis.get("paper_from", ()):
+            out.update(bs[other].synthesis.get("paper", {}) if other in bs else {})
+    return out
+
+
+def top_cores() -> dict[str, str]:
+    """The tops ``siftqual synth --top`` takes, each with its core: one per block."""
+    return blocks.synth_tops()
 
 
 def top_sources(top: str) -> list[Path]:
     """The RTL files behind ``top``, from its core file; any other module (a block
     inside a core, e.g. ``match_bank_ram`` or ``dog_ring``) from the first of
-    :data:`TOP_CORES` whose sources hold a file named after it, else the matching
-    core's."""
-    if top in TOP_CORES:
-        return manifest.sources(TOP_CORES[top])
-    for core in TOP_CORES.values():
+    :func:`top_cores` whose sources hold a file named after it, else an error."""
+    tops = top_cores()
+    if top in tops:
+        return manifest.sources(tops[top])
+    for core in tops.values():
         files = manifest.sources(core)
         if any(f.name == f"{top}.sv" for f in files):
             return files
-    return manifest.sources(manifest.MATCH_TOP)
+    raise SiftqualError(f"no block's sources hold a module {top!r} (tops: {', '.join(tops)})")
 
 
 #: LimitMax of ``--quick``: small enough for ``make qualify``.  The run time
@@ -461,8 +466,8 @@ def synthesize(
         raise SiftqualError(f"unknown target {target!r} (choose from {', '.join(DEVICES)})")
     if lut_mapper not in LUT_MAPPERS:
         raise SiftqualError(f"unknown LUT mapper {lut_mapper!r} (choose from abc9, abc)")
-    if parameters is None:  # the matching core's paper shape; the others' RTL defaults
-        parameters = {"LimitMax": 512, "P": 1} if top == "match_top" else {}
+    if parameters is None:  # the block's build (block.yaml), e.g. the paper's LimitMax 512
+        parameters = blocks.by_top(top).parameters
     params = dict(parameters)
     params.update(variant_parameters(variant))
     check_parameters(params, top, variant)
@@ -618,9 +623,10 @@ def report(results: list[SynthResult]) -> dict:
         "results": [r.to_dict() for r in results],
         "overhead": compare(results),
         "paper": {
-            "matching_kintex7_410t": PAPER_MATCHING,
-            "bayer_ng_ultra": PAPER_BAYER_NG_ULTRA,
-            "pipeline_kintex7_410t": PAPER_PIPELINE,
+            **{
+                k: {f: v for f, v in row.items() if f not in ("label", "note")}
+                for k, row in paper_figures().items()
+            },
             "note": "the paper gives matching-module figures for the Kintex-7 410T only",
         },
     }
@@ -628,6 +634,20 @@ def report(results: list[SynthResult]) -> dict:
 
 def _fmt_ratio(x: float | None) -> str:
     return "-" if x is None else f"{x:.2f}x"
+
+
+def _paper_line(row: dict) -> str:
+    """One of the paper's rows under ours: what it gives, blank where it gives nothing."""
+
+    def cell(key: str, width: int, fmt: str) -> str:
+        return f"{row[key]:>{width}{fmt}}" if key in row else " " * width
+
+    bram = row.get("bram18_percent", row.get("bram_percent"))
+    return (
+        f"{'paper':9s} {row['label']:9s} {cell('lut', 7, 'd')} {cell('lut_percent', 5, '.2f')} "
+        f"{cell('ff', 7, 'd')} {'':>5s} {cell('nx_ram', 5, 'd')} "
+        f"{'' if bram is None else f'{bram:>5.1f}':>5s}   ({row['note']})"
+    )
 
 
 def format_table(results: list[SynthResult]) -> str:
@@ -646,29 +666,8 @@ def format_table(results: list[SynthResult]) -> str:
             f"{r.tmr.get('registers', 0):>7d} {r.tmr.get('kept_ff', 0):>8d} "
             f"{r.ram_fabric_ff:>7d}"
         )
-    p, b = PAPER_MATCHING, PAPER_BAYER_NG_ULTRA
-    if "match_top" in tops:
-        lines.append(
-            f"{'paper':9s} {'T3 match':9s} {'':>7s} {p['lut_percent']:>5.1f} {p['ff']:>7d} "
-            f"{'':>5s} {'':>5s} {p['bram18_percent']:>5.1f}   (Kintex-7 410T, 490 features)"
-        )
-        if any(r.target == "ng-ultra" for r in results):
-            lines.append(
-                f"{'':9s} paper: no matching figures for NG-Ultra (its Bayer module only: "
-                f"{b['nx_ram']} NX-RAM, {b['lut']} LUT ~{b['lut_percent']} %)"
-            )
-    if {"bayer_demosaic", "frontend_top"} & set(tops):
-        lines.append(
-            f"{'paper':9s} {'Bayer':9s} {b['lut']:>7d} {b['lut_percent']:>5.2f} {'':>7s} "
-            f"{'':>5s} {b['nx_ram']:>5d}   (NG-Ultra, NX-RAM; no figures for the receiver)"
-        )
-    if "dog_pyramid" in tops:
-        q = PAPER_PIPELINE
-        lines.append(
-            f"{'paper':9s} {'T3 pipe':9s} {'':>7s} {q['lut_percent']:>5.1f} {q['ff']:>7d} "
-            f"{'':>5s} {'':>5s} {q['bram_percent']:>5.1f}   (Kintex-7 410T, the whole "
-            "pipeline: receiver to matching)"
-        )
+    for row in paper_figures(tops).values():
+        lines.append(_paper_line(row))
     overhead = compare(results)
     rows = []
     for target, entry in overhead.items():

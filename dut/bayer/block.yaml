@@ -8,4 +8,7 @@ parameters: {W: 2048, H: 1088}
 scoreboard: [rgb, grey]
 synthesis:
   # The paper's Table 3 reports on NG-Ultra just its Bayer module.
-  paper: {nx_ram: 12, lut: 2514, lut_percent: 0.43}
+  paper:
+    bayer_ng_ultra:
+      {label: Bayer, lut: 2514, lut_percent: 0.43, nx_ram: 12,
+       note: "NG-Ultra, NX-RAM; no figures for the receiver"}

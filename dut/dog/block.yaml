@@ -4,11 +4,18 @@ title: the Gaussian and DoG pyramid (dog_pyramid)
 core: siftqual:dog:pyramid
 model: siftqual.model.pyramid
 requirements: [DOG]
-parameters: {W: 160, H: 96}
+parameters: {W: 2048, H: 1088}
 scoreboard: [gauss, dog]
+synthesis:
+  # Table 3 gives no pyramid row; its whole pipeline (receiver to matching) is the
+  # nearest figure, and the pyramid its largest part.
+  paper:
+    pipeline_kintex7_410t:
+      {label: T3 pipe, lut_percent: 90.0, ff: 57548, bram_percent: 61.0,
+       note: "Kintex-7 410T, the whole pipeline: receiver to matching"}
 plugins:
   campaign: siftqual.fault_injection.blocks.dog
-  bench: siftqual.bench.pyramid
+  bench: siftqual.bench.dog
 fault_sites:
   - ["u_init.u_vpass.u_ring.g_slot[[]*[]].mem", memory, dog_line_buffers_init]
   - ["g_oct[[]0[]].*.u_ring.g_slot[[]*[]].mem", memory, dog_line_buffers_o0]

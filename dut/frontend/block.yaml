@@ -4,11 +4,14 @@ title: the front end (frontend_top, the GVSP receiver into the demosaic and grey
 core: siftqual:frontend:top
 model: siftqual.model.gvsp_rx
 requirements: [RX, BAYER, GREY]
-parameters: {W: 256, H: 128, NumBufs: 2}
+parameters: {W: 2048, H: 1088, NumBufs: 2}
 variants: [base]
 # Its campaign's parts: the same build and workload, the sites under a prefix.
 parts: {rx: u_rx., bayer: u_bayer.}
 scoreboard: [mosaic, rgb, grey, frames, counters]
+synthesis:
+  # The paper's Bayer module is the demosaic of this block (bayer's description).
+  paper_from: [bayer]
 plugins:
   campaign: siftqual.fault_injection.blocks.frontend
   bench: siftqual.bench.frontend

@@ -9,11 +9,14 @@ parameters: {LimitMax: 512, P: 1}
 variants: [base, tmr, ecc, hardened]
 scoreboard: [matches, tx_packets, registers]
 synthesis:
-  # The paper's Table 3, matching module, on the Kintex-7 410T only.
-  paper: {bram18_percent: 36.0, ff: 2781, lut_percent: 5.0, features: 490}
+  # The paper's Table 3, by key: its matching module, on the Kintex-7 410T only.
+  paper:
+    matching_kintex7_410t:
+      {label: T3 match, lut_percent: 5.0, ff: 2781, bram18_percent: 36.0, features: 490,
+       note: "Kintex-7 410T, 490 features; the paper has no matching figures for NG-Ultra"}
 plugins:
   campaign: siftqual.fault_injection.blocks.match
-  bench: siftqual.bench.rtl
+  bench: siftqual.bench.match
   sim: siftqual.sim
 # Ordered rules over the site path: [pattern, class, structure]; the first match
 # wins, the last one files any other flop as control (REQ-FI-1).

@@ -1,7 +1,7 @@
 """Speed of the pyuvm environment's fast transport against the plain C++ harness.
 
 The same DUT (``match_top``, LimitMax 4096) and the same stimulus
-(:func:`siftqual.bench.rtl.workload`, programmed as in ``rtl.py``) run
+(:func:`siftqual.bench.match.workload`, programmed as in ``rtl.py``) run
 
 * in the plain Verilator C++ harness (:mod:`siftqual.dut.match.dv.match_harness`), and
 * under cocotb through ``uvm_env/fastpath`` (SV clock, DPI-C source and sink,
@@ -200,7 +200,7 @@ def measure(
     ``signal_cycles > 0`` adds the optional per-clock Python figure over that
     many cycles of the same stimulus (the whole run would take minutes).
     """
-    from siftqual.bench.rtl import workload
+    from siftqual.bench.match import workload
     from siftqual.dut.match.dv import match_harness as harness
     from siftqual.model.config import PipelineConfig
     from siftqual.model.match_core import MatchCore

@@ -14,11 +14,13 @@ one pixel per clock.
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
+from siftqual.bench.section import Section
 from siftqual.camera.camera import GvspCamera
 from siftqual.camera.capture import builtin_image
 from siftqual.camera.faults import apply_faults
@@ -115,3 +117,27 @@ def format_table(figs: list[FrontendFigure]) -> str:
 
 def to_dict(figs: list[FrontendFigure]) -> list[dict]:
     return [asdict(f) for f in figs]
+
+
+#: Printed above the section's table (siftqual/bench/section.py).
+TITLE = (
+    "RTL front end (frontend_top: receiver, demosaic, grey; Verilator C++ harness,"
+    " one byte per clock back to back):"
+)
+#: The matching core's harness of the same run gives the simulation cost beside.
+AFTER = ("match",)
+
+
+def section(full: bool, earlier: Mapping[str, Section]) -> Section:
+    """The front end's cycles per frame on photographs over three link workloads."""
+    figs = measure() if full else measure(640, 480)
+    text = format_table(figs)
+    m = earlier.get("match")
+    if m and m.figures and figs:  # the simulation cost side by side
+        text += (
+            f"\nsimulation cost: front end {figs[0].sim_frames_per_second:.2f} frames/s "
+            f"at {figs[0].width}x{figs[0].height}, matching core "
+            f"{1 / m.figures[0].sim_seconds:.2f} runs/s of {m.figures[0].features} features "
+            "(2 frames)"
+        )
+    return Section(figs, text, to_dict(figs))

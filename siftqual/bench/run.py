@@ -11,19 +11,45 @@ import time
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
+from types import ModuleType
 
 import cv2
 import numpy as np
 import scipy
 import skimage
 
-from . import envspeed, fi, frontend, pyramid, quality, quality_table, rtl, sets, speed
+from siftqual.ground import blocks
+
+from . import envspeed, fi, quality, quality_table, sets, speed
+from .section import MODEL_SECTIONS, TAIL_SECTIONS, Section
 
 #: Repetitions of each timed call.
 FULL_REPS, QUICK_REPS = 5, 3
 
-#: Parts of the benchmark, in run order.
-SECTIONS = ("quality", "speed", "rtl", "frontend", "pyramid", "env", "fault_injection")
+
+def block_sections() -> dict[str, ModuleType]:
+    """Each block's bench plugin (its description's ``plugins: bench``), by block name,
+    in run order: a section after those it reads (its ``AFTER``), else by name."""
+    plugins = {n: b.plugin("bench") for n, b in blocks.with_plugin("bench").items()}
+    order: list[str] = []
+
+    def visit(name: str, seen: tuple[str, ...] = ()) -> None:
+        if name in order or name not in plugins:
+            return
+        if name in seen:
+            raise ValueError(f"bench sections read each other: {' -> '.join((*seen, name))}")
+        for dep in getattr(plugins[name], "AFTER", ()):
+            visit(dep, (*seen, name))
+        order.append(name)
+
+    for name in sorted(plugins):
+        visit(name)
+    return {n: plugins[n] for n in order}
+
+
+#: Parts of the benchmark, in run order: each block with a bench plugin between the
+#: model's speed and the environment's.
+SECTIONS = (*MODEL_SECTIONS, *block_sections(), *TAIL_SECTIONS)
 
 
 def _git_revision() -> str | None:
@@ -83,15 +109,7 @@ def run_quality(full: bool = True) -> quality_table.QualitySummary:
 #: The title each section prints before it runs (none for quality's own table).
 TITLES = {
     "speed": "",
-    "rtl": "\nRTL matching core (match_top, Verilator C++ harness, no backpressure):",
-    "frontend": (
-        "\nRTL front end (frontend_top: receiver, demosaic, grey; Verilator C++ harness,"
-        " one byte per clock back to back):"
-    ),
-    "pyramid": (
-        "\nRTL pyramid (dog_pyramid: 4 octaves of 6 Gaussian and 5 DoG layers; Verilator C++"
-        " harness, grey frames of photographs):"
-    ),
+    **{n: f"\n{m.TITLE}" for n, m in block_sections().items()},
     "env": "\nVerification environment vs plain Verilator C++ harness (same DUT, same stimulus):",
     "fault_injection": (
         "\nFault injection (2048x1088, 490 features, LimitMax 512, SBU over every bit, 2 jobs):"
@@ -139,35 +157,12 @@ def main(out_dir: Path, full: bool = True, sections: Sequence[str] = SECTIONS) -
             s = speed.measure(reps)
         print(speed.format_table(s), flush=True)
 
-    figs: list[rtl.CycleFigure] = []
-    if "rtl" in sections:
-        with _timed(elapsed, "rtl"):
-            figs = rtl.measure(rtl.FEATURES if full else (490, 1000), ways=rtl.DEFAULT_WAYS)
-            if full:  # the speed/area trade-off: four ways next to the default one
-                figs += rtl.measure(rtl.FEATURES, ways=4)
-        print(rtl.format_table(figs), flush=True)
-
-    fe_figs: list[frontend.FrontendFigure] = []
-    if "frontend" in sections:
-        with _timed(elapsed, "frontend"):
-            fe_figs = frontend.measure() if full else frontend.measure(640, 480)
-        print(frontend.format_table(fe_figs), flush=True)
-        if figs:  # the same run's matching-core harness, for the simulation cost side by side
-            m = figs[0]
-            print(
-                f"simulation cost: front end {fe_figs[0].sim_frames_per_second:.2f} frames/s "
-                f"at {fe_figs[0].width}x{fe_figs[0].height}, matching core "
-                f"{1 / m.sim_seconds:.2f} runs/s of {m.features} features (2 frames)",
-                flush=True,
-            )
-
-    py_figs: list[pyramid.PyramidFigure] = []
-    if "pyramid" in sections:
-        with _timed(elapsed, "pyramid"):
-            py_figs = pyramid.measure() if full else pyramid.measure(640, 480)
-            # the same run's matching-core harness, for the simulation cost side by side
-            match_cps = figs[0].sim_cycles_per_second if figs else pyramid.matcher_speed()
-        print(pyramid.format_table(py_figs, match_cps), flush=True)
+    done: dict[str, Section] = {}
+    for name, plugin in block_sections().items():
+        if name in sections:
+            with _timed(elapsed, name):
+                done[name] = plugin.section(full, done)
+            print(done[name].text, flush=True)
 
     env_figs: list[dict] = []
     if "env" in sections:
@@ -192,7 +187,7 @@ def main(out_dir: Path, full: bool = True, sections: Sequence[str] = SECTIONS) -
             targets += [{**t.to_dict(), "set": name} for t in summary.targets]
     if s is not None:
         targets.append(s.to_dict()["target"])
-    # Every section has run (the pyramid's too): the total is the whole bench's.
+    # Every section has run (each block's too): the total is the whole bench's.
     total = time.perf_counter() - t_start
     elapsed["total"] = total
     report: dict[str, object] = {
@@ -202,9 +197,7 @@ def main(out_dir: Path, full: bool = True, sections: Sequence[str] = SECTIONS) -
         "quality": q.to_dict() if q else None,
         "quality_held_out": q.sets[sets.HELD_OUT].to_dict() if q else None,
         "speed": s.to_dict() if s else None,
-        "rtl_cycles": rtl.to_dict(figs) if figs else None,
-        "frontend_cycles": frontend.to_dict(fe_figs) if fe_figs else None,
-        "pyramid_cycles": pyramid.to_dict(py_figs) if py_figs else None,
+        **{f"{n}_cycles": (done[n].json if n in done else None) for n in block_sections()},
         "env_speed": env_figs or None,
         "fault_injection": fi_figs or None,
         "targets": targets,

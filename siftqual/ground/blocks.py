@@ -48,8 +48,8 @@ from typing import Any
 
 import yaml
 
-from siftqual.ground.errors import SiftqualError
 from siftqual.ground import sources
+from siftqual.ground.errors import SiftqualError
 from siftqual.ground.paths import BLOCK_PATH_ENV, REPO_ROOT, extra_block_roots
 
 __all__ = ["BLOCK_PATH_ENV", "Block", "block", "blocks", "by_top", "campaign_choices"]

@@ -103,7 +103,7 @@ def test_total_time_includes_every_section(tmp_path, monkeypatch):
     stand-in measurement of known length keeps the test free of RTL builds)."""
     import time
 
-    from siftqual.bench import pyramid
+    from siftqual.bench import dog as pyramid
 
     def slow_measure(*args, **kwargs):
         time.sleep(0.3)
@@ -112,7 +112,7 @@ def test_total_time_includes_every_section(tmp_path, monkeypatch):
     monkeypatch.setattr(pyramid, "measure", slow_measure)
     monkeypatch.setattr(pyramid, "matcher_speed", lambda: 1.0)
     monkeypatch.setattr(pyramid, "format_table", lambda figs, cps: "")
-    report = run.main(tmp_path, full=False, sections=("pyramid",))
+    report = run.main(tmp_path, full=False, sections=("dog",))
     elapsed = report["elapsed_s"]
-    assert elapsed["pyramid"] >= 0.3
-    assert elapsed["total"] >= elapsed["pyramid"]
+    assert elapsed["dog"] >= 0.3
+    assert elapsed["total"] >= elapsed["dog"]

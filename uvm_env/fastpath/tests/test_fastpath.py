@@ -16,7 +16,7 @@ import cocotb
 import pytest
 from cocotb.triggers import RisingEdge, with_timeout
 
-from siftqual.bench.rtl import workload
+from siftqual.bench.match import workload
 from siftqual.ground.regmap import COUNTER_REGS, REG, config_writes
 from siftqual.model.config import PipelineConfig
 from siftqual.model.match_core import Beat, MatchCore

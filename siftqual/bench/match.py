@@ -11,11 +11,13 @@ harness with no output backpressure; frames/s assume the 125 MHz clock.
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
+from siftqual.bench.section import Section
 from siftqual.dut.match.dv import match_harness as harness
 from siftqual.ground.paths import REPO_ROOT
 from siftqual.model.config import PipelineConfig
@@ -110,3 +112,18 @@ def format_table(figs: list[CycleFigure]) -> str:
 
 def to_dict(figs: list[CycleFigure]) -> list[dict]:
     return [asdict(f) for f in figs]
+
+
+#: Printed above the section's table (siftqual/bench/section.py).
+TITLE = "RTL matching core (match_top, Verilator C++ harness, no backpressure):"
+#: Sections this one reads: none.
+AFTER: tuple[str, ...] = ()
+
+
+def section(full: bool, earlier: Mapping[str, Section]) -> Section:
+    """The matching core's cycles at the paper's feature counts (four ways beside one
+    in the full bench: the speed/area trade-off)."""
+    figs = measure(FEATURES if full else (490, 1000), ways=DEFAULT_WAYS)
+    if full:
+        figs += measure(FEATURES, ways=4)
+    return Section(figs, format_table(figs), to_dict(figs))

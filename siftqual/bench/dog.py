@@ -15,11 +15,13 @@ costs stand side by side on the same machine load.
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
+from siftqual.bench.section import Section
 from siftqual.camera.capture import builtin_image
 from siftqual.camera.fit import fit_image
 from siftqual.camera.mosaic import mosaic_rggb
@@ -28,7 +30,7 @@ from siftqual.dut.dog.dv.dog_run import run_grey
 from siftqual.ground.paths import REPO_ROOT
 from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
 
-from . import rtl
+from . import match as rtl
 
 CLOCK_HZ = 125e6
 PHOTOS = ("astronaut", "coffee", "rocket")
@@ -142,3 +144,21 @@ def format_table(figs: list[PyramidFigure], match_cps: float | None) -> str:
 
 def to_dict(figs: list[PyramidFigure]) -> list[dict]:
     return [asdict(f) for f in figs]
+
+
+#: Printed above the section's table (siftqual/bench/section.py).
+TITLE = (
+    "RTL pyramid (dog_pyramid: 4 octaves of 6 Gaussian and 5 DoG layers; Verilator C++"
+    " harness, grey frames of photographs):"
+)
+#: The matching core's harness of the same run gives the simulation cost beside.
+AFTER = ("match",)
+
+
+def section(full: bool, earlier: Mapping[str, Section]) -> Section:
+    """The pyramid's cycles per frame on photographs; its simulation cost per clock
+    beside the matching core's, measured in the same run."""
+    figs = measure() if full else measure(640, 480)
+    m = earlier.get("match")
+    match_cps = m.figures[0].sim_cycles_per_second if m and m.figures else matcher_speed()
+    return Section(figs, format_table(figs, match_cps), to_dict(figs))
