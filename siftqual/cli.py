@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
+from siftqual.cli_args import add_registers, capture_size, config, size
 from siftqual.ground.errors import SiftqualError
 
 
@@ -27,58 +28,13 @@ class _Parser(argparse.ArgumentParser):
         return (" ".join(parts[1:]) + " ") if len(parts) > 1 else ""
 
 
-def _size(text: str) -> tuple[int, int]:
-    from siftqual.model.config import parse_size
-
-    try:
-        return parse_size(text)
-    except SiftqualError as exc:
-        raise argparse.ArgumentTypeError(str(exc)) from exc
-
-
-def _add_registers(p: argparse.ArgumentParser) -> None:
-    """Run-time registers of REQ-SYS-3 as options (defaults are the reset values)."""
-    g = p.add_argument_group("configuration registers (dut/SPEC.md REQ-SYS-3)")
-    g.add_argument("--port", dest="rx_udp_port", type=int, help="GVSP UDP port (20202)")
-    g.add_argument("--contrast-threshold", type=int, help="DoG threshold, U8.4 units")
-    g.add_argument("--feature-limit", type=int, help="keypoints stored per frame (490)")
-    g.add_argument("--suppress-radius", type=int, help="suppression radius in pixels (3)")
-    g.add_argument("--match-threshold", type=int, help="largest accepted L1 distance")
-    g.add_argument(
-        "--ratio",
-        dest="ratio_enable",
-        action=argparse.BooleanOptionalAction,
-        help="Lowe ratio test on or off (on)",
-    )
-    g.add_argument("--ratio-q8", type=int, help="ratio in 1/256 (192 = 0.75)")
-
-
-def _config(args: argparse.Namespace, width: int, height: int):
-    from siftqual.model.config import PipelineConfig
-
-    regs = {
-        k: getattr(args, k)
-        for k in (
-            "rx_udp_port",
-            "contrast_threshold",
-            "feature_limit",
-            "suppress_radius",
-            "match_threshold",
-            "ratio_enable",
-            "ratio_q8",
-        )
-        if getattr(args, k, None) is not None
-    }
-    return PipelineConfig(width=width, height=height, **regs)
-
-
 def cmd_camera(args: argparse.Namespace) -> int:
     """Images to a BayerRG8 GVSP capture."""
     from siftqual.camera.capture import images_to_pcap, load_image
     from siftqual.camera.faults import FAULTS
 
     w, h = args.size
-    cfg = _config(args, w, h)
+    cfg = config(args, w, h)
     faults: dict[int, list[str]] = {}
     for spec in args.fault or []:
         name, _, frame = spec.partition("@")
@@ -106,8 +62,8 @@ def cmd_model(args: argparse.Namespace) -> int:
     from siftqual.net.pcap import read_frames
 
     packets = [d for _, d in read_frames(args.pcap)]
-    w, h = _capture_size(args, packets)
-    cfg = _config(args, w, h)
+    w, h = capture_size(args, packets)
+    cfg = config(args, w, h)
     t0 = time.perf_counter()
     run = run_packets(packets, args.output, cfg, dump=args.dump_stages)
     dt = time.perf_counter() - t0
@@ -130,96 +86,24 @@ def cmd_model(args: argparse.Namespace) -> int:
     return 0
 
 
-def _capture_size(args: argparse.Namespace, packets: list[bytes]) -> tuple[int, int]:
-    """The sensor size of a capture: --size, or 'auto' from its first image leader."""
-    from siftqual.model.run import sniff_size
-
-    if args.size != "auto":
-        return _size(args.size)
-    port = args.rx_udp_port if args.rx_udp_port is not None else 20202
-    size = sniff_size(packets, port)
-    if size is None:
-        raise SiftqualError(
-            f"{args.pcap}: no BayerRG8 image leader on UDP port {port}; give --size WxH"
-        )
-    return size
-
-
-def cmd_sim_capture(args: argparse.Namespace) -> int:
-    """The RTL front end (receiver, demosaic, grey) on a GVSP capture."""
-    from siftqual.net.pcap import read_frames
-    from siftqual.sim_frontend import simulate_capture
-
-    packets = [d for _, d in read_frames(args.pcap)]
-    w, h = _capture_size(args, packets)
-    cfg = _config(args, w, h)
-    c = simulate_capture(packets, args.output, cfg, dump_stages=args.dump_stages)
-    o = c.frontend
-    mean = sum(o.cycles_per_frame) / len(o.cycles_per_frame) if o.cycles_per_frame else 0
-    print(
-        f"{args.output}: RTL frontend_top {w}x{h}: {o.frames} frame(s), "
-        f"{mean:.0f} cycles/frame mean ({mean / (w * h):.3f} x W*H), {o.total_cycles} cycles, "
-        f"tready low {o.tready_low_cycles} cycles"
-    )
-    if c.pyramid is not None:
-        p = c.pyramid
-        pm = sum(p.cycles_per_frame) / len(p.cycles_per_frame) if p.cycles_per_frame else 0
-        print(
-            f"{args.output}: RTL dog_pyramid {w}x{h}: {p.frames} frame(s), "
-            f"{pm:.0f} cycles/frame mean ({pm / (w * h):.3f} x W*H), "
-            f"latency {p.latency.get((0, 5), 0)} cycles to G[0][5]"
-        )
-    if c.difference:
-        print(f"siftqual: sim: RTL differs from the model: {c.difference}", file=sys.stderr)
-        return 1
-    what = "frames, RGB, grey and receiver counters"
-    if c.pyramid is not None:
-        what += "; every Gaussian and DoG layer of every octave"
-    print(f"RTL output identical to the model ({what})")
-    return 0
-
-
 def cmd_sim(args: argparse.Namespace) -> int:
-    """The RTL on a capture (front end) or on a keypoint stream the model wrote (matcher)."""
-    from siftqual.sim import simulate
-    from siftqual.sim_frontend import is_capture
+    """The RTL of the block whose ``sim`` plugin takes the input (a capture: the front
+    end; a keypoint stream the model wrote: the matching core), or of ``--block``."""
+    from siftqual.ground import blocks
 
     if not args.keypoints.is_file():
         raise SiftqualError(f"{args.keypoints}: no such file")
-    if is_capture(args.keypoints):
-        args.pcap = args.keypoints
-        return cmd_sim_capture(args)
-    if args.dump_stages:
-        raise SiftqualError("--dump-stages: only with a capture (the pyramid runs on its frames)")
-    overrides = {
-        k: getattr(args, k)
-        for k in ("feature_limit", "suppress_radius", "match_threshold", "ratio_enable", "ratio_q8")
-        if getattr(args, k, None) is not None
-    }
-    if not 0 <= args.stall < 100:
-        raise SiftqualError(f"--stall {args.stall}: a percentage from 0 to 99")
-    o = simulate(
-        args.keypoints,
-        args.output,
-        frames=args.frames,
-        status=args.status,
-        overrides=overrides,
-        limit_max=args.limit_max,
-        ways=args.ways,
-        stall_percent=args.stall,
-        seed=args.seed,
-    )
-    mean = sum(o.cycles_per_frame) / len(o.cycles_per_frame) if o.cycles_per_frame else 0
-    print(
-        f"{args.output}: RTL match_top (LimitMax={args.limit_max}, P={args.ways}): "
-        f"{o.frames} frame(s), {o.matches} matches, {o.packets} packets, "
-        f"{mean:.0f} cycles/frame mean, {o.total_cycles} cycles"
-    )
-    if o.difference:
-        print(f"siftqual: sim: RTL differs from the model: {o.difference}", file=sys.stderr)
-        return 1
-    print("RTL output identical to the model (packets and status registers)")
-    return 0
+    plugins = {n: b.plugin("sim") for n, b in blocks.with_plugin("sim").items()}
+    if args.block is not None:
+        chosen = plugins[args.block]
+        if not chosen.accepts(args.keypoints):
+            raise SiftqualError(f"{args.keypoints}: --block {args.block} takes {chosen.INPUT}")
+        return chosen.run(args)
+    for plugin in plugins.values():
+        if plugin.accepts(args.keypoints):
+            return plugin.run(args)
+    takes = "; ".join(f"{n}: {p.INPUT}" for n, p in plugins.items())
+    raise SiftqualError(f"{args.keypoints}: no block simulates this input ({takes})")
 
 
 def cmd_synth(args: argparse.Namespace) -> int:
@@ -314,7 +198,7 @@ def build_parser() -> argparse.ArgumentParser:
     c = sub.add_parser("camera", help="images to a BayerRG8 GVSP pcap (camera simulator)")
     c.add_argument("images", nargs="+", help="image files, or skimage:NAME for bundled data")
     c.add_argument("-o", "--output", type=Path, required=True, help="output .pcap")
-    c.add_argument("--size", type=_size, default=(2048, 1088), help="sensor WxH (2048x1088)")
+    c.add_argument("--size", type=size, default=(2048, 1088), help="sensor WxH (2048x1088)")
     c.add_argument("--payload", type=int, default=1464, help="image bytes per GVSP packet")
     c.add_argument(
         "--fault",
@@ -323,7 +207,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="inject a malformed-packet class into a frame (repeatable)",
     )
     c.add_argument("--seed", type=int, default=1, help="seed for fault placement")
-    _add_registers(c)
+    add_registers(c)
     c.set_defaults(func=cmd_camera)
 
     m = sub.add_parser("model", help="run the reference model on a GVSP capture")
@@ -337,7 +221,7 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument(
         "--dump-stages", action="store_true", help="also write RGB/grey PNGs and pyramid .npy"
     )
-    _add_registers(m)
+    add_registers(m)
     m.set_defaults(func=cmd_model)
 
     s = sub.add_parser(
@@ -354,6 +238,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--size", default="auto", help="capture only: sensor WxH; 'auto' from the first leader"
     )
     s.add_argument("-o", "--output", type=Path, required=True, help="output directory")
+    from siftqual.ground.blocks import with_plugin  # light: the block descriptions
+
+    s.add_argument(
+        "--block",
+        choices=list(with_plugin("sim")),
+        help="the block to simulate (default: the one whose sim takes the input)",
+    )
     s.add_argument(
         "--dump-stages",
         action="store_true",
@@ -368,7 +259,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("-P", "--ways", type=int, default=1, help="descriptors compared per clock (1)")
     s.add_argument("--stall", type=int, default=0, help="output backpressure, percent of cycles")
     s.add_argument("--seed", type=int, default=1, help="seed of the backpressure pattern")
-    _add_registers(s)
+    add_registers(s)
     s.set_defaults(func=cmd_sim)
 
     from siftqual.ground.variants import VARIANTS  # light; siftqual.synth is not imported here
@@ -384,7 +275,7 @@ def build_parser() -> argparse.ArgumentParser:
         choices=tops,
         help=f"the block's top: {', '.join(tops)} (match_top)",
     )
-    y.add_argument("--size", type=_size, help="W x H of a front-end block (2048x1088)")
+    y.add_argument("--size", type=size, help="W x H of a front-end block (2048x1088)")
     y.add_argument(
         "--target",
         action="append",

@@ -13,7 +13,9 @@ stream-level model (MatchCore) on the same beats always.
 
 from __future__ import annotations
 
+import argparse
 import json
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -185,3 +187,51 @@ def simulate(
     return SimOutcome(
         len(res.packets), len(res.sof_cycles), len(rows), cycles, res.total_cycles, diff
     )
+
+
+#: What this block's ``siftqual sim`` takes (the block's sim plugin, block.yaml).
+INPUT = "the keypoints.jsonl of `siftqual model`"
+
+
+def accepts(path: Path) -> bool:
+    """The sim plugin's test: a JSON-lines file, not a capture (its first byte opens an
+    object, or the file is empty)."""
+    with path.open("rb") as f:
+        head = f.read(64).lstrip()
+    return not head or head[:1] == b"{"
+
+
+def run(args: argparse.Namespace) -> int:
+    """``siftqual sim KEYPOINTS.jsonl``: the RTL matching core on a keypoint stream the
+    model wrote, compared with the model (packets and status registers)."""
+    if args.dump_stages:
+        raise SiftqualError("--dump-stages: only with a capture (the pyramid runs on its frames)")
+    overrides = {
+        k: getattr(args, k)
+        for k in ("feature_limit", "suppress_radius", "match_threshold", "ratio_enable", "ratio_q8")
+        if getattr(args, k, None) is not None
+    }
+    if not 0 <= args.stall < 100:
+        raise SiftqualError(f"--stall {args.stall}: a percentage from 0 to 99")
+    o = simulate(
+        args.keypoints,
+        args.output,
+        frames=args.frames,
+        status=args.status,
+        overrides=overrides,
+        limit_max=args.limit_max,
+        ways=args.ways,
+        stall_percent=args.stall,
+        seed=args.seed,
+    )
+    mean = sum(o.cycles_per_frame) / len(o.cycles_per_frame) if o.cycles_per_frame else 0
+    print(
+        f"{args.output}: RTL match_top (LimitMax={args.limit_max}, P={args.ways}): "
+        f"{o.frames} frame(s), {o.matches} matches, {o.packets} packets, "
+        f"{mean:.0f} cycles/frame mean, {o.total_cycles} cycles"
+    )
+    if o.difference:
+        print(f"siftqual: sim: RTL differs from the model: {o.difference}", file=sys.stderr)
+        return 1
+    print("RTL output identical to the model (packets and status registers)")
+    return 0

@@ -13,7 +13,9 @@ pixel of the mosaic, RGB or grey, or a counter (``frontend_compare``).
 
 from __future__ import annotations
 
+import argparse
 import json
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -141,3 +143,48 @@ def simulate_capture(
     p = _pyramid(packets, out, cfg, o.result) if dump_stages else None
     _write_outputs(out, cfg, o.result, p)
     return CaptureOutcome(o, p)
+
+
+#: What this block's ``siftqual sim`` takes (the block's sim plugin, block.yaml).
+INPUT = "a GVSP capture (.pcap or .pcapng)"
+
+
+def accepts(path: Path) -> bool:
+    """The sim plugin's test: a capture."""
+    return is_capture(path)
+
+
+def run(args: argparse.Namespace) -> int:
+    """``siftqual sim CAPTURE``: the RTL front end (receiver, demosaic, grey; the pyramid
+    too with ``--dump-stages``) on a GVSP capture, compared with the model."""
+    from siftqual.cli_args import capture_size, config
+    from siftqual.net.pcap import read_frames
+
+    args.pcap = args.keypoints
+    packets = [d for _, d in read_frames(args.pcap)]
+    w, h = capture_size(args, packets)
+    cfg = config(args, w, h)
+    c = simulate_capture(packets, args.output, cfg, dump_stages=args.dump_stages)
+    o = c.frontend
+    mean = sum(o.cycles_per_frame) / len(o.cycles_per_frame) if o.cycles_per_frame else 0
+    print(
+        f"{args.output}: RTL frontend_top {w}x{h}: {o.frames} frame(s), "
+        f"{mean:.0f} cycles/frame mean ({mean / (w * h):.3f} x W*H), {o.total_cycles} cycles, "
+        f"tready low {o.tready_low_cycles} cycles"
+    )
+    if c.pyramid is not None:
+        p = c.pyramid
+        pm = sum(p.cycles_per_frame) / len(p.cycles_per_frame) if p.cycles_per_frame else 0
+        print(
+            f"{args.output}: RTL dog_pyramid {w}x{h}: {p.frames} frame(s), "
+            f"{pm:.0f} cycles/frame mean ({pm / (w * h):.3f} x W*H), "
+            f"latency {p.latency.get((0, 5), 0)} cycles to G[0][5]"
+        )
+    if c.difference:
+        print(f"siftqual: sim: RTL differs from the model: {c.difference}", file=sys.stderr)
+        return 1
+    what = "frames, RGB, grey and receiver counters"
+    if c.pyramid is not None:
+        what += "; every Gaussian and DoG layer of every octave"
+    print(f"RTL output identical to the model ({what})")
+    return 0
