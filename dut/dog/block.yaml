@@ -58,3 +58,4 @@ fault_sites:
   - ["*.u_vpass.open_q",                        control, dog_strobes]
   - ["*.u_vpass.err_sof_o",                     control, dog_strobes]
   - ["*",                                       control, dog_control]
+testlist: dv/testlist.yaml

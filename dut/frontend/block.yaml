@@ -45,3 +45,4 @@ fault_sites:
   - ["meta_q",                 descriptor, frontend_meta_queue]
   - ["used_q",                 control, frontend_meta_queue]
   - ["*",                      control, top_control]
+testlist: dv/testlist.yaml

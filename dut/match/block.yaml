@@ -44,3 +44,4 @@ fault_sites:
   - ["u_tx.u_eth_udp_tx.*",           control, udp_framer]
   - ["u_tx.*",                        control, tx_control]
   - ["*",                             control, top_control]
+testlist: dv/testlist.yaml

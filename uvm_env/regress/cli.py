@@ -67,6 +67,14 @@ def configure(p: argparse.ArgumentParser) -> None:
         action="append",
         help="only this testlist entry (any profile); repeat for several",
     )
+    from siftqual.ground.blocks import blocks  # light: the block descriptions
+
+    p.add_argument(
+        "--block",
+        action="append",
+        choices=[n for n, b in blocks().items() if b.testlist is not None],
+        help="only the entries of this block's testlist fragment; repeat for several",
+    )
     p.add_argument("--testcase", metavar="NAME", help="only this cocotb testcase")
     p.add_argument("--seed", type=_seed, help="only this seed")
     p.add_argument("--params", type=_params, metavar="K=V,...", help="only this parameter set")
@@ -113,6 +121,8 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         entries = testlist.load(args.testlist)
+        if args.block:
+            entries = [e for e in entries if e.block in args.block]
         opt = runner.Options(
             profile=args.profile,
             seeds=args.seeds,

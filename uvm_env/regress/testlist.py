@@ -16,6 +16,7 @@ from typing import Any
 
 import yaml
 
+from siftqual.ground import blocks
 from siftqual.ground.errors import SiftqualError
 
 #: The testlist shipped next to this module (package data).
@@ -60,6 +61,8 @@ class Entry:
     variants: tuple[str, ...] = ()
     #: Why the entry cannot run (missing module or testcase), or None.
     error: str | None = field(default=None, compare=False)
+    #: The block whose fragment holds the entry; None for the central testlist's.
+    block: str | None = field(default=None, compare=False)
 
 
 def params_text(params: dict[str, int]) -> str:
@@ -161,9 +164,7 @@ def _core_files(where: str, ref: object) -> list[str]:
         raise SiftqualError(f"{where}: core {ref} has files outside dut/") from None
 
 
-def load(path: Path | None = None) -> list[Entry]:
-    """Read and validate a testlist (default: the bundled ``testlist.yaml``)."""
-    path = TESTLIST if path is None else Path(path)
+def _read(path: Path) -> dict:
     try:
         doc = yaml.safe_load(path.read_text())
     except OSError as exc:
@@ -174,6 +175,25 @@ def load(path: Path | None = None) -> list[Entry]:
         raise SiftqualError(f"{path}:{line} not valid YAML") from exc
     if not isinstance(doc, dict) or not isinstance(doc.get("tests"), list):
         raise SiftqualError(f"{path}: expected a mapping with a 'tests' list")
+    return doc
+
+
+def _test_dir(folder: Path) -> str:
+    """A fragment folder as a test_dir: repository-relative inside the checkout."""
+    try:
+        return folder.resolve().relative_to(REPO).as_posix()
+    except ValueError:
+        return str(folder.resolve())
+
+
+def load(path: Path | None = None) -> list[Entry]:
+    """Read and validate a testlist.  The default is the bundled ``testlist.yaml``
+    with every block's fragment (its description's ``testlist``) appended; a
+    fragment's entries default their test_dir to its folder, their sources to the
+    block's core (a source set named after the block) and their toplevel to its top."""
+    bundled = path is None
+    path = TESTLIST if path is None else Path(path)
+    doc = _read(path)
     unknown_top = set(doc) - {"defaults", "sources", "tests"}
     if unknown_top:
         raise SiftqualError(f"{path}: unknown top-level key(s) {', '.join(sorted(unknown_top))}")
@@ -183,10 +203,31 @@ def load(path: Path | None = None) -> list[Entry]:
     source_sets = doc.get("sources") or {}
     if not isinstance(source_sets, dict):
         raise SiftqualError(f"{path}: 'sources' must map names to lists of files")
-
+    parts: list[tuple[Path, list, dict, str | None]] = [(path, doc["tests"], defaults, None)]
+    if bundled:
+        for b in blocks.blocks().values():
+            source_sets.setdefault(b.name, b.core)
+            if b.testlist is None:
+                continue
+            frag = _read(b.testlist)
+            if set(frag) != {"tests"}:
+                raise SiftqualError(f"{b.testlist}: a block's fragment holds 'tests' only")
+            local = {"test_dir": _test_dir(b.testlist.parent), "sources": b.name}
+            base = {**defaults, **local, "toplevel": b.top}
+            parts.append((b.testlist, frag["tests"], base, b.name))
     entries: list[Entry] = []
     seen: set[str] = set()
-    for i, raw in enumerate(doc["tests"]):
+    for where_path, tests, base, block in parts:
+        entries += _entries(where_path, tests, base, source_sets, seen, block)
+    return entries
+
+
+def _entries(
+    path: Path, tests: list, defaults: dict, source_sets: dict, seen: set[str], block: str | None
+) -> list[Entry]:
+    """The validated entries of one file's ``tests`` list."""
+    entries: list[Entry] = []
+    for i, raw in enumerate(tests):
         where = f"{path}: tests[{i}]"
         if not isinstance(raw, dict):
             raise SiftqualError(f"{where}: expected a mapping")
@@ -243,6 +284,7 @@ def load(path: Path | None = None) -> list[Entry]:
                 internals=internals,
                 variants=variants,
                 error=_missing(tdir, e["module"], testcases),
+                block=block,
             )
         )
     return entries

@@ -531,8 +531,9 @@ def test_every_testplan_reference_exists(tmp_path: Path) -> None:
     """REQ-SYS-2: each test names a testlist entry and testcase or a pytest function that
     exists, each coverpoint a covergroup bin of functional.py or an RTL module."""
     root = TESTPLAN.parents[1]
-    testlist = yaml.safe_load((root / "uvm_env/regress/testlist.yaml").read_text())
-    cases = {(t["name"], c) for t in testlist["tests"] for c in t["testcases"]}
+    from siftqual.uvm_env.regress import testlist
+
+    cases = {(e.name, c) for e in testlist.load() for c in e.testcases}
     rtl = {p.stem for p in (root / "dut").rglob("*.sv")}
     # The SVA cover modules bound into the design (their points are `user` coverage).
     for sva in (root / "coverage" / "sva").glob("*.sv"):
