@@ -12,3 +12,4 @@ synthesis:
     bayer_ng_ultra:
       {label: Bayer, lut: 2514, lut_percent: 0.43, nx_ram: 12,
        note: "NG-Ultra, NX-RAM; no figures for the receiver"}
+testplan: dv/testplan.yaml

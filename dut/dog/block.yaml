@@ -59,3 +59,4 @@ fault_sites:
   - ["*.u_vpass.err_sof_o",                     control, dog_strobes]
   - ["*",                                       control, dog_control]
 testlist: dv/testlist.yaml
+testplan: dv/testplan.yaml

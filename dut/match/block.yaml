@@ -45,3 +45,4 @@ fault_sites:
   - ["u_tx.*",                        control, tx_control]
   - ["*",                             control, top_control]
 testlist: dv/testlist.yaml
+testplan: dv/testplan.yaml

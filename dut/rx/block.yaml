@@ -6,3 +6,4 @@ model: siftqual.model.gvsp_rx
 requirements: [RX]
 parameters: {W: 2048, H: 1088, NumBufs: 2}
 scoreboard: [mosaic, frames, counters]
+testplan: dv/testplan.yaml

@@ -51,6 +51,7 @@ from typing import Any
 
 import yaml
 
+from siftqual.ground import blocks
 from siftqual.ground.errors import SiftqualError
 from siftqual.ground.paths import REPO_ROOT
 from siftqual.ground.test_tiers import is_rtl_test
@@ -143,7 +144,26 @@ def _str_list(value: Any, where: str) -> list[str]:
 
 
 def load_testplan(path: Path) -> list[Entry]:
-    """The testplan's entries; a malformed file is a SiftqualError naming the place."""
+    """The testplan's entries; a malformed file is a SiftqualError naming the place.
+    The bundled testplan (:data:`TESTPLAN`) is read with every block's fragment (its
+    description's ``testplan``), the requirements in dut/SPEC.md's order."""
+    files = plan_files() if path.resolve() == TESTPLAN.resolve() else [path]
+    entries = [e for f in files for e in _load_entries(f)]
+    seen: dict[str, Path] = {}
+    for e in entries:
+        if e.id in seen:
+            raise SiftqualError(f"{e.id}: in the testplan twice")
+        seen[e.id] = path
+    order = {rid: i for i, rid in enumerate(spec_requirements())}
+    return sorted(entries, key=lambda e: order.get(e.id, len(order)))
+
+
+def plan_files() -> list[Path]:
+    """The bundled testplan: the central file, then each block's fragment."""
+    return [TESTPLAN, *(b.testplan for b in blocks.blocks().values() if b.testplan)]
+
+
+def _load_entries(path: Path) -> list[Entry]:
     data = _load_yaml(path)
     reqs = data.get("requirements") if isinstance(data, dict) else None
     if not isinstance(reqs, list):

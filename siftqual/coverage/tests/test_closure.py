@@ -26,6 +26,7 @@ from siftqual.coverage.testplan import (
     level_of_test,
     load_testplan,
     normalise_test,
+    plan_files,
     spec_requirements,
     verification_level,
 )
@@ -117,7 +118,12 @@ def _run(cs: dict[str, Path], **over: object) -> tuple[int, dict]:
 
 
 def _copy_plan(cs: dict[str, Path], edit) -> Path:
-    data = yaml.safe_load(TESTPLAN.read_text())
+    """The bundled testplan (central file and fragments) as one file, edited."""
+    data = {
+        "requirements": [
+            r for f in plan_files() for r in yaml.safe_load(f.read_text())["requirements"]
+        ]
+    }
     edit(data["requirements"])
     p = cs["dir"] / "testplan.yaml"
     p.write_text(yaml.safe_dump(data, sort_keys=False))
