@@ -629,8 +629,8 @@ REGISTERS = {
 BLOCKS = {
     "match": (0x000, 0x80, True),
     "rx": (0x100, 0x88, False),
-    "demosaic": (0x200, 0x100, False),
-    "pyramid": (0x300, 0x100, False),
+    "bayer": (0x200, 0x100, False),
+    "dog": (0x300, 0x100, False),
     "detector": (0x400, 0x50, False),
     "descriptor": (0x500, 0x100, False),
 }
