@@ -60,7 +60,12 @@ def configure(p: argparse.ArgumentParser) -> None:
         default=os.cpu_count() or 1,
         help="parallel local jobs (default: the number of cores)",
     )
-    p.add_argument("--dask", metavar="ADDRESS", help="run on a dask.distributed scheduler")
+    p.add_argument(
+        "--dask",
+        metavar="local|ADDRESS|SPEC.yaml",
+        help="run on Dask: a LocalCluster, a scheduler's address, or a dask-jobqueue "
+        "cluster spec (Slurm, PBS, LSF, ...; siftqual/ground/dask_cluster.py)",
+    )
     p.add_argument(
         "--test",
         metavar="NAME",

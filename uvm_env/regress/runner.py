@@ -25,6 +25,7 @@ from typing import Any
 
 from junitparser import Error, Failure, JUnitXml, Skipped, TestCase, TestSuite
 
+from siftqual.ground import dask_cluster
 from siftqual.ground import sources as manifest
 from siftqual.ground.errors import SiftqualError
 from siftqual.uvm_env.regress import jobs
@@ -398,16 +399,6 @@ def _run_local(specs: list[dict[str, Any]], n: int) -> Iterator[dict[str, Any]]:
                 yield from _crashed(futures[f], exc)
 
 
-def connect(address: str) -> Any:
-    """A ``distributed.Client`` on ``address``; a user's error when unreachable."""
-    from distributed import Client
-
-    try:
-        return Client(address, timeout="10s")
-    except (OSError, TimeoutError, ValueError) as exc:
-        raise SiftqualError(f"--dask {address}: cannot connect ({exc})") from exc
-
-
 def _run_dask(specs: list[dict[str, Any]], client: Any) -> Iterator[dict[str, Any]]:
     from distributed import as_completed as dask_completed
 
@@ -485,12 +476,10 @@ def run(entries: list[Entry], opt: Options) -> tuple[int, list[Result], Path]:
     if not selected and not broken and not not_scheduled(entries, opt):
         raise SiftqualError(f"profile {opt.profile}: no test selected")
     # Connect before building: an unreachable scheduler should cost seconds, not builds.
-    client = connect(opt.dask) if opt.dask else None
-    try:
+    if not opt.dask:
+        return _run(entries, opt, out, selected, broken, None)
+    with dask_cluster.client(opt.dask, opt.jobs) as client:
         return _run(entries, opt, out, selected, broken, client)
-    finally:
-        if client is not None:
-            client.close()
 
 
 def _run(

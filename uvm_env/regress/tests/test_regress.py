@@ -117,6 +117,30 @@ def test_dask_local_cluster_gives_the_same_results(smoke: tuple[int, Path], tmp_
     assert summary["executor"].startswith("dask tcp://127.0.0.1:")
 
 
+def test_dask_jobqueue_cluster_spec_gives_the_same_results(
+    smoke: tuple[int, Path], tmp_path: Path
+) -> None:
+    """--dask SPEC.yaml: a dask-jobqueue cluster (its local stand-in, which runs each
+    batch job's script as a process) sized by the spec and torn down after."""
+    spec = tmp_path / "cluster.yaml"
+    spec.write_text(
+        "scheduler: jobqueue-local\njobs: 2\nwait: 300\n"
+        "cluster: {cores: 1, processes: 1, memory: 2GB}\n"
+    )
+    status = cli.main([*MINI, "--dask", str(spec), "--out", str(tmp_path / "o")])
+    assert status == smoke[0] == 0
+    assert _statuses(tmp_path / "o") == _statuses(smoke[1])
+
+
+def test_bad_cluster_spec_is_one_line(tmp_path: Path) -> None:
+    spec = tmp_path / "cluster.yaml"
+    spec.write_text("scheduler: torque\n")
+    res = _regress("--dask", str(spec), "--out", str(tmp_path / "o"))
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and "scheduler must be one of" in lines[0], res.stderr
+
+
 def test_batches_give_the_same_results(smoke: tuple[int, Path], tmp_path: Path) -> None:
     """--batch: one simulator per entry, shape and seed, still one result per testcase."""
     status = cli.main([*MINI, "--batch", "-j", "2", "--out", str(tmp_path)])
