@@ -152,16 +152,18 @@ def _missing(test_dir: Path, module: str, testcases: tuple[str, ...]) -> str | N
 
 
 def _core_files(where: str, ref: object) -> list[str]:
-    """The files of core ``ref`` relative to dut/ (the default RTL root)."""
+    """The files of core ``ref`` relative to dut/ (the default RTL root, which
+    ``--rtl-root`` replaces); a file outside dut/ (a block kept elsewhere, found
+    through siftqual.ground.paths.BLOCK_PATH_ENV) as its absolute path."""
     from siftqual.ground import sources as manifest
 
     if not isinstance(ref, str):
         raise SiftqualError(f"{where}: a source set must name a core, not {ref!r}")
     dut = REPO / "dut"
-    try:
-        return [str(p.relative_to(dut)) for p in manifest.sources(ref)]
-    except ValueError:
-        raise SiftqualError(f"{where}: core {ref} has files outside dut/") from None
+    return [
+        str(p.relative_to(dut)) if p.is_relative_to(dut) else str(p)
+        for p in manifest.sources(ref)
+    ]
 
 
 def _read(path: Path) -> dict:
