@@ -1,10 +1,11 @@
-"""`siftqual campaign`: an SEU fault-injection campaign from the command line.
+"""`siftqual campaign`: an SEU fault-injection campaign on any block, from the command line.
 
-``--block match`` (the default) injects into the matching core, ``--block
-frontend`` into the front end (frontend_top: the GVSP receiver and the
-demosaic), ``--block rx`` or ``--block bayer`` into one of its two parts
-(the same build and workload, REQ-FI-1), ``--block dog`` into the pyramid
-(dog_pyramid; dog_cli.py runs it).
+``--block`` chooses among the blocks with a campaign plugin and their parts
+(:func:`siftqual.ground.blocks.campaign_choices`; the default is the
+matching core).  Every option applies to every block, except the workload's
+own (``--payload``, ``--feature-limit``) and the block's own (``--limit-max``),
+which set the fields of a block's workload or options that have them and are
+ignored by the others.  ``campaign-report`` puts campaigns side by side.
 """
 
 from __future__ import annotations
@@ -13,9 +14,15 @@ import argparse
 import json
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from siftqual.ground.errors import SiftqualError
+
+if TYPE_CHECKING:  # the campaign's modules are imported when a command runs, not before
+    from siftqual.fault_injection.campaign import CampaignSpec
+    from siftqual.fault_injection.sites import Site
 
 
 def _positive(text: str) -> int:
@@ -39,25 +46,26 @@ def _unit(text: str) -> float:
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    """Register the ``campaign`` subcommand."""
-    from siftqual.fault_injection.dog_workload import DEFAULT_SIZE as DOG_SIZE
+    """Register the ``campaign`` and ``campaign-report`` subcommands."""
     from siftqual.fault_injection.faults import MODELS
-    from siftqual.fault_injection.frontend_workload import DEFAULT_PAYLOAD, DEFAULT_SIZE
     from siftqual.fault_injection.orbits import ORBITS
-    from siftqual.fault_injection.sites import BLOCK_CHOICES, CLASSES, PROTECTIONS
+    from siftqual.fault_injection.plugin import DEFAULT_BLOCK
+    from siftqual.fault_injection.sites import CLASSES, PROTECTIONS
     from siftqual.fault_injection.workload import PHOTOS
+    from siftqual.ground.blocks import campaign_choices
     from siftqual.ground.variants import VARIANTS
 
-    c = sub.add_parser(
-        "campaign",
-        help="SEU fault-injection campaign on the matching core, the front end or the pyramid",
-    )
+    choices = campaign_choices()
+    c = sub.add_parser("campaign", help="SEU fault-injection campaign on a block of the design")
     c.add_argument(
         "--block",
-        choices=list(BLOCK_CHOICES),
-        default="match",
-        help="match (the matching core), frontend (receiver and demosaic), or its part rx or "
-        "bayer, or dog (the Gaussian and DoG pyramid) (match)",
+        choices=list(choices),
+        default=DEFAULT_BLOCK,
+        help="; ".join(
+            f"{name}: {b.title}" + (f", sites under {prefix}" if prefix else "")
+            for name, (b, prefix) in choices.items()
+        )
+        + f" ({DEFAULT_BLOCK})",
     )
     c.add_argument("--variant", choices=list(VARIANTS), default="base", help="build variant")
     c.add_argument(
@@ -89,20 +97,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     c.add_argument("--summary", type=Path, help="summary JSON (default: beside --db)")
     c.add_argument("--photo", choices=PHOTOS, default="astronaut", help="workload photograph")
     c.add_argument("--frames", type=_positive, default=3, help="workload frames (3)")
-    fw, fh = DEFAULT_SIZE
-    dw, dh = DOG_SIZE
+    c.add_argument("--size", help="workload frame size WxH (the block's default workload's)")
     c.add_argument(
-        "--size",
-        help=f"workload frame size (2048x1088; the front end's {fw}x{fh}, the pyramid's {dw}x{dh})",
+        "--payload", type=_positive, help="GVSP payload bytes per packet (a GVSP workload: 1464)"
     )
     c.add_argument(
-        "--payload",
-        type=_positive,
-        default=DEFAULT_PAYLOAD,
-        help=f"the front end's GVSP payload bytes per packet ({DEFAULT_PAYLOAD})",
+        "--feature-limit", type=_positive, help="features stored (a keypoint workload: 490)"
     )
-    c.add_argument("--feature-limit", type=_positive, default=490, help="features stored (490)")
-    c.add_argument("--limit-max", type=_positive, default=512, help="LimitMax of the build (512)")
+    c.add_argument("--limit-max", type=_positive, help="LimitMax of the build (512)")
     c.add_argument("--hang-factor", type=float, default=1.5, help="hang bound, x golden cycles")
     c.add_argument("--orbit", choices=sorted(ORBITS), default="leo", help="upset rate for FIT")
     c.add_argument(
@@ -112,7 +114,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     c.add_argument("--quiet", action="store_true", help="no progress bar")
     c.add_argument(
-        "--list-sites", action="store_true", help="print the variant's fault sites and stop"
+        "--list-sites", action="store_true", help="print the block's fault sites and stop"
     )
     c.set_defaults(func=cmd_campaign)
 
@@ -132,66 +134,24 @@ def cmd_campaign_report(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_campaign(args: argparse.Namespace) -> int:
-    """Run (or resume) a campaign; print its outcome table."""
-    from siftqual.fault_injection.campaign import (
-        CampaignSpec,
-        execute,
-        prepare,
-        progress_bar,
-        summarise,
-    )
-    from siftqual.fault_injection.workload import WorkloadSpec
+def spec_of(args: argparse.Namespace) -> CampaignSpec:
+    """The campaign the command line describes (every block's options, checked)."""
+    from siftqual.fault_injection.campaign import CampaignSpec
+    from siftqual.fault_injection.plugin import choice
     from siftqual.model.config import parse_size
 
-    if args.hang_factor <= 1.0:
-        raise SiftqualError(f"--hang-factor {args.hang_factor}: must exceed 1")
-    if args.faults is not None and (args.n or args.margin or args.sites or args.protection):
-        raise SiftqualError(
-            "--faults replays a list: --n, --margin, --sites and --protection do not apply"
-        )
-    if args.block == "dog":
-        from siftqual.fault_injection.dog_cli import cmd_campaign_dog
-
-        return cmd_campaign_dog(args)
-    frontend = args.block != "match"
-    if frontend and args.variant != "base":
-        raise SiftqualError(f"--block {args.block}: the front end has one variant, base")
-    if args.size is None:
-        from siftqual.fault_injection.frontend_workload import DEFAULT_SIZE
-
-        args.size = "{}x{}".format(*DEFAULT_SIZE) if frontend else "2048x1088"
-    w, h = parse_size(args.size)
-    if args.list_sites:
-        from siftqual.fault_injection.sites import (
-            block_of,
-            enumerate_frontend_sites,
-            enumerate_sites,
-        )
-
-        if frontend:
-            table = enumerate_frontend_sites(w, h)
-            under = block_of(args.block)[1]
-            table.sites = [s for s in table.sites if s.path.startswith(under)]
-        else:
-            table = enumerate_sites(args.variant, args.limit_max)
-        print(
-            f"{'site':56} {'width':>6} {'depth':>6}  class          structure            protection"
-        )
-        for s in table.sites:
-            print(
-                f"{s.path:56} {s.width:6d} {s.depth:6d}  {s.site_class:14} {s.structure:20} "
-                f"{s.protection}"
-            )
-        print(f"{len(table.sites)} sites, {table.total_bits} bits")
-        return 0
-    from siftqual.fault_injection.frontend_workload import FrontendWorkload
-
+    plugin, _ = choice(args.block)
+    w, h = parse_size(args.size) if args.size else (None, None)
+    given = {
+        "photo": args.photo,
+        "frames": args.frames,
+        "width": w,
+        "height": h,
+        "payload": args.payload,
+        "feature_limit": args.feature_limit,
+    }
     spec = CampaignSpec(
         block=args.block,
-        frontend=FrontendWorkload(
-            photo=args.photo, frames=args.frames, width=w, height=h, payload=args.payload
-        ),
         variant=args.variant,
         classes=tuple(args.sites or ()),
         protections=tuple(args.protection or ()),
@@ -202,31 +162,40 @@ def cmd_campaign(args: argparse.Namespace) -> int:
         model=args.model,
         mbu_width=args.mbu_width,
         faults_csv=args.faults.resolve() if args.faults else None,
-        workload=WorkloadSpec(
-            photo=args.photo,
-            frames=args.frames,
-            width=w,
-            height=h,
-            feature_limit=args.feature_limit,
-        ),
-        limit_max=args.limit_max,
+        workload=plugin.workload(given),
+        options={"limit_max": args.limit_max},
         hang_factor=args.hang_factor,
         converge=not args.no_converge,
         orbit=args.orbit,
     )
-    if not frontend and args.feature_limit > args.limit_max:
+    spec.check()
+    return spec
+
+
+def cmd_campaign(args: argparse.Namespace) -> int:
+    """Run (or resume) a campaign; print its outcome table and its block's effects."""
+    from siftqual.fault_injection.campaign import execute, prepare, selected_sites, summarise
+    from siftqual.fault_injection.report import format_outcomes
+
+    if args.hang_factor <= 1.0:
+        raise SiftqualError(f"--hang-factor {args.hang_factor}: must exceed 1")
+    if args.faults is not None and (args.n or args.margin or args.sites or args.protection):
         raise SiftqualError(
-            f"--feature-limit {args.feature_limit} exceeds --limit-max {args.limit_max}"
+            "--faults replays a list: --n, --margin, --sites and --protection do not apply"
         )
+    spec = spec_of(args)
+    if args.list_sites:
+        list_sites(list(selected_sites(spec)))
+        return 0
     if args.faults is not None:  # a malformed list fails before the build, not after it
         from siftqual.fault_injection.faults import csv_rows
 
         csv_rows(args.faults)
-    what = f"{args.block} at {w}x{h}" if frontend else spec.variant
+    w = spec.workload
+    what = f"{args.block} {spec.variant} at {w.width}x{w.height}"
     print(f"siftqual campaign: preparing {what} (build, golden run)", file=sys.stderr)
     p = prepare(spec, args.db, args.resume)
-    done = len(p.store.done_ids())
-    total = len(p.faults)
+    done, total = len(p.store.done_ids()), len(p.faults)
     print(
         f"siftqual campaign: {total} injections, {done} done, golden run {p.golden.cycles} cycles",
         file=sys.stderr,
@@ -245,29 +214,50 @@ def cmd_campaign(args: argparse.Namespace) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(summary, indent=1) + "\n")
     p.store.close()
-    from siftqual.fault_injection.report import format_outcomes
-
     print(format_outcomes(summary))
-    if "frontend" in summary:
-        print(format_effects(summary["frontend"]))
+    effects = summary.get(p.plugin.block.name)
+    if effects is not None:
+        print(p.plugin.format_effects(effects))
     if ran:
         print(f"{ran} injections in {elapsed:.1f} s: {3600 * ran / elapsed:,.0f} per hour")
     print(f"summary: {out}")
     return 0
 
 
-def format_effects(fe: dict) -> str:
-    """A front-end campaign's frame-level effects, as text (frontend_classify.py)."""
-    outcome_of = fe.get("outcome_of", {})
-    lines = [f"{'frame-level effect':24} {'count':>7}  outcome"]
-    for name, k in fe["effects"].items():
-        if k:
-            lines.append(f"{name:24} {k:7d}  {'/'.join(outcome_of.get(name, ()))}")
-    if fe.get("stages"):
-        lines.append(
-            "first stage differing: " + ", ".join(f"{s} {k}" for s, k in fe["stages"].items())
+def list_sites(sites: list[Site]) -> None:
+    """Every site with its width, depth, class, structure and protection, then the totals."""
+    w = max([56, *(len(s.path) for s in sites)])
+    print(f"{'site':{w}} {'width':>6} {'depth':>6}  class          structure            protection")
+    for s in sites:
+        print(
+            f"{s.path:{w}} {s.width:6d} {s.depth:6d}  {s.site_class:14} {s.structure:20} "
+            f"{s.protection}"
         )
-    if fe.get("pixels"):
-        p = fe["pixels"]
-        lines.append(f"differing pixels of a corrupted run: median {p['median']}, max {p['max']}")
-    return "\n".join(lines)
+    print(f"{len(sites)} sites, {sum(s.bits for s in sites)} bits")
+
+
+def progress_bar(total: int, done: int) -> tuple[Callable[[int], None], Callable[[], None]]:
+    """A progress bar with ETA on stderr (rich), and its closer."""
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+    from rich.progress import Progress as RichProgress
+
+    bar = RichProgress(
+        TextColumn("injections"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+        TimeElapsedColumn(),
+        console=Console(file=sys.stderr),
+        transient=False,
+    )
+    task = bar.add_task("inject", total=total, completed=done)
+    bar.start()
+    return (lambda k: bar.advance(task, k)), bar.stop

@@ -1,9 +1,9 @@
 """Campaigns side by side: `siftqual campaign-report DB [DB ...] -o DIR`.
 
 Each database is summarised from its own records (the identity in its meta
-table names the block, the variant, the shape and the selected sites, so
+table names the block, the variant, the workload and the selected sites, so
 the site table and the bits behind FIT are enumerated again from the same
-RTL; a front-end campaign adds its frame-level effects) and
+RTL; a block with effects adds their counts under its name) and
 the campaigns are laid out in columns: outcome rates with 95 %
 Clopper-Pearson intervals, the failure rate with its one-sided upper bound,
 AVF per structure, FIT and MTBF for the LEO and GEO upset rates.  Written as
@@ -18,15 +18,8 @@ from typing import Any
 
 from siftqual.fault_injection import stats
 from siftqual.fault_injection.orbits import ORBITS
-from siftqual.fault_injection.sites import (
-    BLOCKS,
-    SiteTable,
-    block_of,
-    design_hash,
-    enumerate_dog_sites,
-    enumerate_frontend_sites,
-    enumerate_sites,
-)
+from siftqual.fault_injection.plugin import DEFAULT_BLOCK, CampaignPlugin, choice
+from siftqual.fault_injection.sites import SiteTable, design_hash, enumerate_sites
 from siftqual.fault_injection.store import Store
 from siftqual.ground.errors import SiftqualError
 from siftqual.ground.outcomes import FAILURES, Outcome
@@ -44,15 +37,13 @@ def summarise_db(db: Path, confidence: float = 0.95) -> dict[str, Any]:
         rows = store.rows()
         planned = store.fault_count()
         effects = store.effects()
-        if meta.get("block") == "dog":
-            from siftqual.fault_injection.dog_campaign import effects_rows
-
-            dog_rows = effects_rows(store)
     finally:
         store.close()
-    table, under = _table(db, meta)
-    label = meta["variant"] if under is None else meta["block"]
-    selected = table.select(meta.get("classes"), meta.get("protections"), under or "")
+    plugin, under = choice(meta.get("block", DEFAULT_BLOCK))
+    table = _table(db, meta, plugin)
+    # A campaign of the default block names no block: its variant labels it.
+    label = meta.get("block", meta["variant"])
+    selected = table.select(meta.get("classes"), meta.get("protections"), under)
     if meta.get("protections"):
         label += " (" + "+".join(meta["protections"]) + " sites)"
     if meta.get("classes"):
@@ -68,14 +59,8 @@ def summarise_db(db: Path, confidence: float = 0.95) -> dict[str, Any]:
     }
     if not rows:
         return out
-    if effects:
-        from siftqual.fault_injection.campaign import frontend_effects
-
-        out["frontend"] = frontend_effects(effects)
-    if meta.get("block") == "dog":
-        from siftqual.fault_injection.dog_campaign import dog_effects
-
-        out["dog"] = dog_effects(dog_rows)
+    if plugin.EffectRow is not None:
+        out[plugin.block.name] = plugin.summarise_effects(effects)
     structures = {r["structure"] for r in rows}
     sites = [s for s in table.sites if s in selected or s.structure in structures]
     population = sum(s.bits for s in selected) * meta["golden_cycles"]
@@ -105,24 +90,16 @@ def summarise_db(db: Path, confidence: float = 0.95) -> dict[str, Any]:
     return out
 
 
-def _table(db: Path, meta: dict[str, Any]) -> tuple[SiteTable, str | None]:
-    """The campaign's site table, enumerated again, and its part prefix (None: match_top)."""
-    block = meta.get("block", "match")
-    if block == "match":
-        table = enumerate_sites(meta["variant"], meta["limit_max"], meta["ways"])
-        if design_hash(table.parameters) != meta["design_hash"]:
-            raise SiftqualError(f"{db}: the RTL changed since this campaign ran")
-        return table, None
-    w = meta["workload"]
-    if block == "dog":
-        table = enumerate_dog_sites(w["width"], w["height"])
-        key = design_hash({**table.parameters, "top": 2}, BLOCKS["dog"].core)
-    else:
-        table = enumerate_frontend_sites(w["width"], w["height"])
-        key = design_hash({**table.parameters, "top": 1}, BLOCKS["frontend"].core)
-    if key != meta["design_hash"]:
+def _table(db: Path, meta: dict[str, Any], plugin: CampaignPlugin) -> SiteTable:
+    """The campaign's site table, enumerated again from its identity (REQ-FI-7: refused
+    if the RTL changed since)."""
+    workload = plugin.Workload(**meta["workload"])
+    options = {k: meta[k] for k in plugin.OPTIONS}
+    params = plugin.parameters(meta["variant"], workload, options)
+    table = enumerate_sites(plugin.block, params, meta["variant"])
+    if design_hash(plugin.block, params) != meta["design_hash"]:
         raise SiftqualError(f"{db}: the RTL changed since this campaign ran")
-    return table, block_of(block)[1]
+    return table
 
 
 def compare(dbs: list[Path]) -> dict[str, Any]:
@@ -177,18 +154,9 @@ def markdown(rep: dict[str, Any]) -> str:
             f"(upper bound {100 * z['detected_uncorrectable']['one_sided_upper']:.4f} %).",
             "",
         ]
-        fe = c.get("frontend")
-        if fe:
-            lines += [f"## {c['label']}: frame-level effects", ""]
-            lines += ["| effect | injections | outcome |", "|---|---|---|"]
-            for name, k in fe["effects"].items():
-                if k:
-                    outcome = "/".join(fe["outcome_of"].get(name, ()))
-                    lines.append(f"| {name} | {k} | {outcome} |")
-            if fe["stages"]:
-                stages = ", ".join(f"{st} {k}" for st, k in fe["stages"].items())
-                lines += ["", f"First stage differing: {stages}."]
-            lines.append("")
+        plugin = choice(c["identity"].get("block", DEFAULT_BLOCK))[0]
+        if c.get(plugin.block.name):
+            lines += plugin.markdown_effects(c["label"], c[plugin.block.name])
     return "\n".join(lines) + "\n"
 
 

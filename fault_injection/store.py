@@ -11,18 +11,24 @@ Tables:
   cycles, out_eq, regs_eq, state_eq, early, registers, seconds).  Each is
   committed on its own, so a campaign killed at any point keeps every
   injection that finished and the resume runs exactly the others.
-* ``effects`` (front-end campaigns only): the frame-level effect of each
-  injection (fault_injection/frontend_classify.py): effect, stage, pixels,
-  frames, and per stage the frames lost, extra, silently wrong and flagged
-  (``mosaic`` the receiver's, ``rgb`` the demosaic's).  Written in the same
-  transaction as its ``results`` row; a matching-core database has no such
-  table, and readers of ``results`` need none.
+* ``effects`` (a block whose plugin judges at a finer level than the
+  outcome: ``CampaignPlugin.EffectRow``): one row per completed injection,
+  ``id`` and then the plugin's columns, the fields of its ``EffectRow`` in
+  their order (a ``str`` field is TEXT, an ``int`` INTEGER): the front
+  end's frame-level effect, the pyramid's layer- and keypoint-level one
+  (fault_injection/blocks/).  Written in the same transaction as its
+  ``results`` row, so a result never lacks its effect; a block without
+  effects (the matching core) has no such table, and readers of ``results``
+  need none.  A pyramid database written before this one schema holds the
+  same columns in ``dog_effects`` (any ``<name>_effects`` table is read).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sqlite3
+import typing
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,29 +50,14 @@ CREATE TABLE IF NOT EXISTS results (
 """
 
 
-_EFFECTS = """
-CREATE TABLE IF NOT EXISTS effects (
-  id INTEGER PRIMARY KEY REFERENCES faults(id), effect TEXT NOT NULL, stage TEXT NOT NULL,
-  pixels INTEGER NOT NULL, frames INTEGER NOT NULL,
-  mosaic_lost INTEGER NOT NULL, mosaic_extra INTEGER NOT NULL, mosaic_silent INTEGER NOT NULL,
-  mosaic_flagged INTEGER NOT NULL, rgb_lost INTEGER NOT NULL, rgb_extra INTEGER NOT NULL,
-  rgb_silent INTEGER NOT NULL, rgb_flagged INTEGER NOT NULL,
-  px_mosaic INTEGER NOT NULL, px_rgb INTEGER NOT NULL, px_grey INTEGER NOT NULL);
-"""
+#: SQL column types of an effect row's field types.
+_SQL_TYPES = {str: "TEXT", int: "INTEGER", float: "REAL", bool: "INTEGER"}
 
 
-@dataclass(frozen=True)
-class EffectRow:
-    """The frame-level effect of one front-end injection, as stored."""
-
-    fault_id: int
-    effect: str
-    stage: str
-    pixels: int
-    frames: int
-    mosaic: tuple[int, int, int, int]  #: lost, extra, silent, flagged
-    rgb: tuple[int, int, int, int]
-    px: tuple[int, int, int]  #: mosaic, rgb, grey
+def effect_columns(row: type) -> list[tuple[str, str]]:
+    """(name, SQL type) of each field of a plugin's ``EffectRow`` dataclass, in order."""
+    hints = typing.get_type_hints(row)
+    return [(f.name, _SQL_TYPES[hints[f.name]]) for f in dataclasses.fields(row)]
 
 
 @dataclass(frozen=True)
@@ -140,22 +131,14 @@ class Store:
     def done_ids(self) -> set[int]:
         return {r[0] for r in self.db.execute("SELECT id FROM results")}
 
-    def add_result(self, r: ResultRow, effect: EffectRow | None = None) -> None:
-        """Commit one injection's result (and its frame-level effect) at once."""
+    def add_result(self, r: ResultRow, effect: Any | None = None) -> None:
+        """Commit one injection's result and its effect (an ``EffectRow``) at once."""
         with self.db:
             if effect is not None:
+                values = dataclasses.astuple(effect)
                 self.db.execute(
-                    "INSERT INTO effects VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                    (
-                        effect.fault_id,
-                        effect.effect,
-                        effect.stage,
-                        effect.pixels,
-                        effect.frames,
-                        *effect.mosaic,
-                        *effect.rgb,
-                        *effect.px,
-                    ),
+                    f"INSERT OR REPLACE INTO effects VALUES ({', '.join('?' * (1 + len(values)))})",
+                    (r.fault_id, *values),
                 )
             self.db.execute(
                 "INSERT INTO results VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
@@ -173,30 +156,37 @@ class Store:
                 ),
             )
 
-    def enable_effects(self) -> None:
-        """Create the ``effects`` table (a front-end campaign)."""
+    def enable_effects(self, row: type) -> None:
+        """Create the ``effects`` table with the columns of a plugin's ``EffectRow``."""
+        cols = "".join(f", {name} {sql} NOT NULL" for name, sql in effect_columns(row))
         with self.db:
-            self.db.executescript(_EFFECTS)
-
-    def has_effects(self) -> bool:
-        return (
             self.db.execute(
-                "SELECT COUNT(*) FROM sqlite_master WHERE type='table' AND name='effects'"
-            ).fetchone()[0]
-            > 0
-        )
+                "CREATE TABLE IF NOT EXISTS effects"
+                f" (id INTEGER PRIMARY KEY REFERENCES faults(id){cols})"
+            )
+
+    def _effects_table(self) -> str | None:
+        names = [
+            r[0]
+            for r in self.db.execute(
+                "SELECT name FROM sqlite_master WHERE type='table' AND name LIKE '%effects'"
+            )
+        ]
+        return "effects" if "effects" in names else next(iter(names), None)
 
     def effects(self) -> list[dict[str, Any]]:
-        """Every stored frame-level effect, joined with its fault's site and structure."""
-        if not self.has_effects():
+        """Every stored effect of a finished injection, with its fault's site, class and
+        structure and its outcome (an effect without a result is left out)."""
+        table = self._effects_table()
+        if table is None:
             return []
         cur = self.db.execute(
             "SELECT e.*, f.site, f.site_class, f.structure, r.outcome"
-            " FROM effects e JOIN faults f ON f.id = e.id JOIN results r ON r.id = e.id"
+            f" FROM {table} e JOIN faults f ON f.id = e.id JOIN results r ON r.id = e.id"
             " ORDER BY e.id"
         )
         names = [d[0] for d in cur.description]
-        return [dict(zip(names, row, strict=False)) for row in cur]
+        return [dict(zip(names, row, strict=True)) for row in cur]
 
     def rows(self) -> list[dict[str, Any]]:
         """Every completed injection joined with its fault (for the statistics)."""

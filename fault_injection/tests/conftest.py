@@ -14,19 +14,18 @@ from pathlib import Path
 
 import pytest
 
-from siftqual.fault_injection import frontend_sim, simulator
-from siftqual.fault_injection.frontend_workload import FrontendWorkload
-from siftqual.fault_injection.frontend_workload import stimulus_file as frontend_stimulus_file
-from siftqual.fault_injection.sites import (
-    SiteTable,
-    enumerate_frontend_sites,
-    enumerate_sites,
-    frontend_fields,
-)
-from siftqual.fault_injection.workload import WorkloadSpec, stimulus_file
+from siftqual.fault_injection import simulator
+from siftqual.fault_injection.blocks.frontend import FrontendGolden, FrontendWorkload
+from siftqual.fault_injection.blocks.frontend_judge import FrontendRaw
+from siftqual.fault_injection.blocks.match import Golden, MatchWorkload, RawResult
+from siftqual.fault_injection.classify import hang_bound
+from siftqual.fault_injection.plugin import plugin
+from siftqual.fault_injection.sites import SiteTable, enumerate_sites, fields
 
+#: The plugins of the two blocks these fixtures build.
+MATCH, FRONTEND = plugin("match"), plugin("frontend")
 LIMIT_MAX = 64
-WORKLOAD = WorkloadSpec(width=512, height=384, feature_limit=60)
+WORKLOAD = MatchWorkload(width=512, height=384, feature_limit=60)
 #: CLI options of the same shape.
 SHAPE_ARGS = ["--size", "512x384", "--feature-limit", "60", "--limit-max", str(LIMIT_MAX)]
 
@@ -37,7 +36,7 @@ class Built:
     binaries: dict[str, simulator.Binary]
     stimulus: Path
     golden_file: Path
-    golden: simulator.Golden
+    golden: Golden
 
     def index(self, path: str) -> int:
         return [s.path for s in self.table.sites].index(path)
@@ -48,13 +47,12 @@ class Built:
         assert len(hits) == 1, (pattern, hits)
         return hits[0]
 
-    def run(self, faults: list[simulator.FaultLine], work: Path) -> dict[int, simulator.RawResult]:
-        from siftqual.fault_injection.classify import hang_bound
-
+    def run(self, faults: list[simulator.FaultLine], work: Path) -> dict[int, RawResult]:
         binary = self.binaries[self.table.sites[faults[0].site].path]
         return {
             r.fault_id: r
             for r in simulator.inject(
+                MATCH,
                 binary,
                 self.stimulus,
                 self.golden_file,
@@ -77,13 +75,20 @@ def _built(variant: str, factory: pytest.TempPathFactory) -> Built:
     return _BUILT[variant]
 
 
+def match_table(variant: str) -> SiteTable:
+    """The matching core's site table at LimitMax 64, P 1."""
+    params = MATCH.parameters(variant, WORKLOAD, {"limit_max": LIMIT_MAX, "ways": 1})
+    return enumerate_sites(MATCH.block, params, variant)
+
+
 def _build(variant: str, tmp: Path) -> Built:
-    table = enumerate_sites(variant, LIMIT_MAX)
-    binaries = simulator.build_for(table, {s.path for s in table.sites})
-    stim = stimulus_file(WORKLOAD)
+    table = match_table(variant)
+    binaries = simulator.build_for(MATCH, table, {s.path for s in table.sites})
+    stim = MATCH.stimulus_file(WORKLOAD)
     first = next(iter(binaries.values()))
     gfile = tmp / f"golden-{variant}.bin"
-    golden = simulator.run_golden(first, stim, gfile)
+    golden = simulator.run_golden(MATCH, first, stim, gfile)
+    assert isinstance(golden, Golden)
     return Built(table, binaries, stim, gfile, golden)
 
 
@@ -110,7 +115,7 @@ class FrontendBuilt:
     binary: simulator.Binary
     stimulus: Path
     golden_file: Path
-    golden: frontend_sim.FrontendGolden
+    golden: FrontendGolden
     fields: dict[str, dict[str, list[int]]]
 
     def index(self, path: str) -> int:
@@ -130,12 +135,11 @@ class FrontendBuilt:
 
     def run(
         self, faults: list[simulator.FaultLine], work: Path, converge: bool = True
-    ) -> dict[int, frontend_sim.FrontendRaw]:
-        from siftqual.fault_injection.classify import hang_bound
-
+    ) -> dict[int, FrontendRaw]:
         return {
             r.fault_id: r
-            for r in frontend_sim.inject(
+            for r in simulator.inject(
+                FRONTEND,
                 self.binary,
                 self.stimulus,
                 self.golden_file,
@@ -154,12 +158,15 @@ _FRONTEND: list[FrontendBuilt] = []
 def frontend(tmp_path_factory: pytest.TempPathFactory) -> FrontendBuilt:
     if not _FRONTEND:
         w = FRONTEND_WORKLOAD
-        table = enumerate_frontend_sites(w.width, w.height)
-        binaries = frontend_sim.build_for(table, {s.path for s in table.sites})
+        params = FRONTEND.parameters("base", w, {})
+        table = enumerate_sites(FRONTEND.block, params)
+        binaries = simulator.build_for(FRONTEND, table, {s.path for s in table.sites})
         (binary,) = {b.exe: b for b in binaries.values()}.values()  # one build reaches all
-        stim = frontend_stimulus_file(w)
+        stim = FRONTEND.stimulus_file(w)
         gfile = tmp_path_factory.mktemp("fi-frontend") / "golden.bin"
-        golden = frontend_sim.run_golden(binary, stim, gfile, frames=gfile.with_suffix(".frames"))
-        fields = frontend_fields(w.width, w.height)
-        _FRONTEND.append(FrontendBuilt(table, binary, stim, gfile, golden, fields))
+        frames = str(gfile.with_suffix(".frames"))  # frontend_tb.cpp's result format
+        golden = simulator.run_golden(FRONTEND, binary, stim, gfile, extra=[frames])
+        assert isinstance(golden, FrontendGolden)
+        layout = fields(FRONTEND.block, params)
+        _FRONTEND.append(FrontendBuilt(table, binary, stim, gfile, golden, layout))
     return _FRONTEND[0]

@@ -14,12 +14,17 @@ from pathlib import Path
 
 import pytest
 
-from siftqual.fault_injection import dog_sim
+from siftqual.fault_injection import simulator
+from siftqual.fault_injection.blocks.dog import DogWorkload
+from siftqual.fault_injection.blocks.dog_judge import GoldenLayers
+from siftqual.fault_injection.blocks.dog_results import DogGolden, DogRaw
 from siftqual.fault_injection.classify import hang_bound
-from siftqual.fault_injection.dog_classify import GoldenLayers
-from siftqual.fault_injection.dog_workload import DogWorkload, stimulus_file
+from siftqual.fault_injection.plugin import plugin
 from siftqual.fault_injection.simulator import Binary, FaultLine
-from siftqual.fault_injection.sites import SiteTable, enumerate_dog_sites
+from siftqual.fault_injection.sites import SiteTable, enumerate_sites
+
+#: The pyramid's campaign plugin.
+DOG = plugin("dog")
 
 #: The campaign default: 3 frames of 160x96 of ``astronaut``, panning.
 DOG_WORKLOAD = DogWorkload()
@@ -31,7 +36,7 @@ class DogBuilt:
     binaries: dict[str, Binary]
     stimulus: Path
     golden_file: Path
-    golden: dog_sim.DogGolden
+    golden: DogGolden
     layers: GoldenLayers
 
     def index(self, path: str) -> int:
@@ -58,17 +63,17 @@ class DogBuilt:
         work: Path,
         converge: bool = True,
         max_cycles: int | None = None,
-    ) -> dict[int, dog_sim.DogRaw]:
+    ) -> dict[int, DogRaw]:
         """Inject ``faults``, each with the binary that reaches its site."""
-        out: dict[int, dog_sim.DogRaw] = {}
+        out: dict[int, DogRaw] = {}
         groups: dict[Path, list[FaultLine]] = {}
         for f in faults:
             groups.setdefault(self.binaries[self.table.sites[f.site].path].exe, []).append(f)
         bound = max_cycles or hang_bound(self.golden.cycles)
         for group in groups.values():
             binary = self.binaries[self.table.sites[group[0].site].path]
-            for r in dog_sim.inject(
-                binary, self.stimulus, self.golden_file, group, work, bound, converge
+            for r in simulator.inject(
+                DOG, binary, self.stimulus, self.golden_file, group, work, bound, converge
             ):
                 out[r.fault_id] = r
         return out
@@ -81,13 +86,14 @@ def dog_built(factory: pytest.TempPathFactory) -> DogBuilt:
     """The cached build pair and golden run (one per test process)."""
     if not _DOG:
         w = DOG_WORKLOAD
-        table = enumerate_dog_sites(w.width, w.height)
-        binaries = dog_sim.build_for(table, {s.path for s in table.sites})
-        stim = stimulus_file(w)
+        table = enumerate_sites(DOG.block, DOG.parameters("base", w, {}))
+        binaries = simulator.build_for(DOG, table, {s.path for s in table.sites})
+        stim = DOG.stimulus_file(w)
         gfile = factory.mktemp("fi-dog") / "golden.bin"
         # Both builds replay the same workload; the read-only one is the golden run's.
         first = next(b for b in binaries.values() if not b.writable)
-        golden = dog_sim.run_golden(first, stim, gfile)
+        golden = simulator.run_golden(DOG, first, stim, gfile)
+        assert isinstance(golden, DogGolden)
         assert golden.frames_file is not None
         layers = GoldenLayers.from_frames(golden.frames_file)
         _DOG.append(DogBuilt(table, binaries, stim, gfile, golden, layers))

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from siftqual.fault_injection.classify import classify, hang_bound
-from siftqual.fault_injection.simulator import RawResult
+from siftqual.fault_injection.blocks.match import RawResult, classify
+from siftqual.fault_injection.classify import hang_bound
 from siftqual.ground.outcomes import Outcome
 from siftqual.ground.regmap import REG
 

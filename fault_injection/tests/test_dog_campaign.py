@@ -18,16 +18,16 @@ import pytest
 
 from siftqual.dut.dog.dv.dog_compare import first_mismatch
 from siftqual.dut.dog.dv.dog_harness import parse_result
-from siftqual.fault_injection import dog_sim
 from siftqual.fault_injection import faults as faultlib
-from siftqual.fault_injection.dog_campaign import DogCampaignSpec, execute, prepare
-from siftqual.fault_injection.dog_classify import classify, effect, keypoint_effect, layer_names
-from siftqual.fault_injection.dog_workload import greys
+from siftqual.fault_injection import simulator
+from siftqual.fault_injection.blocks.dog import greys
+from siftqual.fault_injection.blocks.dog_judge import classify, effect, keypoint_effect, layer_names
+from siftqual.fault_injection.campaign import CampaignSpec, execute, prepare
 from siftqual.fault_injection.simulator import FaultLine
 from siftqual.ground.outcomes import Outcome
 from siftqual.model.pyramid import build_pyramid
 
-from .dog_fixtures import DOG_WORKLOAD, DogBuilt, dog_built
+from .dog_fixtures import DOG, DOG_WORKLOAD, DogBuilt, dog_built
 
 #: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
 pytestmark = pytest.mark.sim
@@ -63,7 +63,7 @@ def test_golden_run_is_the_model(dog: DogBuilt, tmp_path: Path) -> None:
     writable = {b.exe: b for b in dog.binaries.values() if b.writable}
     assert writable  # the layer outputs' registers need the second build
     (other,) = writable.values()
-    g2 = dog_sim.run_golden(other, dog.stimulus, tmp_path / "golden-rw.bin")
+    g2 = simulator.run_golden(DOG, other, dog.stimulus, tmp_path / "golden-rw.bin")
     assert (g2.cycles, g2.final_hash) == (g.cycles, g.final_hash)
 
 
@@ -158,7 +158,7 @@ def _rows(db: Path) -> list[tuple]:
         return con.execute(
             "SELECT f.site, f.word, f.bits, f.cycle, r.outcome, e.effect, e.first_layer,"
             " e.n_values, e.kp_effect FROM faults f JOIN results r ON r.id = f.id"
-            " JOIN dog_effects e ON e.id = f.id ORDER BY f.id"
+            " JOIN effects e ON e.id = f.id ORDER BY f.id"
         ).fetchall()
     finally:
         con.close()
@@ -173,14 +173,14 @@ def test_small_campaign(dog: DogBuilt, tmp_path: Path) -> None:
     a, b, summary = tmp_path / "a.sqlite", tmp_path / "b.sqlite", tmp_path / "a.json"
     r = campaign("--n", "20", "--seed", "4", "-j", "2", "--db", str(a), "--summary", str(summary))
     assert "layer-level effect" in r.stdout and "keypoints (corrupting)" in r.stdout
-    p = prepare(DogCampaignSpec(n=20, seed=4), b, resume=False)
+    p = prepare(CampaignSpec(block="dog", n=20, seed=4), b, resume=False)
     assert execute(p, jobs=1) == 20
     p.store.close()
     rows = _rows(a)
     assert len(rows) == 20 and rows == _rows(b)
     outcomes = {row[4] for row in rows}
     assert "masked" in outcomes and "sdc" in outcomes
-    resumed = prepare(DogCampaignSpec(n=20, seed=4), a, resume=True)
+    resumed = prepare(CampaignSpec(block="dog", n=20, seed=4), a, resume=True)
     assert len(resumed.faults) == 20 and execute(resumed, jobs=2) == 0
     resumed.store.close()
     s = json.loads(summary.read_text())
@@ -210,7 +210,7 @@ def test_class_selection_and_replay(dog: DogBuilt, tmp_path: Path) -> None:
     """--sites control draws only control flops; a fault list of pyramid sites replays
     with the outcomes its faults must have (REQ-FI-2, REQ-FI-9)."""
     db = tmp_path / "control.sqlite"
-    p = prepare(DogCampaignSpec(classes=("control",), n=6, seed=2), db, resume=False)
+    p = prepare(CampaignSpec(block="dog", classes=("control",), n=6, seed=2), db, resume=False)
     assert execute(p, jobs=2) == 6
     p.store.close()
     classes = {dog.table.by_path()[row[0]].site_class for row in _rows(db)}

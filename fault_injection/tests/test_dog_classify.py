@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from siftqual.fault_injection.dog_campaign import dog_effects
-from siftqual.fault_injection.dog_classify import (
+from siftqual.fault_injection.blocks.dog import greys
+from siftqual.fault_injection.blocks.dog_judge import (
     EFFECTS,
     KP_EFFECTS,
     GoldenLayers,
@@ -21,8 +21,8 @@ from siftqual.fault_injection.dog_classify import (
     layer_bit,
     layer_names,
 )
-from siftqual.fault_injection.dog_sim import DogRaw, LayerDiff
-from siftqual.fault_injection.dog_workload import DogWorkload, greys
+from siftqual.fault_injection.blocks.dog_results import DogRaw, LayerDiff
+from siftqual.fault_injection.plugin import plugin
 from siftqual.ground.outcomes import FAILURES, Outcome
 from siftqual.model.pyramid import build_pyramid
 
@@ -115,7 +115,7 @@ def test_parse_harness_lines() -> None:
 
 @pytest.fixture(scope="module")
 def golden() -> GoldenLayers:
-    return GoldenLayers([build_pyramid(greys(DogWorkload(frames=1))[0])], 160, 96)
+    return GoldenLayers([build_pyramid(greys(plugin("dog").workload({"frames": 1}))[0])], 160, 96)
 
 
 def _changed(golden: GoldenLayers, i: int, change: dict[tuple[int, int], int]) -> DogRaw:
@@ -216,7 +216,7 @@ def test_summary_counts() -> None:
             "n_values": 4,
         },
     ]
-    s = dog_effects(rows)
+    s = plugin("dog").summarise_effects(rows)
     assert s["effects"]["layers"] == 2 and s["effects"]["none"] == 1
     assert sum(s["keypoints"].values()) == 2 and s["keypoints"]["lost"] == 1
     assert s["first_layer"] == {"G[0][1]": 2} and s["octaves"] == {"0": 2, "1": 1, "2": 0, "3": 0}

@@ -10,16 +10,13 @@ from collections import Counter
 
 import pytest
 
-from siftqual.fault_injection.sites import (
-    DOG_CLASS_RULES,
-    SiteTable,
-    block_of,
-    classify,
-    enumerate_dog_sites,
-    parse_rtlil,
-)
+from siftqual.fault_injection.plugin import choice
+from siftqual.fault_injection.sites import SiteTable, classify, enumerate_sites, parse_rtlil
 
-from .dog_fixtures import DOG_WORKLOAD
+from .dog_fixtures import DOG, DOG_WORKLOAD
+
+#: The pyramid's class rules (dut/dog/block.yaml).
+DOG_CLASS_RULES = DOG.block.fault_sites
 
 #: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
 pytestmark = pytest.mark.sim
@@ -65,7 +62,7 @@ def test_parse_dog_netlist() -> None:
 
 @pytest.fixture(scope="module")
 def table() -> SiteTable:
-    return enumerate_dog_sites(DOG_WORKLOAD.width, DOG_WORKLOAD.height)
+    return enumerate_sites(DOG.block, DOG.parameters("base", DOG_WORKLOAD, {}))
 
 
 def _shape(path: str) -> str:
@@ -139,7 +136,7 @@ def test_every_dog_rule_files_some_site(table: SiteTable) -> None:
         assert any(fnmatch.fnmatchcase(p, pattern) for p in paths), pattern
     assert DOG_CLASS_RULES[-1] == ("*", "control", "dog_control")
     assert classify("u_init.u_hpass.m_data_o", DOG_CLASS_RULES) == ("descriptor", "dog_pipeline")
-    assert block_of("dog") == (block_of("dog")[0], "") and block_of("dog")[0].top == "dog_pyramid"
+    assert choice("dog") == (DOG, "") and DOG.block.top == "dog_pyramid"
 
 
 def test_control_file_names_the_ring_ports(table: SiteTable) -> None:

@@ -20,12 +20,11 @@ import pytest
 
 from siftqual.dut.frontend.dv import frontend_harness
 from siftqual.fault_injection import faults as faultlib
-from siftqual.fault_injection.frontend_classify import classify, effect
-from siftqual.fault_injection.frontend_workload import stimulus
+from siftqual.fault_injection.blocks.frontend_judge import classify, effect
 from siftqual.fault_injection.simulator import FaultLine
 from siftqual.ground.outcomes import Outcome
 
-from .conftest import FRONTEND_WORKLOAD, FrontendBuilt
+from .conftest import FRONTEND, FRONTEND_WORKLOAD, FrontendBuilt
 
 #: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
 pytestmark = pytest.mark.sim
@@ -48,7 +47,7 @@ def test_golden_run_is_the_frontend_harness_run(frontend: FrontendBuilt, tmp_pat
     assert (g.frames_b, g.frames_f) == (3, 3)
     w = FRONTEND_WORKLOAD
     exe = frontend_harness.build(w.width, w.height)
-    ref = frontend_harness.run(exe, stimulus(w), tmp_path, 10 * g.cycles)
+    ref = frontend_harness.run(exe, FRONTEND.stimulus(w), tmp_path, 10 * g.cycles)
     got = frontend_harness.parse_result(frontend.golden_file.with_suffix(".frames").read_bytes())
     assert ref.total_cycles == got.total_cycles == g.cycles - 1  # edges, counted from 0
     assert ref.counters == got.counters

@@ -4,8 +4,13 @@ from __future__ import annotations
 
 import pytest
 
-from siftqual.fault_injection.frontend_classify import EFFECTS, classify, effect
-from siftqual.fault_injection.frontend_sim import FrontendRaw, StageDiff
+from siftqual.fault_injection.blocks.frontend_judge import (
+    EFFECTS,
+    FrontendRaw,
+    StageDiff,
+    classify,
+    effect,
+)
 from siftqual.ground.outcomes import FAILURES, Outcome
 
 COUNTERS = tuple(range(18))

@@ -9,18 +9,20 @@ import sys
 
 import pytest
 
+from siftqual.fault_injection.plugin import choice
 from siftqual.fault_injection.sites import (
-    CLASS_RULES,
+    CACHE,
     CLASSES,
-    FRONTEND_CLASS_RULES,
-    block_of,
+    SiteTable,
     classify,
-    enumerate_sites,
     field_layout,
     parse_rtlil,
 )
 
-from .conftest import LIMIT_MAX, FrontendBuilt
+from .conftest import FRONTEND, MATCH, FrontendBuilt, match_table
+
+#: The front end's class rules (dut/frontend/block.yaml).
+FRONTEND_CLASS_RULES = FRONTEND.block.fault_sites
 
 #: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
 pytestmark = pytest.mark.sim
@@ -136,23 +138,22 @@ def test_every_frontend_rule_files_some_site(frontend: FrontendBuilt) -> None:
 def test_parts_select_their_sites(frontend: FrontendBuilt) -> None:
     """--block rx and --block bayer select the sites under u_rx. and u_bayer. (REQ-FI-1)."""
     t = frontend.table
-    rx = t.select(None, None, block_of("rx")[1])
-    bayer = t.select(None, None, block_of("bayer")[1])
+    rx = t.select(None, None, choice("rx")[1])
+    bayer = t.select(None, None, choice("bayer")[1])
     assert rx and all(s.path.startswith("u_rx.") for s in rx)
     assert bayer and all(s.path.startswith("u_bayer.") for s in bayer)
     top_own = {s.path for s in t.sites} - {s.path for s in rx + bayer}
     assert top_own == {"meta_q", "used_q"}
-    assert block_of("frontend") == (block_of("rx")[0], "")
+    assert choice("frontend") == (choice("rx")[0], "") and choice("rx")[0] is FRONTEND
 
 
-def test_match_top_tables_unchanged() -> None:
-    """The matching core's site table keeps its form (no ``top`` key, so its builds and
-    cached tables are the same) and its rules are the default (REQ-FI-1)."""
-    table = enumerate_sites("base", LIMIT_MAX)
-    assert table.top == "match_top" and "top" not in json.loads(table.to_json())
-    assert classify("u_regs.u_cfg_reg.g_plain.q_q") == classify(
-        "u_regs.u_cfg_reg.g_plain.q_q", CLASS_RULES
-    )
+def test_site_tables_name_their_block(frontend: FrontendBuilt) -> None:
+    """A site table names its top and survives its JSON form (a Dask task's input); each
+    block's tables are cached under its own name, its rules' hash beside (REQ-FI-1)."""
+    for table, plug in ((match_table("base"), MATCH), (frontend.table, FRONTEND)):
+        assert table.top == plug.block.top and json.loads(table.to_json())["top"] == table.top
+        assert SiteTable.from_json(table.to_json()) == table
+        assert any(d.name.startswith(f"{plug.block.name}-") for d in CACHE.iterdir())
 
 
 def test_list_frontend_sites() -> None:

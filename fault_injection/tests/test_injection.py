@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 
 from siftqual.fault_injection import simulator
-from siftqual.fault_injection.classify import classify, hang_bound
+from siftqual.fault_injection.blocks.match import classify
+from siftqual.fault_injection.classify import hang_bound
 from siftqual.fault_injection.simulator import FaultLine
 
-from .conftest import Built
+from .conftest import MATCH, Built
 
 #: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
 pytestmark = pytest.mark.sim
@@ -35,15 +36,15 @@ def test_read_only_sites_inject_as_writable_ones(base: Built, tmp_path: Path) ->
                 int(rng.integers(base.golden.cycles)),
             )
         )
-    writable = simulator.build(base.table, frozenset(s.path for s in sites))
+    writable = simulator.build(MATCH, base.table, frozenset(s.path for s in sites))
     assert not writable.unreachable
     gfile = tmp_path / "golden-rw.bin"
-    g = simulator.run_golden(writable, base.stimulus, gfile)
+    g = simulator.run_golden(MATCH, writable, base.stimulus, gfile)
     assert (g.cycles, g.final_hash) == (base.golden.cycles, base.golden.final_hash)
     bound = hang_bound(base.golden.cycles)
     ref = {
         r.fault_id: classify(r, g.registers)
-        for r in simulator.inject(writable, base.stimulus, gfile, faults, tmp_path, bound)
+        for r in simulator.inject(MATCH, writable, base.stimulus, gfile, faults, tmp_path, bound)
     }
     by_site: dict[str, list[FaultLine]] = {}
     for f in faults:
@@ -51,7 +52,7 @@ def test_read_only_sites_inject_as_writable_ones(base: Built, tmp_path: Path) ->
     got = {}
     for path, fl in by_site.items():
         b = base.binaries[path]
-        for r in simulator.inject(b, base.stimulus, base.golden_file, fl, tmp_path, bound):
+        for r in simulator.inject(MATCH, b, base.stimulus, base.golden_file, fl, tmp_path, bound):
             got[r.fault_id] = classify(r, base.golden.registers)
     diff = [
         (sites[f.site].path, f, got[f.fault_id], ref[f.fault_id])
@@ -66,6 +67,6 @@ def test_site_table_matches_the_model(base: Built) -> None:
     and depth Yosys gave it (the harness refuses a mismatch) (REQ-FI-1)."""
     assert base.golden.cycles > 10_000
     # A hidden-storage site is served by a second, writable build.
-    fast = simulator.build(base.table)
+    fast = simulator.build(MATCH, base.table)
     for path in fast.unreachable:
         assert base.binaries[path].exe != fast.exe

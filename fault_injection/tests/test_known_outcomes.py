@@ -12,11 +12,11 @@ from pathlib import Path
 
 import pytest
 
-from siftqual.fault_injection.classify import classify
+from siftqual.fault_injection.blocks.match import classify
 from siftqual.fault_injection.simulator import FaultLine
 from siftqual.ground.outcomes import Outcome
 
-from .conftest import LIMIT_MAX, Built
+from .conftest import LIMIT_MAX, MATCH, Built
 
 #: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
 pytestmark = pytest.mark.sim
@@ -155,7 +155,7 @@ def test_early_decisions_equal_full_runs(base: Built, hardened: Built, tmp_path:
         ]
         binary = b.binaries[b.table.sites[0].path]
         bound = hang_bound(b.golden.cycles)
-        args = (binary, b.stimulus, b.golden_file, faults, tmp_path, bound)
+        args = (MATCH, binary, b.stimulus, b.golden_file, faults, tmp_path, bound)
         fast = {r.fault_id: r for r in simulator.inject(*args, True)}
         full = {r.fault_id: r for r in simulator.inject(*args, False)}
         assert sum(r.early for r in fast.values()) > len(faults) // 3

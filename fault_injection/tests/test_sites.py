@@ -6,9 +6,13 @@ import fnmatch
 
 import pytest
 
-from siftqual.fault_injection.sites import CLASS_RULES, CLASSES, classify, parse_rtlil
+from siftqual.fault_injection.blocks.match import is_correction_counter
+from siftqual.fault_injection.sites import CLASSES, classify, parse_rtlil
 
-from .conftest import LIMIT_MAX, Built
+from .conftest import LIMIT_MAX, MATCH, Built
+
+#: The matching core's class rules (dut/match/block.yaml).
+RULES = MATCH.block.fault_sites
 
 #: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
 pytestmark = pytest.mark.sim
@@ -53,7 +57,7 @@ end
 
 def test_parse_arrays_fields_aliases_memories() -> None:
     """Unpacked arrays of flops, struct fields, port aliases and memories (REQ-FI-1)."""
-    sites = {s.path: s for s in parse_rtlil(RTLIL)}
+    sites = {s.path: s for s in parse_rtlil(RTLIL, "match_top", RULES)}
     assert sites["u_f.hist_q"].depth == 2 and sites["u_f.hist_q"].width == 3
     assert sites["u_f.hist_q"].module == "match_kp_filter"
     assert sites["u_f.cfg_q"].aliases == (("cfg", "match_top"),)
@@ -85,19 +89,22 @@ def test_hardened_sites(hardened: Built) -> None:
     # One register per fault-site class of each module (match_regs: configuration,
     # control, correction counters, read data): 18 at LimitMax 64, P 1.
     assert len(tmr) == 3 * len(regs) >= 3 * 18
-    assert any(s.correction_counter for s in t.sites)
+    assert any(is_correction_counter(s) for s in t.sites)
 
 
 def test_every_rule_files_some_site(base: Built, hardened: Built) -> None:
     """No class rule is dead: each matches a site of one variant (REQ-FI-1)."""
     paths = [s.path for s in base.table.sites + hardened.table.sites]
-    for pattern, _, _ in CLASS_RULES:
+    for pattern, _, _ in RULES:
         assert any(fnmatch.fnmatchcase(p, pattern) for p in paths), pattern
-    assert classify("u_regs.u_cfg_reg.g_tmr.q0_q") == ("configuration", "config_registers")
+    assert classify("u_regs.u_cfg_reg.g_tmr.q0_q", RULES) == ("configuration", "config_registers")
     # The transmitter's and the framer's header fields are one class, the rest
     # of either block another.
-    assert classify("u_tx.u_cfg_reg.g_tmr.q0_q") == ("configuration", "tx_config")
-    assert classify("u_tx.u_eth_udp_tx.u_cfg_reg.g_plain.q_q") == ("configuration", "tx_config")
-    assert classify("u_tx.u_eth_udp_tx.u_ctrl_reg.g_plain.q_q") == ("control", "udp_framer")
-    assert classify("u_engine.u_desc_reg.g_tmr.q2_q") == ("descriptor", "match_result")
-    assert classify("u_engine.u_ctrl_reg.g_tmr.q2_q") == ("control", "search_engine")
+    assert classify("u_tx.u_cfg_reg.g_tmr.q0_q", RULES) == ("configuration", "tx_config")
+    assert classify("u_tx.u_eth_udp_tx.u_cfg_reg.g_plain.q_q", RULES) == (
+        "configuration",
+        "tx_config",
+    )
+    assert classify("u_tx.u_eth_udp_tx.u_ctrl_reg.g_plain.q_q", RULES) == ("control", "udp_framer")
+    assert classify("u_engine.u_desc_reg.g_tmr.q2_q", RULES) == ("descriptor", "match_result")
+    assert classify("u_engine.u_ctrl_reg.g_tmr.q2_q", RULES) == ("control", "search_engine")
