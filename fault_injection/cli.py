@@ -92,7 +92,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     c.add_argument("--resume", action="store_true", help="continue the campaign in --db")
     c.add_argument("-j", "--jobs", type=_positive, default=2, help="parallel harness processes")
     c.add_argument(
-        "--dask", metavar="ADDRESS", help="run on a Dask scheduler ('local': LocalCluster)"
+        "--dask",
+        metavar="local|ADDRESS|SPEC.yaml",
+        help="run on Dask: a LocalCluster, a scheduler's address, or a dask-jobqueue "
+        "cluster spec (Slurm, PBS, LSF, ...)",
     )
     c.add_argument("--summary", type=Path, help="summary JSON (default: beside --db)")
     c.add_argument("--photo", choices=PHOTOS, default="astronaut", help="workload photograph")

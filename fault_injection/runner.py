@@ -26,7 +26,7 @@ from siftqual.fault_injection import simulator
 from siftqual.fault_injection.plugin import Golden, plugin
 from siftqual.fault_injection.simulator import Binary, FaultLine
 from siftqual.fault_injection.store import ResultRow
-from siftqual.ground.errors import SiftqualError
+from siftqual.ground import dask_cluster
 
 
 @dataclass(frozen=True)
@@ -116,26 +116,12 @@ def chunk_results(c: Chunk) -> list[Judged]:
 
 
 def run_dask(chunks: list[Chunk], address: str, jobs: int) -> Iterator[Judged]:
-    """Every chunk as a Dask task (``local``: a LocalCluster of ``jobs`` workers), each
-    chunk's results as its task returns."""
-    from distributed import Client, LocalCluster, as_completed
+    """Every chunk as a Dask task, each chunk's results as its task returns: on
+    ``local`` (a LocalCluster of ``jobs`` workers), a scheduler's address or a
+    dask-jobqueue cluster spec (siftqual/ground/dask_cluster.py)."""
+    from distributed import as_completed
 
-    cluster = None
-    if address == "local":
-        cluster = LocalCluster(
-            n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None
-        )
-        client = Client(cluster)
-    else:
-        try:
-            client = Client(address, timeout="10s")
-        except OSError as exc:
-            raise SiftqualError(f"cannot reach the Dask scheduler at {address}: {exc}") from None
-    try:
+    with dask_cluster.client(address, jobs) as client:
         futures = [client.submit(chunk_results, c, pure=False) for c in chunks]
         for fut in as_completed(futures):
             yield from fut.result()
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()

@@ -98,6 +98,17 @@ def test_dask_local_cluster_equals_local_run(base: Built, tmp_path: Path) -> Non
     assert outcomes(dask) == outcomes(local)
 
 
+def test_dask_jobqueue_cluster_spec_equals_local_run(base: Built, tmp_path: Path) -> None:
+    """--dask SPEC.yaml: the campaign's chunks on a dask-jobqueue cluster (its local
+    stand-in runs each batch job's script as a process) give the same outcomes."""
+    spec = tmp_path / "cluster.yaml"
+    spec.write_text("scheduler: jobqueue-local\njobs: 2\nwait: 300\ncluster: {memory: 2GB}\n")
+    local, dask = tmp_path / "local.sqlite", tmp_path / "dask.sqlite"
+    campaign("--n", "30", "--seed", "4", "--db", str(local), "-j", "2")
+    campaign("--n", "30", "--seed", "4", "--db", str(dask), "-j", "2", "--dask", str(spec))
+    assert outcomes(dask) == outcomes(local)
+
+
 def test_replay_a_fault_list(base: Built, tmp_path: Path) -> None:
     """A fault list written outside the project replays with the outcomes its faults
     must have (REQ-FI-2, REQ-FI-4)."""
