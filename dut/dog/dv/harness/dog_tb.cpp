@@ -27,11 +27,10 @@
 
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <memory>
 #include <vector>
 
+#include "../../../dv/harness/sq_tb.h"
 #include "Vdog_pyramid.h"
 #include "verilated.h"
 
@@ -39,77 +38,6 @@ namespace {
 
 constexpr int kOct = 4;
 constexpr int kGauss = 6;
-
-struct Op {
-  uint8_t code = 0;
-  uint8_t idle_percent = 0;
-  uint32_t arg = 0;
-  std::vector<uint8_t> bytes;
-};
-
-bool read_exact(FILE* f, void* p, size_t n) { return fread(p, 1, n, f) == n; }
-
-std::vector<Op> load(const char* path, uint32_t* seed) {
-  FILE* f = fopen(path, "rb");
-  if (!f) {
-    perror(path);
-    exit(2);
-  }
-  char magic[8];
-  if (!read_exact(f, magic, 8) || memcmp(magic, "SQDOG001", 8) != 0 || !read_exact(f, seed, 4)) {
-    fprintf(stderr, "%s: not a pyramid stimulus file\n", path);
-    exit(2);
-  }
-  std::vector<Op> ops;
-  for (;;) {
-    Op op;
-    if (!read_exact(f, &op.code, 1) || op.code == 0) break;
-    bool ok = true;
-    if (op.code == 1) {
-      ok = read_exact(f, &op.idle_percent, 1) && read_exact(f, &op.arg, 4);
-      op.bytes.resize(op.arg);
-      ok = ok && op.arg > 0 && read_exact(f, op.bytes.data(), op.arg);
-    } else if (op.code == 2 || op.code == 3) {
-      ok = read_exact(f, &op.arg, 4) && op.arg > 0;
-    } else {
-      ok = false;
-    }
-    if (!ok) {
-      fprintf(stderr, "%s: malformed op %u\n", path, op.code);
-      exit(2);
-    }
-    ops.push_back(std::move(op));
-  }
-  fclose(f);
-  return ops;
-}
-
-// xorshift32: the idle pattern is the seed's, on every machine.
-uint32_t next_rand(uint32_t* s) {
-  uint32_t x = *s;
-  x ^= x << 13;
-  x ^= x >> 17;
-  x ^= x << 5;
-  return *s = x;
-}
-
-void put8(FILE* o, uint8_t v) { fwrite(&v, 1, 1, o); }
-void put16(FILE* o, uint16_t v) { fwrite(&v, 2, 1, o); }
-void put32(FILE* o, uint32_t v) { fwrite(&v, 4, 1, o); }
-void put64(FILE* o, uint64_t v) { fwrite(&v, 8, 1, o); }
-
-// Bits [lsb, lsb+width) of a Verilator wide port (width <= 32).
-uint32_t bits(const uint32_t* words, uint32_t lsb, uint32_t width) {
-  uint64_t v = words[lsb / 32];
-  if ((lsb % 32) + width > 32) v |= static_cast<uint64_t>(words[lsb / 32 + 1]) << 32;
-  return static_cast<uint32_t>((v >> (lsb % 32)) & ((1ULL << width) - 1));
-}
-
-uint32_t clog2(uint32_t n) {
-  uint32_t b = 0;
-  while ((1U << b) < n) ++b;
-  return b;
-}
 
 // One layer stream being assembled into frames, written as they close.
 struct Stream {
@@ -121,14 +49,7 @@ struct Stream {
 
   void close(FILE* o) {
     if (g.empty()) return;
-    fputc('F', o);
-    put8(o, static_cast<uint8_t>(octave));
-    put8(o, static_cast<uint8_t>(layer));
-    put32(o, static_cast<uint32_t>(g.size()));
-    put32(o, first);
-    put32(o, last);
-    fwrite(g.data(), 2, g.size(), o);
-    if (layer > 0) fwrite(d.data(), 2, d.size(), o);
+    sq::put_layer_frame(o, octave, layer, first, last, g, d);
     g.clear();
     d.clear();
   }
@@ -137,30 +58,21 @@ struct Stream {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    fprintf(stderr, "usage: %s STIMULUS RESULT [MAX_CYCLES]\n", argv[0]);
-    return 2;
-  }
-  uint32_t seed = 1;
-  std::vector<Op> ops = load(argv[1], &seed);
-  if (seed == 0) seed = 1;  // xorshift's fixed point
-  const uint64_t max_cycles = argc > 3 ? strtoull(argv[3], nullptr, 10) : 4000000000ULL;
-  FILE* out = fopen(argv[2], "wb");
-  if (!out) {
-    perror(argv[2]);
-    return 2;
-  }
+  sq::FrameReplay rp;
+  const sq::Run run =
+      sq::start(argc, argv, "pyramid stimulus", [&](const char* path, uint8_t* bad_code) {
+        return sq::load_dog_stimulus(path, &rp.seed, &rp.ops, bad_code);
+      });
+  FILE* out = run.out;
   auto ctx = std::make_unique<VerilatedContext>();
   auto top = std::make_unique<Vdog_pyramid>(ctx.get());
   // Parameters are not visible as C++ constants; the harness is told them.
   const uint32_t w = SQ_W, h = SQ_H;
-  const uint32_t roww = clog2(h), colw = clog2(w);
+  const uint32_t roww = sq::clog2(h), colw = sq::clog2(w);
   // Done once nothing came out for this long after the last op: the
   // deepest latency is octave 3's, some 40 of its rows of 8 input rows each.
   const uint64_t quiet_limit = 64ULL * w + 4096;
-  fwrite("SQDRS001", 1, 8, out);
-  put32(out, w);
-  put32(out, h);
+  sq::put_head(out, "SQDRS001", w, h);
 
   Stream streams[kOct][kGauss];
   for (int k = 0; k < kOct; ++k) {
@@ -176,52 +88,22 @@ int main(int argc, char** argv) {
       for (Stream& s : row) s.close(out);
   };
 
-  auto reset = [&](uint32_t cycles) {
-    top->rst_ni = 0;
-    for (uint32_t i = 0; i < cycles; ++i) {
-      top->clk_i = 0;
-      top->eval();
-      top->clk_i = 1;
-      top->eval();
-    }
-    top->rst_ni = 1;
-  };
   top->s_valid_i = 0;
   top->s_sof_i = 0;
   top->s_data_i = 0;
-  reset(4);
+  sq::reset(top.get(), 4);
 
   std::vector<uint32_t> in_periods, err_periods;
   uint32_t n_order = 0;
-  size_t pc = 0, pos = 0;
-  uint32_t wait = 0;
   uint64_t cycle = 0, quiet = 0;
-  int reason = 0;
-  for (;; ++cycle) {
-    if (cycle >= max_cycles) {
-      reason = 1;
-      break;
-    }
-    const Op* op = pc < ops.size() ? &ops[pc] : nullptr;
-    if (op && op->code == 3) {
+  const uint64_t reason = sq::run_cycles(run.max_cycles, &cycle, [&] {
+    if (rp.pc < rp.ops.size() && rp.ops[rp.pc].code == 3) {  // RESET: one period
       close_all();
-      reset(op->arg);
-      ++pc;
-      continue;
+      sq::reset(top.get(), rp.ops[rp.pc].arg);
+      ++rp.pc;
+      return false;
     }
-    top->clk_i = 0;
-    top->s_valid_i = 0;
-    top->s_sof_i = 0;
-    bool send = false;
-    if (op && op->code == 1) {
-      // The first pixel of a frame comes without a draw.
-      send = pos == 0 || next_rand(&seed) % 100 >= op->idle_percent;
-      if (send) {
-        top->s_valid_i = 1;
-        top->s_sof_i = pos == 0;
-        top->s_data_i = op->bytes[pos];
-      }
-    }
+    rp.inputs(top.get());
     top->eval();
     bool any = false;
     for (int k = 0; k < kOct; ++k) {
@@ -230,9 +112,9 @@ int main(int argc, char** argv) {
         if (!((top->m_valid_o >> s) & 1)) continue;
         any = true;
         Stream& st = streams[k][i];
-        const uint32_t row = bits(top->m_row_o.data(), s * roww, roww);
-        const uint32_t col = bits(top->m_col_o.data(), s * colw, colw);
-        const uint32_t g = bits(top->m_gauss_o.data(), s * 12, 12);
+        const uint32_t row = sq::bits(top->m_row_o.data(), s * roww, roww);
+        const uint32_t col = sq::bits(top->m_col_o.data(), s * colw, colw);
+        const uint32_t g = sq::bits(top->m_gauss_o.data(), s * 12, 12);
         const uint32_t n = static_cast<uint32_t>(st.g.size());
         const uint32_t er = n / st.w, ec = n % st.w;
         if (row == 0 && col == 0) {
@@ -240,13 +122,13 @@ int main(int argc, char** argv) {
         } else if (row != er || col != ec || n >= st.w * st.h) {
           if (n_order < 1000) {
             fputc('P', out);
-            put8(out, static_cast<uint8_t>(k));
-            put8(out, static_cast<uint8_t>(i));
-            put32(out, static_cast<uint32_t>(cycle));
-            put16(out, static_cast<uint16_t>(row));
-            put16(out, static_cast<uint16_t>(col));
-            put16(out, static_cast<uint16_t>(er));
-            put16(out, static_cast<uint16_t>(ec));
+            sq::put8(out, static_cast<uint8_t>(k));
+            sq::put8(out, static_cast<uint8_t>(i));
+            sq::put32(out, static_cast<uint32_t>(cycle));
+            sq::put16(out, static_cast<uint16_t>(row));
+            sq::put16(out, static_cast<uint16_t>(col));
+            sq::put16(out, static_cast<uint16_t>(er));
+            sq::put16(out, static_cast<uint16_t>(ec));
           }
           ++n_order;
           continue;
@@ -256,7 +138,7 @@ int main(int argc, char** argv) {
         st.g.push_back(static_cast<uint16_t>(g));
         if (i > 0) {
           const int ds = k * (kGauss - 1) + (i - 1);
-          const uint32_t d = bits(top->m_dog_o.data(), ds * 13, 13);
+          const uint32_t d = sq::bits(top->m_dog_o.data(), ds * 13, 13);
           st.d.push_back(static_cast<int16_t>(d & 0x1000 ? static_cast<int32_t>(d) - 0x2000 : d));
         }
         if (st.g.size() == st.w * st.h) st.close(out);
@@ -264,42 +146,24 @@ int main(int argc, char** argv) {
     }
     quiet = any ? 0 : quiet + 1;
     if (top->err_sof_o) err_periods.push_back(static_cast<uint32_t>(cycle));
-    top->clk_i = 1;
-    top->eval();
-    if (send) {
-      if (pos == 0) {
+    if (rp.send) {
+      if (rp.pos == 0) {
         in_periods.push_back(static_cast<uint32_t>(cycle));
         in_periods.push_back(static_cast<uint32_t>(cycle));
       }
       in_periods.back() = static_cast<uint32_t>(cycle);
-      if (++pos == op->bytes.size()) {
-        pos = 0;
-        ++pc;
-      }
-    } else if (op && op->code == 2) {
-      if (wait == 0) wait = op->arg;
-      if (wait <= 1) {
-        wait = 0;
-        ++pc;
-      } else {
-        --wait;
-      }
     }
-    if (!op && quiet >= quiet_limit) break;
-  }
+    rp.clock(top.get());
+    return !rp.op && quiet >= quiet_limit;
+  });
   top->final();
   close_all();
 
   fputc('I', out);
-  put32(out, static_cast<uint32_t>(in_periods.size() / 2));
+  sq::put32(out, static_cast<uint32_t>(in_periods.size() / 2));
   fwrite(in_periods.data(), 4, in_periods.size(), out);
-  fputc('E', out);
-  put32(out, static_cast<uint32_t>(err_periods.size()));
-  fwrite(err_periods.data(), 4, err_periods.size(), out);
-  fputc('T', out);
-  put64(out, cycle);
-  fputc('X', out);
-  put64(out, static_cast<uint64_t>(reason));
+  sq::put_list(out, 'E', err_periods);
+  sq::put_end(out, cycle, reason);
   fclose(out);
   return reason == 0 ? 0 : 3;
 }

@@ -20,8 +20,6 @@
 
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -31,43 +29,19 @@
 
 namespace {
 
-using sq::Op;
-
 using sq::kStatusAddr;
 constexpr uint64_t kQuietCycles =
     64;  // STATUS idle and the output idle this long: the core is done
 
-std::vector<Op> load(const char* path, uint32_t* seed, uint32_t* stall) {
-  std::vector<Op> ops;
-  uint8_t bad_code = 0;
-  switch (sq::load_stimulus(path, &ops, seed, stall, &bad_code)) {
-    case sq::StimulusError::kNone: break;
-    case sq::StimulusError::kOpen: perror(path); exit(2);
-    case sq::StimulusError::kNotStimulus:
-      fprintf(stderr, "%s: not a stimulus file\n", path);
-      exit(2);
-    case sq::StimulusError::kMalformedOp:
-      fprintf(stderr, "%s: malformed op %u\n", path, bad_code);
-      exit(2);
-  }
-  return ops;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    fprintf(stderr, "usage: %s STIMULUS RESULT [MAX_CYCLES]\n", argv[0]);
-    return 2;
-  }
   uint32_t seed = 0, stall = 0;
-  std::vector<Op> ops = load(argv[1], &seed, &stall);
-  uint64_t max_cycles = argc > 3 ? strtoull(argv[3], nullptr, 10) : 4000000000ULL;
-  FILE* out = fopen(argv[2], "wb");
-  if (!out) {
-    perror(argv[2]);
-    return 2;
-  }
+  std::vector<sq::Op> ops;
+  const sq::Run run = sq::start(argc, argv, "stimulus", [&](const char* path, uint8_t* bad_code) {
+    return sq::load_stimulus(path, &ops, &seed, &stall, bad_code);
+  });
+  FILE* out = run.out;
   fwrite("SQRES001", 1, 8, out);
 
   auto ctx = std::make_unique<VerilatedContext>();
@@ -130,7 +104,7 @@ int main(int argc, char** argv) {
     if (wait > 0 && --wait == 0) in_reset = false;
     const bool core_idle = top->reg_addr_i == kStatusAddr && (top->reg_rdata_o & 0x5u) == 0;
     if (pc >= ops.size() && !beat_pending && wait == 0 && quiet >= kQuietCycles && core_idle) break;
-    if (cycle >= max_cycles) {
+    if (cycle >= run.max_cycles) {
       reason = 1;
       break;
     }
@@ -149,8 +123,7 @@ int main(int argc, char** argv) {
     uint32_t v = top->reg_rdata_o;
     fwrite(&v, 4, 1, out);
   }
-  put_u64('T', cycle);
-  put_u64('X', reason);
+  sq::put_end(out, cycle, reason);
   fclose(out);
   top->final();
   return reason == 0 ? 0 : 3;

@@ -12,7 +12,8 @@
 // add this folder to the compiler's include path (-CFLAGS -I) and hash this
 // file into their build cache key, so an edit here rebuilds both.
 //
-// The stimulus file format is documented at the top of match_top_tb.cpp.
+// The stimulus file format is documented at the top of match_top_tb.cpp; its
+// reader is sq_tb.h's (dut/dv/harness), the frame harnesses' too.
 
 #ifndef SQ_STIMULUS_H_
 #define SQ_STIMULUS_H_
@@ -23,6 +24,7 @@
 #include <cstring>
 #include <vector>
 
+#include "../../../dv/harness/sq_tb.h"
 #include "Vmatch_top.h"
 
 namespace sq {
@@ -42,51 +44,25 @@ struct Op {
   uint8_t data[kRecordBytes];
 };
 
-inline bool read_exact(FILE* f, void* p, size_t n) { return fread(p, 1, n, f) == n; }
-
-// Why the loader reports instead of exiting: each harness keeps its own
-// error messages (match_top_tb names the file, fi_tb prefixes "fi_tb:").
-enum class StimulusError { kNone, kOpen, kNotStimulus, kMalformedOp };
-
 // Reads the header into *seed and *stall and every op up to END (or the end
-// of the file) into *ops.  On kOpen errno is still fopen's, for perror; on
-// kMalformedOp *bad_code is the code of the op that could not be read.
+// of the file) into *ops (sq_tb.h's load_ops: errno, *bad_code).
 inline StimulusError load_stimulus(const char* path, std::vector<Op>* ops, uint32_t* seed,
                                    uint32_t* stall, uint8_t* bad_code) {
-  FILE* f = fopen(path, "rb");
-  if (!f) return StimulusError::kOpen;
-  char magic[8];
-  if (!read_exact(f, magic, 8) || memcmp(magic, "SQSTIM02", 8) != 0 || !read_exact(f, seed, 4) ||
-      !read_exact(f, stall, 4)) {
-    fclose(f);
-    return StimulusError::kNotStimulus;
-  }
-  for (;;) {
-    Op op{};
-    if (!read_exact(f, &op.code, 1) || op.code == 0) break;
-    bool ok = true;
+  return load_ops(path, "SQSTIM02", {seed, stall}, ops, bad_code, [](FILE* f, Op& op) {
     switch (op.code) {
-      case 1: ok = read_exact(f, &op.kind_or_addr, 1) && read_exact(f, &op.value, 4); break;
+      case 1: return read_exact(f, &op.kind_or_addr, 1) && read_exact(f, &op.value, 4);
       case 2: {
         uint16_t score = 0;
-        ok = read_exact(f, &op.kind_or_addr, 1) && read_exact(f, &score, 2) &&
-             read_exact(f, op.data, kRecordBytes);
+        const bool ok = read_exact(f, &op.kind_or_addr, 1) && read_exact(f, &score, 2) &&
+                        read_exact(f, op.data, kRecordBytes);
         op.value = score;
-        break;
+        return ok;
       }
       case 3:
-      case 4: ok = read_exact(f, &op.value, 4); break;
-      default: ok = false;
+      case 4: return read_exact(f, &op.value, 4);
+      default: return false;
     }
-    if (!ok) {
-      *bad_code = op.code;
-      fclose(f);
-      return StimulusError::kMalformedOp;
-    }
-    ops->push_back(op);
-  }
-  fclose(f);
-  return StimulusError::kNone;
+  });
 }
 
 // xorshift64*: a fixed, portable stall pattern for a given seed.  Its state
