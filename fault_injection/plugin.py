@@ -38,6 +38,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any, ClassVar, Protocol
 
+from siftqual.dut.dv import cpp_harness
 from siftqual.fault_injection import workload as pan
 from siftqual.fault_injection.workload import PanWorkload
 from siftqual.ground import blocks as described
@@ -140,8 +141,13 @@ class CampaignPlugin:
         raise NotImplementedError
 
     def maker_files(self) -> list[Path]:
-        """The code a stimulus is made by (its digest names the cached file)."""
-        return [Path(inspect.getfile(type(self))).resolve(), Path(pan.__file__).resolve()]
+        """The code a stimulus is made by (its digest names the cached file): the plugin,
+        the pan and the harnesses' shared stimulus writer (dut/dv/cpp_harness.py)."""
+        return [
+            Path(inspect.getfile(type(self))).resolve(),
+            Path(pan.__file__).resolve(),
+            Path(cpp_harness.__file__).resolve(),
+        ]
 
     def stimulus_file(self, workload: Any, root: Path | None = None) -> Path:
         """The workload's stimulus file, made once and cached (workload.py)."""

@@ -161,8 +161,7 @@ def _core_files(where: str, ref: object) -> list[str]:
         raise SiftqualError(f"{where}: a source set must name a core, not {ref!r}")
     dut = REPO / "dut"
     return [
-        str(p.relative_to(dut)) if p.is_relative_to(dut) else str(p)
-        for p in manifest.sources(ref)
+        str(p.relative_to(dut)) if p.is_relative_to(dut) else str(p) for p in manifest.sources(ref)
     ]
 
 
