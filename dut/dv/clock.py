@@ -38,6 +38,9 @@ class ResetShape:
 
 #: 12 ns low, resume on the next falling edge, where inputs are driven.
 PULSE = ResetShape(hold_ns=12, settle_falls=1)
+#: Two periods and 2 ns low (the clock's edges at 0, 10 and 20 ns in reset), resume on the
+#: next falling edge, where inputs are driven.
+PULSE_LONG = ResetShape(hold_ns=2 * PERIOD_NS + 2, settle_falls=1)
 #: 15 ns low, resume on the first rising edge after release.
 PULSE_RISE = ResetShape(hold_ns=15, settle_rises=1)
 #: 15 ns low, resume at once (the test waits on its own edges).

@@ -229,7 +229,7 @@ class FunctionalCoverage:
     """The covergroups of one run (the process-wide coverage_db is reset first).
 
     Sampling calls take plain values; the env's subscriber
-    (uvm_env/env/coverage.py) feeds them from the predictor's frames, the
+    (uvm_env/env/match_coverage.py) feeds them from the predictor's frames, the
     transports and the register monitor.
     """
 

@@ -9,32 +9,18 @@ waits for the source to drain (``await transport.source.drained()``).
 
 from __future__ import annotations
 
-from pyuvm import ConfigDB, uvm_agent, uvm_analysis_port, uvm_driver, uvm_sequencer
-
 from .dog_items import GreyOpItem
+from .dv_base_agent import BlockAgent, BlockDriver
 
 
-class GreyDriver(uvm_driver):
+class GreyDriver(BlockDriver):
     """Each item's operation onto the grey source; every item performed on ``ap``."""
 
-    def build_phase(self) -> None:
-        self.ap = uvm_analysis_port("ap", self)
-        self.tp = ConfigDB().get(self, "", "transports")
-
-    async def run_phase(self) -> None:
-        while True:
-            item: GreyOpItem = await self.seq_item_port.get_next_item()
-            self.tp.source.push(item.op)
-            self.ap.write(item)
-            self.seq_item_port.item_done()
+    async def perform(self, item: GreyOpItem) -> None:
+        self.tp.source.push(item.op)
 
 
-class GreyAgent(uvm_agent):
+class GreyAgent(BlockAgent):
     """Sequencer and driver of the grey source."""
 
-    def build_phase(self) -> None:
-        self.seqr = uvm_sequencer("seqr", self)
-        self.driver = GreyDriver("driver", self)
-
-    def connect_phase(self) -> None:
-        self.driver.seq_item_port.connect(self.seqr.seq_item_export)
+    driver_type = GreyDriver

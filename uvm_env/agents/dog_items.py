@@ -20,10 +20,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from pyuvm import uvm_sequence_item
 
 from siftqual.dut.dog.dv.dog_harness import LayerFrame, OrderError
 from siftqual.model.pyramid import Octave
+
+from .dv_base_items import EpochItem, OpItem
 
 
 def _check_idle(percent: int) -> None:
@@ -110,18 +111,14 @@ class GreyOp:
 Ops = list[GreyOp]
 
 
-class GreyOpItem(uvm_sequence_item):
+class GreyOpItem(OpItem):
     """One :class:`GreyOp` through the grey agent's sequencer."""
 
     def __init__(self, name: str = "grey_op", op: GreyOp | None = None) -> None:
-        super().__init__(name)
-        self.op = op if op is not None else GreyOp.idle(1)
-
-    def __str__(self) -> str:
-        return str(self.op)
+        super().__init__(name, op if op is not None else GreyOp.idle(1))
 
 
-class LayerFrameItem(uvm_sequence_item):
+class LayerFrameItem(EpochItem):
     """One frame of stream (``octave``, ``layer``): G[k][layer] and, for layer >= 1,
     D[k][layer-1] in raster order (``frame``); ``complete`` when it holds all
     W_k*H_k values; ``order_errors``: the values of this stream the monitor saw at
@@ -138,12 +135,10 @@ class LayerFrameItem(uvm_sequence_item):
         epoch: int = 0,
         index: int = 0,
     ) -> None:
-        super().__init__(name)
+        super().__init__(name, epoch, index)
         self.frame = frame if frame is not None else LayerFrame(0, 0, 0, 0, np.zeros(0), None)
         self.complete = complete
         self.order_errors = list(order_errors or [])
-        self.epoch = epoch
-        self.index = index
 
     @property
     def stream(self) -> tuple[int, int]:
@@ -159,7 +154,7 @@ class LayerFrameItem(uvm_sequence_item):
         )
 
 
-class ExpectedPyramidItem(uvm_sequence_item):
+class ExpectedPyramidItem(EpochItem):
     """The model's pyramid of a complete input frame: ``index`` counts the complete
     frames before it in ``epoch``; ``label`` names the frame."""
 
@@ -171,19 +166,16 @@ class ExpectedPyramidItem(uvm_sequence_item):
         index: int = 0,
         label: str = "",
     ) -> None:
-        super().__init__(name)
+        super().__init__(name, epoch, index)
         self.octaves = list(octaves or [])
-        self.epoch = epoch
-        self.index = index
         self.label = label
 
 
-class ErrSofItem(uvm_sequence_item):
+class ErrSofItem(EpochItem):
     """A cycle ``err_sof_o`` was high (a frame was abandoned by an early ``s_sof_i``)."""
 
     def __init__(self, name: str = "err_sof", epoch: int = 0, cycle: int = 0) -> None:
-        super().__init__(name)
-        self.epoch = epoch
+        super().__init__(name, epoch)
         self.cycle = cycle
 
     def __str__(self) -> str:

@@ -20,9 +20,9 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from pyuvm import ConfigDB, uvm_analysis_port, uvm_monitor
 
 from .dog_items import ErrSofItem, LayerFrameItem
+from .dv_base_agent import BlockMonitor
 
 #: The position the value faults change (inside octave 3's 16 x 8 too).
 FAULT_ROW, FAULT_COL = 3, 5
@@ -36,41 +36,27 @@ FAULT_STREAMS = {
 }
 
 
-def cfg_get(comp: object, key: str, default: object) -> object:
-    """ConfigDB ``key`` for ``comp``, or ``default``."""
-    try:
-        return ConfigDB().get(comp, "", key)
-    except Exception:  # pyuvm raises UVMConfigItemNotFound; a default is the point
-        return default
-
-
-class LayerMonitor(uvm_monitor):
+class LayerMonitor(BlockMonitor):
     """Every layer frame the transport's collector closed, one item each, on ``ap``."""
 
     def build_phase(self) -> None:
-        self.ap = uvm_analysis_port("ap", self)
-        self.tp = ConfigDB().get(self, "", "transports")
-        self.fault = str(cfg_get(self, "fault", ""))
-        self.fault_frame = int(cfg_get(self, "fault_frame", 1))  # type: ignore[arg-type]
+        super().build_phase()
         self.stream = FAULT_STREAMS.get(self.fault)
-        self.count = 0
         if self.fault == "misorder" and self.stream is not None:
             k, i = self.stream
             s = k * 6 + i
             self.tp.layers.misorder = (s, self.fault_frame, FAULT_ROW, FAULT_COL)
 
-    async def run_phase(self) -> None:
-        while True:
-            item = await self.tp.layers.next()
-            self.count += 1
-            hit = item.stream == self.stream and item.complete and item.index == self.fault_frame
-            if hit and self.fault == "drop_frame":
-                continue
-            if hit and self.fault in ("flip_gauss", "flip_dog"):
-                item = self._flip(item)
-            self.ap.write(item)
-            if hit and self.fault == "extra_frame":
-                self.ap.write(item)
+    async def collect(self) -> LayerFrameItem:
+        return await self.tp.layers.next()
+
+    def inject(self, item: LayerFrameItem) -> list[LayerFrameItem]:
+        hit = item.stream == self.stream and item.complete and item.index == self.fault_frame
+        if hit and self.fault == "drop_frame":
+            return []
+        if hit and self.fault in ("flip_gauss", "flip_dog"):
+            item = self._flip(item)
+        return [item, item] if hit and self.fault == "extra_frame" else [item]
 
     def _flip(self, item: LayerFrameItem) -> LayerFrameItem:
         f = item.frame
@@ -86,18 +72,19 @@ class LayerMonitor(uvm_monitor):
         )
 
 
-class ErrSofMonitor(uvm_monitor):
+class ErrSofMonitor(BlockMonitor):
     """Every cycle ``err_sof_o`` was high, on ``ap``."""
 
     def build_phase(self) -> None:
-        self.ap = uvm_analysis_port("ap", self)
-        self.tp = ConfigDB().get(self, "", "transports")
-        self.drop = cfg_get(self, "fault", "") == "drop_err_sof"
+        super().build_phase()
+        self.drop = self.fault == "drop_err_sof"
 
-    async def run_phase(self) -> None:
-        while True:
-            epoch, cycle = await self.tp.layers.next_err()
-            if self.drop:
-                self.drop = False
-                continue
-            self.ap.write(ErrSofItem("err_sof", epoch, cycle))
+    async def collect(self) -> ErrSofItem:
+        epoch, cycle = await self.tp.layers.next_err()
+        return ErrSofItem("err_sof", epoch, cycle)
+
+    def inject(self, item: ErrSofItem) -> list[ErrSofItem]:
+        if self.drop:  # the first pulse only
+            self.drop = False
+            return []
+        return [item]

@@ -18,16 +18,14 @@ collector has sampled the outputs, to drive the inputs of the next rising edge.
 from __future__ import annotations
 
 import random
-from collections import deque
 from collections.abc import Callable, Iterator
 from typing import Any
 
-from cocotb.triggers import Event
-
 from .dog_items import GreyOp
+from .pin_source import PinSource
 
 
-class GreySource:
+class GreySource(PinSource):
     """Grey frames, stray pixels, idle cycles and resets, in order.
 
     Statistics: ``pixels`` (driven), ``idle_cycles`` (drawn by the idle setting),
@@ -42,49 +40,17 @@ class GreySource:
         on_reset: Callable[[], None] | None = None,
         quiet: Callable[[], int] | None = None,
     ) -> None:
-        self.dut = dut
-        self._ops: deque[GreyOp] = deque()
-        self._idle = Event()
-        self._idle.set()
+        drive = {"s_valid_i": 0, "s_sof_i": 0, "rst_ni": 1}
+        super().__init__(dut, drive, on_reset, quiet or (lambda: 1 << 30))
         self._rng = random.Random(seed)
-        self._on_reset = on_reset or (lambda: None)
-        self._quiet = quiet or (lambda: 1 << 30)
-        self.cycle = 0
         self.pixels = 0
         self.idle_cycles = 0
         self.sof_cycles: list[int] = []
-        self.resets = 0
-        self._drv = {"s_valid_i": 0, "s_sof_i": 0, "rst_ni": 1}
-        for name, v in self._drv.items():
-            getattr(dut, name).value = v
         dut.s_data_i.value = 0
-        self._gen = self._run()
 
     def push(self, op: GreyOp) -> None:
         """Queue an operation."""
-        self._ops.append(op)
-        self._idle.clear()
-
-    async def drained(self) -> None:
-        """Until every queued operation has been performed."""
-        while not self.is_drained():
-            self._idle.clear()
-            await self._idle.wait()
-
-    def is_drained(self) -> bool:
-        """Nothing queued, nothing being driven."""
-        return not self._ops
-
-    def step(self, cycle: int) -> None:
-        """Drive the inputs for the next rising edge (called at each falling edge)."""
-        self.cycle = cycle
-        next(self._gen)
-
-    def _set(self, **values: int) -> None:
-        for name, v in values.items():
-            if self._drv[name] != v:
-                getattr(self.dut, name).value = v
-                self._drv[name] = v
+        self.queue(op)
 
     def _run(self) -> Iterator[None]:
         """The source as a generator: one ``yield`` per clock."""

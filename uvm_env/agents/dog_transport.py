@@ -21,40 +21,30 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-import cocotb
-from cocotb.clock import Clock
-from cocotb.triggers import FallingEdge, Timer
+from cocotb.triggers import FallingEdge
 
-from siftqual.dut.dv.clock import PERIOD_NS
+from siftqual.dut.dv import clock
 
 from .dog_layers import LayerStreams
 from .dog_source import GreySource
+from .pin_transport import PinTransport, open_signal
+
+#: The grey inputs, idle out of reset.
+INPUTS = ("s_valid_i", "s_sof_i", "s_data_i")
 
 
-class DogSignalTransport:
+class DogSignalTransport(PinTransport):
     """dog_pyramid's pins from Python: the grey source and the layer collector."""
 
-    name = "signal"
-
     def __init__(self, dut: Any, width: int, height: int, seed: int) -> None:
-        self.dut = dut
+        super().__init__(dut)
         self.width, self.height = width, height
-        self.cycle = 0
         self.layers = LayerStreams(dut, width, height)
         self.source = GreySource(dut, seed, on_reset=self.layers.cut, quiet=self._quiet)
-        cocotb.start_soon(self._loop())
+        self.start([self.layers], self.source)
 
     def _quiet(self) -> int:
         return self.layers.quiet
-
-    async def _loop(self) -> None:
-        fall = FallingEdge(self.dut.clk_i)
-        layers, src = self.layers, self.source
-        while True:
-            await fall
-            self.cycle += 1
-            layers.sample(self.cycle)
-            src.step(self.cycle)
 
     async def wait_idle(self, expected: Callable[[], int], settle: int, quiet_limit: int) -> bool:
         """Until the source is drained, every stream has completed ``expected()`` frames
@@ -78,17 +68,6 @@ async def open_dog_transport(
     dut: Any, width: int, height: int, seed: int, name: str = "signal"
 ) -> DogSignalTransport:
     """Start the clock, reset, and build the transport ``name`` (only ``"signal"``)."""
-    if name != "signal":
-        raise ValueError(
-            f"transport {name!r}: the pyramid has only the 'signal' transport "
-            "(full-size frames: the C++ harness, dut/dog/dv/dog_harness.py)"
-        )
-    cocotb.start_soon(Clock(dut.clk_i, PERIOD_NS, unit="ns").start())
-    dut.s_valid_i.value = 0
-    dut.s_sof_i.value = 0
-    dut.s_data_i.value = 0
-    dut.rst_ni.value = 0
-    await Timer(2 * PERIOD_NS + 2, unit="ns")
-    dut.rst_ni.value = 1
-    await FallingEdge(dut.clk_i)
+    why = "full-size frames: the C++ harness, dut/dog/dv/dog_harness.py"
+    await open_signal(dut, "pyramid", name, INPUTS, clock.PULSE_LONG, why)
     return DogSignalTransport(dut, width, height, seed)

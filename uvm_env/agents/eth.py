@@ -20,79 +20,52 @@ reports such bugs; it sits here because the monitor is the DUT's last word.
 
 from __future__ import annotations
 
-from pyuvm import ConfigDB, uvm_agent, uvm_analysis_port, uvm_driver, uvm_monitor, uvm_sequencer
-
+from .dv_base_agent import BlockAgent, BlockDriver, BlockMonitor, cfg_get
 from .frontend_items import EthOpItem
 from .items import EthFrameItem
-from .transport import Transports
 
 
-def _cfg(comp: object, key: str, default: object) -> object:
-    try:
-        return ConfigDB().get(comp, "", key)
-    except Exception:  # pyuvm raises UVMConfigItemNotFound; a default is the point
-        return default
-
-
-class EthDriver(uvm_driver):
+class EthDriver(BlockDriver):
     """SOURCE mode: frames, end-of-stream strobes and resets out to an EthSource;
     every item performed is published on ``ap``."""
 
-    def build_phase(self) -> None:
-        self.ap = uvm_analysis_port("ap", self)
-        self.tp: Transports = ConfigDB().get(self, "", "transports")
-
-    async def run_phase(self) -> None:
+    async def perform(self, item: EthFrameItem | EthOpItem) -> None:
         source = getattr(self.tp, "eth_source", None)
-        while True:
-            item: EthFrameItem | EthOpItem = await self.seq_item_port.get_next_item()
-            if source is None:
-                raise RuntimeError(f"transport {self.tp.name} has no Ethernet source")
-            if isinstance(item, EthOpItem):
-                source.push_op(item.op)
-            else:
-                source.push([item.data])
-                await source.drained()
-            self.ap.write(item)
-            self.seq_item_port.item_done()
+        if source is None:
+            raise RuntimeError(f"transport {self.tp.name} has no Ethernet source")
+        if isinstance(item, EthOpItem):
+            source.push_op(item.op)
+        else:
+            source.push([item.data])
+            await source.drained()
 
 
-class EthMonitor(uvm_monitor):
+class EthMonitor(BlockMonitor):
     """SINK mode: every complete output frame, numbered, on ``ap``."""
 
     def build_phase(self) -> None:
-        self.ap = uvm_analysis_port("ap", self)
-        self.tp: Transports = ConfigDB().get(self, "", "transports")
-        self.fault = str(_cfg(self, "fault", ""))
-        self.fault_frame = int(_cfg(self, "fault_frame", 1))  # type: ignore[arg-type]
-        self.count = 0
+        super().build_phase()
+        self.index = 0  #: frames published (a dropped one is not)
 
-    async def run_phase(self) -> None:
-        index = 0
-        while True:
-            data = await self.tp.eth.frame()
-            self.count += 1
-            if index == self.fault_frame and self.fault == "drop_frame":
-                self.fault = ""
-                continue
-            if index == self.fault_frame and self.fault == "corrupt_byte":
-                off = min(len(data) - 1, 60)  # past the headers: a payload byte
-                data = data[:off] + bytes([data[off] ^ 0x10]) + data[off + 1 :]
-            self.ap.write(EthFrameItem("eth_frame", data, index))
-            index += 1
+    async def collect(self) -> bytes:
+        return await self.tp.eth.frame()
+
+    def inject(self, data: bytes) -> list[EthFrameItem]:
+        if self.index == self.fault_frame and self.fault == "drop_frame":
+            self.fault = ""
+            return []
+        if self.index == self.fault_frame and self.fault == "corrupt_byte":
+            off = min(len(data) - 1, 60)  # past the headers: a payload byte
+            data = data[:off] + bytes([data[off] ^ 0x10]) + data[off + 1 :]
+        self.index += 1
+        return [EthFrameItem("eth_frame", data, self.index - 1)]
 
 
-class EthAgent(uvm_agent):
+class EthAgent(BlockAgent):
     """Sequencer and driver (source mode) or monitor (sink mode)."""
 
     def build_phase(self) -> None:
-        self.mode = str(_cfg(self, "eth_mode", "sink"))
-        if self.mode == "sink":
-            self.monitor = EthMonitor("monitor", self)
-        if self.mode == "source":
-            self.seqr = uvm_sequencer("seqr", self)
-            self.driver = EthDriver("driver", self)
-
-    def connect_phase(self) -> None:
-        if self.mode == "source":
-            self.driver.seq_item_port.connect(self.seqr.seq_item_export)
+        self.mode = str(cfg_get(self, "eth_mode", "sink"))
+        self.driver_type = EthDriver if self.mode == "source" else None
+        self.monitor_type = EthMonitor if self.mode == "sink" else None
+        super().build_phase()

@@ -19,13 +19,11 @@ Zero idle cycles between frames by default (line rate, as the C++ harness);
 from __future__ import annotations
 
 import random
-from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
-from cocotb.triggers import Event
-
 from .frontend_items import EthOp
+from .pin_source import PinSource
 
 #: A frame as :meth:`SignalEthSource.push` takes it: bytes, or (bytes, mac_error).
 FrameArg = bytes | tuple[bytes, bool]
@@ -33,13 +31,13 @@ FrameArg = bytes | tuple[bytes, bool]
 SETTLE_CYCLES = 16
 
 
-class SignalEthSource:
+class SignalEthSource(PinSource):
     """Frames, end-of-stream strobes and resets, one byte per clock while ready.
 
     Statistics: ``tready_low_cycles`` (cycles a frame's first beat waited for
     ``s_tready_o``; ``stalls``: the cycles the first such waits began),
     ``violations`` (REQ-RX-18: ``s_tready_o`` low inside a frame), ``beats``
-    (accepted), ``gap_cycles`` (idle cycles the gap setting added).
+    (accepted), ``gap_cycles`` (idle cycles the gap setting added), ``resets``.
     """
 
     def __init__(
@@ -48,16 +46,12 @@ class SignalEthSource:
         on_reset: Callable[[], None] | None = None,
         quiet: Callable[[], int] | None = None,
     ) -> None:
-        self.dut = dut
-        self._ops: deque[EthOp] = deque()
+        # What is driven now (written to the pins only when it changes).
+        drive = {"s_tvalid_i": 0, "s_tlast_i": 0, "s_tuser_i": 0, "eos_i": 0, "rst_ni": 1}
+        super().__init__(dut, drive, on_reset, quiet or (lambda: SETTLE_CYCLES))
         self._pending_eos: list[int] = []  # cycles of overlapping eos strobes not yet driven
-        self._idle = Event()
-        self._idle.set()
         self._gap = 0
         self._rng = random.Random(1)
-        self._on_reset = on_reset or (lambda: None)
-        self._quiet = quiet or (lambda: SETTLE_CYCLES)
-        self.cycle = 0
         self.last_tlast = 0  #: cycle of the last accepted tlast beat
         self.tready_low_cycles = 0
         self.stalls: list[int] = []
@@ -65,15 +59,9 @@ class SignalEthSource:
         self.violations: list[str] = []
         self.beats = 0
         self.gap_cycles = 0
-        self.resets = 0
-        # What is driven now (written to the pins only when it changes).
-        self._drv = {"s_tvalid_i": 0, "s_tlast_i": 0, "s_tuser_i": 0, "eos_i": 0, "rst_ni": 1}
-        for name, v in self._drv.items():
-            getattr(dut, name).value = v
         dut.s_tdata_i.value = 0
         # s_tready_o as an int through its GPI handle (``.value`` costs a LogicArray).
         self._ready = dut.s_tready_o._handle.get_signal_val_long
-        self._gen = self._run()
 
     # --- the API of the transport contract ---------------------------------------
 
@@ -102,8 +90,7 @@ class SignalEthSource:
             raise ValueError("an Ethernet frame has at least one byte (one beat)")
         if op.kind == "reset" and not 0 <= op.cut_at < max(1, len(op.data)):
             raise ValueError("a cut frame keeps fewer bytes than it has (no tlast)")
-        self._ops.append(op)
-        self._idle.clear()
+        self.queue(op)
 
     def set_gap(self, percent: int, seed: int) -> None:
         """Before each frame, idle cycles while a draw of ``seed``'s generator falls
@@ -111,28 +98,11 @@ class SignalEthSource:
         self._gap = max(0, min(95, int(percent)))
         self._rng = random.Random(seed)
 
-    async def drained(self) -> None:
-        """Until every queued operation has been performed."""
-        while not self.is_drained():
-            self._idle.clear()
-            await self._idle.wait()
-
     def is_drained(self) -> bool:
-        """Nothing queued, nothing being driven."""
+        """Nothing queued, nothing being driven (an overlapping strobe pending counts)."""
         return not self._ops and not self._pending_eos
 
     # --- per clock -----------------------------------------------------------------
-
-    def step(self, cycle: int) -> None:
-        """Drive the inputs for the next rising edge (called at each falling edge)."""
-        self.cycle = cycle
-        next(self._gen)
-
-    def _set(self, **values: int) -> None:
-        for name, v in values.items():
-            if self._drv[name] != v:
-                getattr(self.dut, name).value = v
-                self._drv[name] = v
 
     def _eos_now(self) -> int:
         """1 when an overlapping strobe is due this cycle (it is then consumed)."""

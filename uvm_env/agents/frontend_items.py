@@ -16,10 +16,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pyuvm import uvm_sequence_item
-
 from siftqual.dut.frontend.dv.frontend_harness import Frame
 from siftqual.model.types import RxFrame
+
+from .dv_base_items import EpochItem, OpItem
 
 
 @dataclass(frozen=True)
@@ -68,18 +68,14 @@ class EthOp:
 Ops = list[EthOp]
 
 
-class EthOpItem(uvm_sequence_item):
+class EthOpItem(OpItem):
     """One :class:`EthOp` through the eth agent's sequencer."""
 
     def __init__(self, name: str = "eth_op", op: EthOp | None = None) -> None:
-        super().__init__(name)
-        self.op = op if op is not None else EthOp.eos()
-
-    def __str__(self) -> str:
-        return str(self.op)
+        super().__init__(name, op if op is not None else EthOp.eos())
 
 
-class StageFrameItem(uvm_sequence_item):
+class StageFrameItem(EpochItem):
     """One frame leaving a stage: ``stage`` is ``"bayer"`` (mosaic bytes) or ``"rgb"``
     ((n, 4) R G B grey); ``epoch`` counts the resets before it, ``index`` the frames
     of the stage before it in the epoch."""
@@ -92,11 +88,9 @@ class StageFrameItem(uvm_sequence_item):
         epoch: int = 0,
         index: int = 0,
     ) -> None:
-        super().__init__(name)
+        super().__init__(name, epoch, index)
         self.stage = stage
         self.frame = frame
-        self.epoch = epoch
-        self.index = index
 
     def __str__(self) -> str:
         f = self.frame
@@ -104,7 +98,7 @@ class StageFrameItem(uvm_sequence_item):
         return f"{self.stage} frame {self.index} of epoch {self.epoch}{meta}"
 
 
-class StatusItem(uvm_sequence_item):
+class StatusItem(EpochItem):
     """The REQ-RX counters (RxCounters names) and ``rx_busy_o``/``rx_block_open_o``
     at one moment; ``before_reset`` when taken just before a reset."""
 
@@ -117,11 +111,10 @@ class StatusItem(uvm_sequence_item):
         epoch: int = 0,
         before_reset: bool = False,
     ) -> None:
-        super().__init__(name)
+        super().__init__(name, epoch)
         self.counters = dict(counters or {})
         self.busy = busy
         self.block_open = block_open
-        self.epoch = epoch
         self.before_reset = before_reset
 
     def __str__(self) -> str:
@@ -129,13 +122,11 @@ class StatusItem(uvm_sequence_item):
         return f"status of epoch {self.epoch}: busy={self.busy} open={self.block_open} {nz}"
 
 
-class ExpectedFrameItem(uvm_sequence_item):
+class ExpectedFrameItem(EpochItem):
     """A frame the model delivers: ``epoch`` as for :class:`StageFrameItem`."""
 
     def __init__(
         self, name: str = "expected", frame: RxFrame | None = None, epoch: int = 0, index: int = 0
     ) -> None:
-        super().__init__(name)
+        super().__init__(name, epoch, index)
         self.frame = frame
-        self.epoch = epoch
-        self.index = index

@@ -17,56 +17,43 @@ loses that frame, ``bump_counter`` adds one to ``rx_accepted``.
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import numpy as np
-from pyuvm import ConfigDB, uvm_analysis_port, uvm_monitor
 
-from .frontend_items import StageFrameItem
+from .dv_base_agent import BlockMonitor
+from .frontend_items import StageFrameItem, StatusItem
 
 #: The pixel the flip faults change.
 FAULT_ROW, FAULT_COL = 5, 7
 
 
-def _cfg(comp: object, key: str, default: object) -> object:
-    try:
-        return ConfigDB().get(comp, "", key)
-    except Exception:  # pyuvm raises UVMConfigItemNotFound; a default is the point
-        return default
-
-
-class _StageMonitor(uvm_monitor):
+class _StageMonitor(BlockMonitor):
     """Whole frames of one stage of the transport, one item each, on ``ap``."""
 
     stage = ""
     flip_fault = ""
 
-    def build_phase(self) -> None:
-        self.ap = uvm_analysis_port("ap", self)
-        self.tp = ConfigDB().get(self, "", "transports")
-        self.fault = str(_cfg(self, "fault", ""))
-        self.fault_frame = int(_cfg(self, "fault_frame", 1))  # type: ignore[arg-type]
-        self.count = 0
+    async def collect(self) -> tuple[int, int, Any]:
+        return await getattr(self.tp, self.stage).frame()
 
-    async def run_phase(self) -> None:
-        source = getattr(self.tp, self.stage)
-        while True:
-            epoch, index, frame = await source.frame()
-            self.count += 1
-            if self.count - 1 == self.fault_frame:
-                if self.fault == f"drop_{self.stage}_frame":
-                    continue
-                if self.fault == self.flip_fault:
-                    frame = self._flip(frame)
-            self.ap.write(StageFrameItem(f"{self.stage}_frame", self.stage, frame, epoch, index))
+    def inject(self, got: tuple[int, int, Any]) -> list[StageFrameItem]:
+        epoch, index, frame = got
+        if self.count - 1 == self.fault_frame:
+            if self.fault == f"drop_{self.stage}_frame":
+                return []
+            if self.fault == self.flip_fault:
+                frame = self._flip(frame)
+        return [StageFrameItem(f"{self.stage}_frame", self.stage, frame, epoch, index)]
 
-    def _flip(self, frame: object) -> object:
-        px = np.array(frame.pixels)  # type: ignore[attr-defined]
+    def _flip(self, frame: Any) -> Any:
+        px = np.array(frame.pixels)
         i = FAULT_ROW * self.tp.cfg.width + FAULT_COL
         if px.ndim == 1:
             px[i] ^= 0x01
         else:
             px[i, 1] ^= 0x01  # green
-        return dataclasses.replace(frame, pixels=px)  # type: ignore[type-var]
+        return dataclasses.replace(frame, pixels=px)
 
 
 class BayerMonitor(_StageMonitor):
@@ -83,17 +70,13 @@ class RgbMonitor(_StageMonitor):
     flip_fault = "flip_rgb_pixel"
 
 
-class StatusMonitor(uvm_monitor):
+class StatusMonitor(BlockMonitor):
     """Every status snapshot of the transport, on ``ap``."""
 
-    def build_phase(self) -> None:
-        self.ap = uvm_analysis_port("ap", self)
-        self.tp = ConfigDB().get(self, "", "transports")
-        self.bump = _cfg(self, "fault", "") == "bump_counter"
+    async def collect(self) -> StatusItem:
+        return await self.tp.status.next()
 
-    async def run_phase(self) -> None:
-        while True:
-            item = await self.tp.status.next()
-            if self.bump:
-                item.counters["rx_accepted"] += 1
-            self.ap.write(item)
+    def inject(self, item: StatusItem) -> list[StatusItem]:
+        if self.fault == "bump_counter":
+            item.counters["rx_accepted"] += 1
+        return [item]

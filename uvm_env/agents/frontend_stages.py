@@ -79,6 +79,22 @@ class _Stage:
             return False
         return True
 
+    def sample(self, cycle: int) -> None:
+        """One clock of the stage's output (the transport calls it at each falling edge)."""
+        if not self.valid():
+            self.quiet += 1
+            return
+        self.quiet = 0
+        if not self._start(cycle, self.sof()):
+            return
+        self._take(cycle)
+        if self.eof():
+            self._finish(cycle, *(m() for m in self.meta))
+
+    def _take(self, cycle: int) -> None:
+        """The valid pixel of this clock into the open frame (the stage's ports)."""
+        raise NotImplementedError
+
     def pixels(self) -> int:
         """Pixels of the open frame so far."""
         return len(self.px) // self.bytes_per_px
@@ -120,17 +136,8 @@ class BayerStage(_Stage):
         self.sof, self.eof = _raw(dut.bayer_sof_o), _raw(dut.bayer_eof_o)
         self.meta = [_raw(getattr(dut, f"bayer_{n}_o")) for n in _META]
 
-    def sample(self, cycle: int) -> None:
-        """One clock of the receiver's output."""
-        if not self.valid():
-            self.quiet += 1
-            return
-        self.quiet = 0
-        if not self._start(cycle, self.sof()):
-            return
+    def _take(self, cycle: int) -> None:
         self.px.append(self.data())
-        if self.eof():
-            self._finish(cycle, *(m() for m in self.meta))
 
 
 class RgbStage(_Stage):
@@ -146,18 +153,9 @@ class RgbStage(_Stage):
         self.sof, self.eol, self.eof = _raw(dut.m_sof_o), _raw(dut.m_eol_o), _raw(dut.m_eof_o)
         self.meta = [_raw(getattr(dut, f"m_{n}_o")) for n in _META]
 
-    def sample(self, cycle: int) -> None:
-        """One clock of the demosaic's output."""
-        if not self.valid():
-            self.quiet += 1
-            return
-        self.quiet = 0
-        if not self._start(cycle, self.sof()):
-            return
+    def _take(self, cycle: int) -> None:
         n = len(self.px) >> 2
         self.px += bytes((self.r(), self.g(), self.b(), self.y()))
         eol = self.eol()
         if eol != (n % self.w == self.w - 1):
             self._violation(cycle, f"m_eol_o {eol} at pixel {n} (row length {self.w})")
-        if self.eof():
-            self._finish(cycle, *(m() for m in self.meta))

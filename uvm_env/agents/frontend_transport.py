@@ -24,17 +24,17 @@ from collections.abc import Callable
 from dataclasses import fields
 from typing import Any
 
-import cocotb
-from cocotb.clock import Clock
 from cocotb.queue import Queue
-from cocotb.triggers import FallingEdge, Timer
+from cocotb.triggers import FallingEdge
 
+from siftqual.dut.dv import clock
 from siftqual.model.config import PipelineConfig
 from siftqual.model.types import RxCounters
 
 from .eth_source import SignalEthSource
 from .frontend_items import StatusItem
 from .frontend_stages import BayerStage, RgbStage
+from .pin_transport import PinTransport, open_signal
 
 #: The REQ-RX counters in ``rx_cnt_o`` order (RxCounters, rx_mac_error last).
 COUNTER_NAMES = tuple(f.name for f in fields(RxCounters))
@@ -80,20 +80,17 @@ class FrontendStatus:
         return await self._items.get()
 
 
-class FrontendSignalTransport:
+class FrontendSignalTransport(PinTransport):
     """frontend_top's pins from Python: the source, the two stages, the status."""
 
-    name = "signal"
-
     def __init__(self, dut: Any, cfg: PipelineConfig) -> None:
-        self.dut = dut
+        super().__init__(dut)
         self.cfg = cfg
-        self.cycle = 0
         self.bayer = BayerStage(dut, cfg.width, cfg.height)
         self.rgb = RgbStage(dut, cfg.width, cfg.height)
         self.status = FrontendStatus(dut, lambda: self.bayer.epoch)
         self.eth_source = SignalEthSource(dut, on_reset=self._on_reset, quiet=self._rx_quiet)
-        cocotb.start_soon(self._loop())
+        self.start([self.bayer, self.rgb], self.eth_source)
 
     def _rx_quiet(self) -> int:
         return self.bayer.quiet
@@ -108,16 +105,6 @@ class FrontendSignalTransport:
     def violations(self) -> list[str]:
         """Every stream-rule violation seen at the pins (the scoreboard reports them)."""
         return [*self.eth_source.violations, *self.bayer.violations, *self.rgb.violations]
-
-    async def _loop(self) -> None:
-        fall = FallingEdge(self.dut.clk_i)
-        bayer, rgb, src = self.bayer, self.rgb, self.eth_source
-        while True:
-            await fall
-            self.cycle += 1
-            bayer.sample(self.cycle)
-            rgb.sample(self.cycle)
-            src.step(self.cycle)
 
     async def wait_idle(self, expected: Callable[[], int], quiet_limit: int) -> bool:
         """Until the source is drained, ``rx_busy_o`` is low and both stages have
@@ -144,18 +131,8 @@ async def open_frontend_transport(
 ) -> FrontendSignalTransport:
     """Start the clock, drive the configuration inputs (REQ-SYS-3), reset, and build
     the transport ``name`` (only ``"signal"`` exists for the front end)."""
-    if name != "signal":
-        raise ValueError(
-            f"transport {name!r}: the front end has only the 'signal' transport "
-            "(full-size captures: `siftqual sim CAPTURE.pcap`, the C++ harness)"
-        )
-    cocotb.start_soon(Clock(dut.clk_i, 10, unit="ns").start())
-    for n in _INPUTS:
-        getattr(dut, n).value = 0
     dut.cfg_udp_port_i.value = cfg.rx_udp_port
     dut.cfg_max_payload_i.value = cfg.rx_max_payload
-    dut.rst_ni.value = 0
-    await Timer(12, unit="ns")
-    dut.rst_ni.value = 1
-    await FallingEdge(dut.clk_i)
+    why = "full-size captures: `siftqual sim CAPTURE.pcap`, the C++ harness"
+    await open_signal(dut, "front end", name, _INPUTS, clock.PULSE, why)
     return FrontendSignalTransport(dut, cfg)

@@ -6,48 +6,27 @@ KpSource; the monitor publishes every beat the DUT accepted, in order, on
 
 from __future__ import annotations
 
-from pyuvm import ConfigDB, uvm_agent, uvm_analysis_port, uvm_driver, uvm_monitor, uvm_sequencer
-
+from .dv_base_agent import BlockAgent, BlockDriver, BlockMonitor
 from .items import KpBeatItem, KpFrameItem
-from .transport import Transports
 
 
-class KpDriver(uvm_driver):
+class KpDriver(BlockDriver):
     """Pushes each item's beats and waits until the DUT took them all."""
 
-    def build_phase(self) -> None:
-        self.tp: Transports = ConfigDB().get(self, "", "transports")
-
-    async def run_phase(self) -> None:
-        while True:
-            item: KpFrameItem = await self.seq_item_port.get_next_item()
-            self.tp.kp.push(item.beats)
-            await self.tp.kp.drained()
-            self.seq_item_port.item_done()
+    async def perform(self, item: KpFrameItem) -> None:
+        self.tp.kp.push(item.beats)
+        await self.tp.kp.drained()
 
 
-class KpMonitor(uvm_monitor):
+class KpMonitor(BlockMonitor):
     """Accepted beats from the transport's observation hook, one item each."""
 
-    def build_phase(self) -> None:
-        self.ap = uvm_analysis_port("ap", self)
-        self.tp: Transports = ConfigDB().get(self, "", "transports")
-        self.count = 0
-
-    async def run_phase(self) -> None:
-        while True:
-            beat = await self.tp.kp.next_accepted()  # type: ignore[attr-defined]
-            self.count += 1
-            self.ap.write(KpBeatItem("kp_beat", beat))
+    async def collect(self) -> KpBeatItem:
+        return KpBeatItem("kp_beat", await self.tp.kp.next_accepted())
 
 
-class KpStreamAgent(uvm_agent):
+class KpStreamAgent(BlockAgent):
     """Sequencer, driver and monitor of the keypoint stream."""
 
-    def build_phase(self) -> None:
-        self.seqr = uvm_sequencer("seqr", self)
-        self.driver = KpDriver("driver", self)
-        self.monitor = KpMonitor("monitor", self)
-
-    def connect_phase(self) -> None:
-        self.driver.seq_item_port.connect(self.seqr.seq_item_export)
+    driver_type = KpDriver
+    monitor_type = KpMonitor

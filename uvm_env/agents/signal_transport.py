@@ -18,23 +18,19 @@ from collections import deque
 from typing import Any
 
 import cocotb
-from cocotb.clock import Clock
 from cocotb.queue import Queue
-from cocotb.triggers import Event, FallingEdge, Timer
+from cocotb.triggers import Event, FallingEdge
 
+from siftqual.dut.dv import clock
 from siftqual.model.match_core import Beat, beat_data
+
+#: match_top's inputs that are idle out of reset (the rest are the sources' to drive).
+INPUTS = ("kp_valid_i", "reg_we_i", "eth_tready_i")
 
 
 async def start_clock_and_reset(dut: Any) -> None:
     """10 ns clock on ``clk_i``, an asynchronous reset pulse; returns on a falling edge."""
-    cocotb.start_soon(Clock(dut.clk_i, 10, unit="ns").start())
-    dut.kp_valid_i.value = 0
-    dut.reg_we_i.value = 0
-    dut.eth_tready_i.value = 0
-    dut.rst_ni.value = 0
-    await Timer(12, unit="ns")
-    dut.rst_ni.value = 1
-    await FallingEdge(dut.clk_i)
+    await clock.start(dut, clock.PULSE, INPUTS)
 
 
 class SignalKpSource:

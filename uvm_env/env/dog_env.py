@@ -15,28 +15,28 @@ ConfigDB (set by the test): ``transports`` (the
 
 from __future__ import annotations
 
-from pyuvm import uvm_env
-
 from siftqual.uvm_env.agents.dog_agent import GreyAgent
 from siftqual.uvm_env.agents.dog_monitors import ErrSofMonitor, LayerMonitor
 
 from .dog_predictor import DogPredictor
 from .dog_scoreboard import DogScoreboard
+from .dv_base_env import BlockEnv
 
 
-class DogEnv(uvm_env):
+class DogEnv(BlockEnv):
     """grey agent -> predictor -> scoreboard <- layer and err_sof monitors."""
 
-    def build_phase(self) -> None:
-        self.grey = GreyAgent("grey", self)
-        self.layer_mon = LayerMonitor("layer_mon", self)
-        self.err_mon = ErrSofMonitor("err_mon", self)
-        self.predictor = DogPredictor("predictor", self)
-        self.scoreboard = DogScoreboard("scoreboard", self)
-
-    def connect_phase(self) -> None:
-        self.grey.driver.ap.connect(self.predictor.analysis_export)
-        self.predictor.ap.connect(self.scoreboard.exp_export)
-        self.layer_mon.ap.connect(self.scoreboard.layer_export)
-        self.err_mon.ap.connect(self.scoreboard.err_export)
-        self.scoreboard.predictor = self.predictor
+    block = "dog"
+    components = (
+        ("grey", GreyAgent),
+        ("layer_mon", LayerMonitor),
+        ("err_mon", ErrSofMonitor),
+        ("predictor", DogPredictor),
+        ("scoreboard", DogScoreboard),
+    )
+    connections = (
+        ("grey.driver.ap", "predictor.analysis_export"),
+        ("predictor.ap", "scoreboard.exp_export"),
+        ("layer_mon.ap", "scoreboard.layer_export"),
+        ("err_mon.ap", "scoreboard.err_export"),
+    )

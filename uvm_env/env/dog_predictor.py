@@ -29,7 +29,8 @@ from pyuvm import ConfigDB, uvm_analysis_port, uvm_subscriber
 
 from siftqual.model.pyramid import build_pyramid
 from siftqual.uvm_env.agents.dog_items import ExpectedPyramidItem, GreyOpItem
-from siftqual.uvm_env.agents.dog_monitors import FAULT_COL, FAULT_ROW, cfg_get
+from siftqual.uvm_env.agents.dog_monitors import FAULT_COL, FAULT_ROW
+from siftqual.uvm_env.agents.dv_base_agent import cfg_get
 
 #: An input frame's fate: complete (its layers are due), abandoned (at most a cut
 #: raster prefix of each layer, never a complete one), or complete with its

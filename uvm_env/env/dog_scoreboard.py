@@ -19,24 +19,16 @@ from __future__ import annotations
 from collections import defaultdict
 
 import numpy as np
-from pyuvm import ConfigDB, uvm_component, uvm_tlm_analysis_fifo
+from pyuvm import ConfigDB
 
 from siftqual.dut.dog.dv.dog_compare import layer_names
 from siftqual.dut.dog.dv.dog_harness import LayerFrame
 from siftqual.uvm_env.agents.dog_items import ErrSofItem, ExpectedPyramidItem, LayerFrameItem
 
 from .dog_predictor import ABANDONED, COMPLETE, DogPredictor, EpochInputs
+from .dv_base_scoreboard import BlockScoreboard
 
 Stream = tuple[int, int]
-
-
-def _drain(fifo: uvm_tlm_analysis_fifo) -> list:
-    out = []
-    while True:
-        ok, item = fifo.try_get()
-        if not ok:
-            return out
-        out.append(item)
 
 
 def _tag(s: Stream) -> str:
@@ -135,56 +127,46 @@ def compare_epoch(
     return None, equal
 
 
-class DogScoreboard(uvm_component):
+class DogScoreboard(BlockScoreboard):
     """Expected pyramids from the predictor; layer frames and err_sof_o pulses from the
     monitors."""
 
+    block = "dog"
+    inputs = ("exp", "layer", "err")
+
     def build_phase(self) -> None:
-        self.exp_fifo = uvm_tlm_analysis_fifo("exp_fifo", self)
-        self.layer_fifo = uvm_tlm_analysis_fifo("layer_fifo", self)
-        self.err_fifo = uvm_tlm_analysis_fifo("err_fifo", self)
-        self.exp_export = self.exp_fifo.analysis_export
-        self.layer_export = self.layer_fifo.analysis_export
-        self.err_export = self.err_fifo.analysis_export
+        super().build_phase()
         self.width = int(ConfigDB().get(self, "", "width"))
         self.height = int(ConfigDB().get(self, "", "height"))
         self.predictor: DogPredictor | None = None  # set by the env
-        self.compared = 0  #: layers found equal
         self.layers: list[LayerFrameItem] = []  #: every layer frame seen (for the tests)
         self.errs: list[ErrSofItem] = []  #: every err_sof_o cycle seen
-        self.errors: list[str] = []
+        self.epochs = self.expected = 0
 
-    def check_phase(self) -> None:
+    def compare(self, got: dict[str, list]) -> list[str]:
         assert self.predictor is not None
-        exp: list[ExpectedPyramidItem] = _drain(self.exp_fifo)
-        layers: list[LayerFrameItem] = _drain(self.layer_fifo)
-        errs: list[ErrSofItem] = _drain(self.err_fifo)
-        self.layers, self.errs = layers, errs
+        exp: list[ExpectedPyramidItem] = got["exp"]
+        self.layers, self.errs = got["layer"], got["err"]
         ends = [*self.predictor.epochs, self.predictor.current()]
-        errors: list[str] = []
-        for e, inputs in enumerate(ends):
+        self.epochs, self.expected = len(ends), len(exp)
+
+        def epoch(e: int, inputs: EpochInputs) -> str | None:
             diff, equal = compare_epoch(
                 inputs,
                 [x for x in exp if x.epoch == e],
-                [x for x in layers if x.epoch == e],
-                [x for x in errs if x.epoch == e],
+                [x for x in self.layers if x.epoch == e],
+                [x for x in self.errs if x.epoch == e],
                 self.width,
                 self.height,
             )
-            self.compared += equal
-            if diff:
-                prefix = f"epoch {e} (after {e} resets): " if len(ends) > 1 else ""
-                errors.append(f"first mismatch: {prefix}{diff}")
-                break
-        late = [x for x in [*layers, *errs] if x.epoch >= len(ends)]
-        if late:
-            errors.append(f"{len(late)} output(s) after the last reset the model knows of")
-        self.errors = errors
-        if errors:
-            for msg in errors:
-                self.logger.error(msg)
-            raise AssertionError("DogScoreboard: " + "; ".join(errors))
-        self.logger.info(
-            f"DogScoreboard: {self.compared} layers of {len(exp)} frames bit-exact in "
-            f"{len(ends)} epoch(s); {len(layers)} layer frames seen"
+            self.compared += equal  # layers
+            return diff
+
+        errors = self.by_epoch(ends, epoch)
+        return errors + self.late([*self.layers, *self.errs], len(ends), "output(s)")
+
+    def summary(self) -> str:
+        return (
+            f"{self.compared} layers of {self.expected} frames bit-exact in "
+            f"{self.epochs} epoch(s); {len(self.layers)} layer frames seen"
         )

@@ -21,35 +21,20 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from pyuvm import uvm_sequence
-
 from siftqual.uvm_env.agents.dog_items import GreyOp, GreyOpItem, Ops
 
 from .dog_stimulus import DogStimulus, patterns
+from .dv_base_seq import OpsSeq
 
 
-class GreyOpsSeq(uvm_sequence):
-    """Sends prepared operations; subclasses build them in :meth:`build`."""
+class GreyOpsSeq(OpsSeq):
+    """Sends prepared grey operations; subclasses build them in :meth:`build`."""
+
+    item_type = GreyOpItem
+    item_name = "grey_op"
 
     def __init__(self, name: str = "grey_ops", ops: Ops | None = None) -> None:
-        super().__init__(name)
-        self._ops: Ops | None = ops
-
-    def ops(self) -> Ops:
-        """The operations of this sequence (built once)."""
-        if self._ops is None:
-            self._ops = self.build()
-        return self._ops
-
-    def build(self) -> Ops:
-        """The operations, for subclasses that make their own."""
-        return []
-
-    async def body(self) -> None:
-        for op in self.ops():
-            item = GreyOpItem("grey_op", op)
-            await self.start_item(item)
-            await self.finish_item(item)
+        super().__init__(name, ops)
 
 
 class _StimSeq(GreyOpsSeq):

@@ -6,11 +6,10 @@ every layer of every complete frame bit-exact against ``build_pyramid``, in
 order, no value off its raster position, nothing missing, cut or extra, one
 ``err_sof_o`` pulse per frame abandoned by an early ``s_sof_i``.
 
-The cocotb entry points (dog_cocotb_tests.py) fill :data:`CONTEXT` before
-``run_test`` (run_test clears ConfigDB; the test's build_phase publishes the
-values there).  Every test runs under the DV library's simulated-time watchdog:
-each sequence states a bound from its operations (:meth:`DogBaseTest.send`),
-and the drain to idle a bound of its own.
+The steps are :class:`~.dv_base_test.BlockTest`'s; the cocotb entry points
+(dog_cocotb_tests.py) run them.  Every test runs under the DV library's
+simulated-time watchdog: each sequence states a bound from its operations
+(:meth:`DogBaseTest.send`), and the drain to idle a bound of its own.
 """
 
 from __future__ import annotations
@@ -18,11 +17,8 @@ from __future__ import annotations
 import itertools
 from typing import Any, ClassVar
 
-from cocotb.triggers import FallingEdge
-from pyuvm import ConfigDB, uvm_test
-
 from siftqual.dut.dv import watchdog
-from siftqual.uvm_env.agents.dog_transport import DogSignalTransport
+from siftqual.uvm_env.agents.dog_transport import open_dog_transport
 
 from .dog_env import DogEnv
 from .dog_sequences import (
@@ -36,37 +32,34 @@ from .dog_sequences import (
     ResetMidFrameSeq,
 )
 from .dog_stimulus import DogStimulus, cycles, tail_cycles
+from .dv_base_test import BlockTest
 
-#: Filled by the cocotb entry point: transports, width, height, seed, fault, fault_frame.
-CONTEXT: dict[str, Any] = {}
 #: Quiet output cycles after the last expected frame: an extra frame would have begun.
 SETTLE = 256
 
 
-class DogBaseTest(uvm_test):
-    """Stream, wait for the layers; subclasses choose the stream."""
+class DogBaseTest(BlockTest):
+    """Stream, wait for the layers; subclasses choose the stream.
 
-    def build_phase(self) -> None:
-        ctx = CONTEXT
-        self.tp: DogSignalTransport = ctx["transports"]
+    Context: the build's ``W`` and ``H`` (the RTL's defaults, 2048 x 1088, when
+    not given); the ``signal`` transport only."""
+
+    env_type = DogEnv
+
+    @classmethod
+    async def prepare(cls, dut: Any, ctx: dict[str, Any]) -> None:
+        w, h = int(ctx["params"].get("W", 2048)), int(ctx["params"].get("H", 1088))
+        ctx["transports"] = await open_dog_transport(dut, w, h, ctx["seed"], ctx["transport"])
+
+    def configure(self, ctx: dict[str, Any]) -> dict[str, object]:
         self.w, self.h = self.tp.width, self.tp.height
-        self.seed = int(ctx.get("seed", 1))
-        db = ConfigDB()
-        db.set(None, "*", "transports", self.tp)
-        db.set(None, "*", "width", self.w)
-        db.set(None, "*", "height", self.h)
-        db.set(None, "*", "seed", self.seed)
-        for key in ("fault", "fault_frame"):
-            if ctx.get(key) is not None:
-                db.set(None, "*", key, ctx[key])
-        self.env = DogEnv("env", self)
         self.stim = DogStimulus(self.w, self.h, self.seed)
+        return {"width": self.w, "height": self.h}
 
     async def send(self, seq: GreyOpsSeq) -> None:
         """Drive ``seq`` through the grey agent under a bound scaled to it, until drained."""
         ops = seq.ops()
-        bound = watchdog.bound(cycles(ops, self.w))
-        watchdog.expect(bound, f"{type(self).__name__} {seq.get_name()}: {len(ops)} operations")
+        self.expect(watchdog.bound(cycles(ops, self.w)), f"{seq.get_name()}: {len(ops)} operations")
         await seq.start(self.env.grey.seqr)
         await self.tp.source.drained()
 
@@ -75,21 +68,16 @@ class DogBaseTest(uvm_test):
         nothing moved for longer than the deepest latency (the scoreboard then names
         what is missing)."""
         tail = tail_cycles(self.w)
-        watchdog.expect(watchdog.bound(tail + SETTLE), f"{type(self).__name__}: drain")
+        self.expect_drain(watchdog.bound(tail + SETTLE))
         await self.tp.wait_idle(lambda: self.env.predictor.expected, SETTLE, tail)
 
     async def stream(self) -> None:
         """The stimulus part of run_phase."""
         await self.send(PhotoSeq("photos", self.stim))
 
-    async def run_phase(self) -> None:
-        self.raise_objection()
-        await self.stream()
-        await self.wait_idle()
+    async def finish(self) -> None:
         self.tp.layers.flush()
-        for _ in range(4):  # the monitors publish what the collector queued
-            await FallingEdge(self.tp.dut.clk_i)
-        self.drop_objection()
+        await self.settle()  # the monitors publish what the collector queued
 
 
 class DogSmokeTest(DogBaseTest):
@@ -203,3 +191,16 @@ class DogMixTest(DogBaseTest):
 
     async def stream(self) -> None:
         await self.send(MixSeq("mix", self.stim, self.OPS))
+
+
+#: The pyramid's pyuvm tests, in the order they run (dog_cocotb_tests.py).
+TESTS = [
+    DogSmokeTest,
+    DogBackToBackTest,
+    DogLongGapTest,
+    DogRandomIdleTest,
+    DogRandomIdleLongTest,
+    DogEarlySofTest,
+    DogResetTest,
+    DogMixTest,
+]

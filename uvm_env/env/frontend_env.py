@@ -15,31 +15,31 @@ ConfigDB (set by the test): ``transports`` (the
 
 from __future__ import annotations
 
-from pyuvm import ConfigDB, uvm_env
-
 from siftqual.uvm_env.agents.eth import EthAgent
 from siftqual.uvm_env.agents.frontend_monitors import BayerMonitor, RgbMonitor, StatusMonitor
 
+from .dv_base_env import BlockEnv
 from .frontend_predictor import FrontendPredictor
 from .frontend_scoreboard import FrontendScoreboard
 
 
-class FrontendEnv(uvm_env):
+class FrontendEnv(BlockEnv):
     """eth (source) -> predictor -> scoreboard <- bayer, rgb and status monitors."""
 
-    def build_phase(self) -> None:
-        ConfigDB().set(self, "eth*", "eth_mode", "source")
-        self.eth = EthAgent("eth", self)
-        self.bayer_mon = BayerMonitor("bayer_mon", self)
-        self.rgb_mon = RgbMonitor("rgb_mon", self)
-        self.status_mon = StatusMonitor("status_mon", self)
-        self.predictor = FrontendPredictor("predictor", self)
-        self.scoreboard = FrontendScoreboard("scoreboard", self)
-
-    def connect_phase(self) -> None:
-        self.eth.driver.ap.connect(self.predictor.analysis_export)
-        self.predictor.ap.connect(self.scoreboard.exp_export)
-        self.bayer_mon.ap.connect(self.scoreboard.bayer_export)
-        self.rgb_mon.ap.connect(self.scoreboard.rgb_export)
-        self.status_mon.ap.connect(self.scoreboard.status_export)
-        self.scoreboard.predictor = self.predictor
+    block = "frontend"
+    settings = (("eth*", "eth_mode", "source"),)
+    components = (
+        ("eth", EthAgent),
+        ("bayer_mon", BayerMonitor),
+        ("rgb_mon", RgbMonitor),
+        ("status_mon", StatusMonitor),
+        ("predictor", FrontendPredictor),
+        ("scoreboard", FrontendScoreboard),
+    )
+    connections = (
+        ("eth.driver.ap", "predictor.analysis_export"),
+        ("predictor.ap", "scoreboard.exp_export"),
+        ("bayer_mon.ap", "scoreboard.bayer_export"),
+        ("rgb_mon.ap", "scoreboard.rgb_export"),
+        ("status_mon.ap", "scoreboard.status_export"),
+    )

@@ -16,67 +16,44 @@ low inside a frame; sof/eol/eof framing).  The verdict is given in check_phase.
 
 from __future__ import annotations
 
-from pyuvm import ConfigDB, uvm_component, uvm_tlm_analysis_fifo
+from pyuvm import ConfigDB
 
 from siftqual.dut.frontend.dv.frontend_compare import compare
 from siftqual.dut.frontend.dv.frontend_harness import Result
 from siftqual.uvm_env.agents.frontend_items import ExpectedFrameItem, StageFrameItem, StatusItem
 
+from .dv_base_scoreboard import BlockScoreboard
 from .frontend_predictor import EpochEnd, FrontendPredictor
 
 
-def _drain(fifo: uvm_tlm_analysis_fifo) -> list:
-    out = []
-    while True:
-        ok, item = fifo.try_get()
-        if not ok:
-            return out
-        out.append(item)
-
-
-class FrontendScoreboard(uvm_component):
+class FrontendScoreboard(BlockScoreboard):
     """Expected frames from the predictor; actual ones from the bayer and rgb monitors;
     status snapshots from the status monitor."""
 
+    block = "frontend"
+    inputs = ("exp", "bayer", "rgb", "status")
+
     def build_phase(self) -> None:
-        self.exp_fifo = uvm_tlm_analysis_fifo("exp_fifo", self)
-        self.bayer_fifo = uvm_tlm_analysis_fifo("bayer_fifo", self)
-        self.rgb_fifo = uvm_tlm_analysis_fifo("rgb_fifo", self)
-        self.status_fifo = uvm_tlm_analysis_fifo("status_fifo", self)
-        self.exp_export = self.exp_fifo.analysis_export
-        self.bayer_export = self.bayer_fifo.analysis_export
-        self.rgb_export = self.rgb_fifo.analysis_export
-        self.status_export = self.status_fifo.analysis_export
+        super().build_phase()
         self.tp = ConfigDB().get(self, "", "transports")
         self.predictor: FrontendPredictor | None = None  # set by the env
-        self.compared = 0
-        self.errors: list[str] = []
+        self.ends: list[EpochEnd] = []
 
-    def check_phase(self) -> None:
+    def compare(self, got: dict[str, list]) -> list[str]:
         assert self.predictor is not None
-        exp: list[ExpectedFrameItem] = _drain(self.exp_fifo)
-        bayer: list[StageFrameItem] = _drain(self.bayer_fifo)
-        rgb: list[StageFrameItem] = _drain(self.rgb_fifo)
-        status: list[StatusItem] = _drain(self.status_fifo)
-        ends = [*self.predictor.epochs, self.predictor.current()]
+        exp: list[ExpectedFrameItem] = got["exp"]
+        bayer: list[StageFrameItem] = got["bayer"]
+        rgb: list[StageFrameItem] = got["rgb"]
+        status: list[StatusItem] = got["status"]
+        self.ends = ends = [*self.predictor.epochs, self.predictor.current()]
         errors = [f"stream rule: {v}" for v in self.tp.violations()[:8]]
-        for e, end in enumerate(ends):
-            diff = self._epoch(e, end, exp, bayer, rgb, status)
-            if diff:
-                prefix = f"epoch {e} (after {e} resets): " if len(ends) > 1 else ""
-                errors.append(f"first mismatch: {prefix}{diff}")
-                break
-        late = [it for it in bayer + rgb if it.epoch >= len(ends)]
-        if late:
-            errors.append(f"{len(late)} frames after the last reset the model knows of")
-        self.errors = errors
-        if errors:
-            for msg in errors:
-                self.logger.error(msg)
-            raise AssertionError("FrontendScoreboard: " + "; ".join(errors))
-        self.logger.info(
-            f"FrontendScoreboard: {self.compared} frames of both stages bit-exact in "
-            f"{len(ends)} epoch(s), counters equal {ends[-1].counters}"
+        errors += self.by_epoch(ends, lambda e, end: self._epoch(e, end, exp, bayer, rgb, status))
+        return errors + self.late(bayer + rgb, len(ends), "frames")
+
+    def summary(self) -> str:
+        return (
+            f"{self.compared} frames of both stages bit-exact in "
+            f"{len(self.ends)} epoch(s), counters equal {self.ends[-1].counters}"
         )
 
     def _epoch(

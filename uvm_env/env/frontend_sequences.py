@@ -19,37 +19,22 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from pyuvm import uvm_sequence
-
 from siftqual.uvm_env.agents.frontend_items import EthOp, EthOpItem, Ops
 
+from .dv_base_seq import OpsSeq
 from .frontend_errors import ERROR_CLASSES, error_class_ops
 from .frontend_fuzz import fuzz_ops
 from .frontend_stimulus import CLEAN_PAYLOADS, FrontendStimulus, frames
 
 
-class EthOpsSeq(uvm_sequence):
-    """Sends prepared operations; subclasses build them in :meth:`ops`."""
+class EthOpsSeq(OpsSeq):
+    """Sends prepared Ethernet operations; subclasses build them in :meth:`build`."""
+
+    item_type = EthOpItem
+    item_name = "eth_op"
 
     def __init__(self, name: str = "eth_ops", ops: Ops | None = None) -> None:
-        super().__init__(name)
-        self._ops: Ops | None = ops
-
-    def ops(self) -> Ops:
-        """The operations of this sequence (built once)."""
-        if self._ops is None:
-            self._ops = self.build()
-        return self._ops
-
-    def build(self) -> Ops:
-        """The operations, for subclasses that make their own."""
-        return []
-
-    async def body(self) -> None:
-        for op in self.ops():
-            item = EthOpItem("eth_op", op)
-            await self.start_item(item)
-            await self.finish_item(item)
+        super().__init__(name, ops)
 
 
 class CleanCaptureSeq(EthOpsSeq):

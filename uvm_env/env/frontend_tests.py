@@ -5,25 +5,23 @@ model delivers, takes the status snapshot, and leaves the verdict to the
 scoreboard's check_phase: every frame of both stages (metadata, mosaic, RGB,
 grey) and every REQ-RX counter bit-exact against the model.
 
-The cocotb entry points (frontend_cocotb_tests.py) fill :data:`CONTEXT` before
-``run_test`` (run_test clears ConfigDB; the test's build_phase publishes the
-values there).  Every test runs under the DV library's simulated-time watchdog:
-each sequence states a bound from the model's run of its operations
-(:meth:`FrontendBaseTest.send`), and the drain to idle a bound of its own.
+The steps are :class:`~.dv_base_test.BlockTest`'s; the cocotb entry points
+(frontend_cocotb_tests.py) run them.  Every test runs under the DV library's
+simulated-time watchdog: each sequence states a bound from the model's run of
+its operations (:meth:`FrontendBaseTest.send`), and the drain to idle a bound
+of its own.
 """
 
 from __future__ import annotations
 
 from typing import Any, ClassVar
 
-from cocotb.triggers import FallingEdge
-from pyuvm import ConfigDB, uvm_test
-
 from siftqual.dut.dv import watchdog
 from siftqual.model.config import PipelineConfig
 from siftqual.uvm_env.agents.frontend_items import EthOp
-from siftqual.uvm_env.agents.frontend_transport import FrontendSignalTransport
+from siftqual.uvm_env.agents.frontend_transport import open_frontend_transport
 
+from .dv_base_test import BlockTest
 from .frontend_env import FrontendEnv
 from .frontend_errors import ERROR_CLASSES
 from .frontend_sequences import (
@@ -36,37 +34,35 @@ from .frontend_sequences import (
 )
 from .frontend_stimulus import FrontendStimulus, cycles, frames, quiet_cycles
 
-#: Filled by the cocotb entry point: transports, cfg, seed, fault, fault_frame.
-CONTEXT: dict[str, Any] = {}
 
+class FrontendBaseTest(BlockTest):
+    """Stream, wait for idle, read the status; subclasses choose the stream.
 
-class FrontendBaseTest(uvm_test):
-    """Stream, wait for idle, read the status; subclasses choose the stream."""
+    Context: the build's ``W`` and ``H`` (the RTL's defaults, 2048 x 1088, when
+    not given); the ``signal`` transport only."""
 
+    env_type = FrontendEnv
     #: Percent chance of an idle cycle before a frame (the source's seeded gap setting).
     gap_percent: ClassVar[int] = 0
 
-    def build_phase(self) -> None:
-        ctx = CONTEXT
-        self.tp: FrontendSignalTransport = ctx["transports"]
+    @classmethod
+    async def prepare(cls, dut: Any, ctx: dict[str, Any]) -> None:
+        params = ctx["params"]
+        cfg = PipelineConfig(width=int(params.get("W", 2048)), height=int(params.get("H", 1088)))
+        ctx["cfg"] = cfg
+        ctx["transports"] = await open_frontend_transport(dut, cfg, ctx["transport"])
+
+    def configure(self, ctx: dict[str, Any]) -> dict[str, object]:
         self.cfg: PipelineConfig = ctx["cfg"]
-        self.seed = int(ctx.get("seed", 1))
-        db = ConfigDB()
-        db.set(None, "*", "transports", self.tp)
-        db.set(None, "*", "cfg", self.cfg)
-        db.set(None, "*", "seed", self.seed)
-        for key in ("fault", "fault_frame"):
-            if ctx.get(key) is not None:
-                db.set(None, "*", key, ctx[key])
-        self.env = FrontendEnv("env", self)
         self.stim = FrontendStimulus(self.cfg, self.seed)
         self.w, self.h = self.cfg.width, self.cfg.height
+        return {"cfg": self.cfg}
 
     async def send(self, seq: EthOpsSeq) -> None:
         """Drive ``seq`` through the eth agent under a bound scaled to it, until drained."""
         ops = seq.ops()
         bound = watchdog.bound(cycles(self.cfg, ops, self.gap_percent))
-        watchdog.expect(bound, f"{type(self).__name__} {seq.get_name()}: {len(ops)} operations")
+        self.expect(bound, f"{seq.get_name()}: {len(ops)} operations")
         # The receiver can push back (s_tready_o): a stall ends in a window or two, not
         # at the deadline of a long stimulus.
         src = self.tp.eth_source
@@ -85,23 +81,20 @@ class FrontendBaseTest(uvm_test):
         reports it)."""
         quiet = 8 * self.w + 256  # the demosaic's tail is a few rows
         frame = self.w * self.h + 8 * self.w
-        watchdog.expect(watchdog.bound(3 * frame + quiet), f"{type(self).__name__}: drain")
+        self.expect_drain(watchdog.bound(3 * frame + quiet))
         await self.tp.wait_idle(lambda: self.env.predictor.expected, quiet)
 
     async def stream(self) -> None:
         """The stimulus part of run_phase."""
         await self.send(CleanCaptureSeq("clean", self.stim))
 
-    async def run_phase(self) -> None:
-        self.raise_objection()
+    async def start(self) -> None:
         if self.gap_percent:
             self.tp.eth_source.set_gap(self.gap_percent, self.seed + 1)
-        await self.stream()
-        await self.wait_idle()
+
+    async def finish(self) -> None:
         self.tp.status.request()
-        for _ in range(4):  # the monitors publish what the last cycles delivered
-            await FallingEdge(self.tp.dut.clk_i)
-        self.drop_objection()
+        await self.settle()  # the monitors publish what the last cycles delivered
 
 
 class FrontendSmokeTest(FrontendBaseTest):
@@ -216,3 +209,16 @@ class FrontendResetTest(FrontendBaseTest):
         cut = self.tp.bayer.cut_frames
         assert resets == 2, f"{resets} resets performed"
         assert cut == 1, f"{cut} receiver frames cut by the resets (expected the open block's)"
+
+
+#: The front end's pyuvm tests, in the order they run (frontend_cocotb_tests.py).
+TESTS = [
+    FrontendSmokeTest,
+    FrontendErrorClassesTest,
+    FrontendFuzzTest,
+    FrontendFuzzLongTest,
+    FrontendLineRateTest,
+    FrontendPayloadDropTest,
+    FrontendEosTest,
+    FrontendResetTest,
+]

@@ -9,13 +9,13 @@ of back-to-back frames is one pixel per clock without a gap.
 The bench is lockstep: one coroutine, one iteration per clock period; at the
 falling edge of period ``p`` it samples the outputs of period ``p`` and drives
 the inputs of period ``p`` (sampled at the next rising edge).  A stimulus is
-a list of items (:class:`Frame`, :class:`Idle`, :class:`Reset`,
-:class:`Stray`) turned into per-period input lists by :func:`schedule`.
+a list of items (:class:`Frame`, and the pixel bench's ``Idle``, ``Reset`` and
+``Stray``, dut/dv/pixel_bench.py) turned into per-period input lists by
+:func:`schedule`.
 """
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,7 +27,9 @@ from siftqual.camera.capture import builtin_image
 from siftqual.camera.fit import fit_image
 from siftqual.camera.mosaic import mosaic_rggb
 from siftqual.dut.dv import diff
-from siftqual.ground.paths import REPO_ROOT
+from siftqual.dut.dv.pixel_bench import INPUTS as INPUTS
+from siftqual.dut.dv.pixel_bench import Idle, LaneDriver, Lanes, PhotoCache, Reset, Stray
+from siftqual.dut.dv.pixel_bench import gaps as gaps
 from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
 
 #: Cycle model (README "Timing"): output (j, 0) is on the ports this many
@@ -35,8 +37,6 @@ from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
 #: after input (j+2, k+1), (j, W-1) two more after input (j+2, W-1); rows
 #: H-2 and H-1 follow the frame's last input pixel at one pixel per period.
 LAT_COL0 = 6
-#: Inputs the bench drives; idle (0) between pixels.
-INPUTS = ("s_valid_i", "s_data_i", "s_sof_i")
 #: Output fields of a record, after its period.
 FIELDS = ("r", "g", "b", "grey", "sof", "eol", "eof")
 
@@ -56,34 +56,9 @@ class Frame:
 
 
 @dataclass
-class Idle:
-    """``periods`` periods without input."""
-
-    periods: int
-
-
-@dataclass
-class Reset:
-    """``rst_ni`` low for ``periods`` periods (asserted at a falling edge)."""
-
-    periods: int
-
-
-@dataclass
-class Stray:
-    """Pixels without ``s_sof_i`` outside a frame: the block drops them."""
-
-    data: np.ndarray
-
-
-@dataclass
-class Schedule:
+class Schedule(Lanes):
     """Per-period inputs and, per frame, its input periods and where it was cut."""
 
-    valid: list[int]
-    data: list[int]
-    sof: list[int]
-    rst: list[int]
     frames: list[Frame]
     in_periods: list[np.ndarray]  #: (H, W) float, inf for a pixel not sent
     cut: list[float]  #: outputs after this period are not due (inf: none)
@@ -92,59 +67,36 @@ class Schedule:
 
 def schedule(items: list[Any], W: int, H: int, lead: int = 2) -> Schedule:
     """The per-period inputs of ``items``, after ``lead`` idle periods."""
-    valid: list[int] = [0] * lead
-    data: list[int] = [0] * lead
-    sof: list[int] = [0] * lead
-    rst: list[int] = [1] * lead
-    frames: list[Frame] = []
-    inp: list[np.ndarray] = []
-    cut: list[float] = []
-    errs: list[int] = []
+    sch = Schedule(*Lanes.lead(lead), [], [], [], [])
     open_frame: int | None = None  # a frame cut short that the next item ends
-
-    def idle(k: int, in_reset: bool = False) -> None:
-        valid.extend([0] * k)
-        data.extend([0] * k)
-        sof.extend([0] * k)
-        rst.extend([0 if in_reset else 1] * k)
-
     for it in items:
         if isinstance(it, Frame):
             n = W * H if it.n is None else it.n
-            gaps = np.zeros(n, np.int64) if it.gaps is None else np.asarray(it.gaps)[:n]
-            start = len(valid)
-            per = start + np.cumsum(gaps + 1) - 1
+            idle = np.zeros(n, np.int64) if it.gaps is None else np.asarray(it.gaps)[:n]
+            per = sch.periods_of(idle)
             if open_frame is not None:
-                cut[open_frame] = float(per[0])
-                errs.append(int(per[0]) + 1)
-            idle(int(per[-1]) + 1 - start)
-            pix = it.mosaic.ravel()[:n].tolist()
-            for p, v in zip(per.tolist(), pix, strict=True):
-                valid[p], data[p] = 1, int(v)
-            sof[int(per[0])] = 1
+                sch.cut[open_frame] = float(per[0])
+                sch.err_periods.append(int(per[0]) + 1)
+            sch.frame(per, it.mosaic.ravel()[:n].tolist())
             full = np.full(W * H, np.inf)
             full[:n] = per
-            frames.append(it)
-            inp.append(full.reshape(H, W))
-            cut.append(np.inf)
-            open_frame = len(frames) - 1 if n < W * H else None
+            sch.frames.append(it)
+            sch.in_periods.append(full.reshape(H, W))
+            sch.cut.append(np.inf)
+            open_frame = len(sch.frames) - 1 if n < W * H else None
         elif isinstance(it, Idle):
-            idle(it.periods)
+            sch.pad(it.periods)
         elif isinstance(it, Reset):
-            at = len(valid)
-            for f in range(len(frames)):  # outputs of period `at` are sampled before it
-                cut[f] = min(cut[f], float(at))
-            idle(it.periods, in_reset=True)
+            at = len(sch.valid)
+            for f in range(len(sch.frames)):  # outputs of period `at` are sampled before it
+                sch.cut[f] = min(sch.cut[f], float(at))
+            sch.pad(it.periods, rst=0)
             open_frame = None
         elif isinstance(it, Stray):
-            for v in np.asarray(it.data).tolist():
-                valid.append(1)
-                data.append(int(v))
-                sof.append(0)
-                rst.append(1)
+            sch.stray(it.data)
         else:
             raise TypeError(f"unknown stimulus item {it!r}")
-    return Schedule(valid, data, sof, rst, frames, inp, cut, errs)
+    return sch
 
 
 def out_periods(inp: np.ndarray) -> np.ndarray:
@@ -176,8 +128,7 @@ class Result:
 
 async def run(dut: Any, sch: Schedule, drain: int) -> Result:
     """Drive ``sch`` and ``drain`` idle periods after it; every output pixel recorded."""
-    clk, rst = dut.clk_i, dut.rst_ni
-    sv, sd, ss = dut.s_valid_i, dut.s_data_i, dut.s_sof_i
+    clk = dut.clk_i
     mv, err = dut.m_valid_o, dut.err_sof_o
     outs = (dut.m_r_o, dut.m_g_o, dut.m_b_o, dut.m_grey_o, dut.m_sof_o, dut.m_eol_o, dut.m_eof_o)
     recs: list[tuple[int, ...]] = []
@@ -187,24 +138,14 @@ async def run(dut: Any, sch: Schedule, drain: int) -> Result:
     mvh, errh = mv._handle, err._handle
     outh = [o._handle for o in outs]
     errs: list[int] = []
-    n = len(sch.valid)
-    last_v = last_s = 0
-    last_r = 1
-    for p in range(n + drain):
+    driver = LaneDriver(dut, sch)
+    for p in range(len(sch.valid) + drain):
         await FallingEdge(clk)
         if mvh.get_signal_val_long():
             recs.append((p, *(o.get_signal_val_long() for o in outh)))
         if errh.get_signal_val_long():
             errs.append(p)
-        v, s, r = (sch.valid[p], sch.sof[p], sch.rst[p]) if p < n else (0, 0, 1)
-        if r != last_r:
-            rst.value = last_r = r
-        if v != last_v:
-            sv.value = last_v = v
-        if v:
-            sd.value = sch.data[p]
-        if s != last_s:
-            ss.value = last_s = s
+        driver.drive(p)
     return Result(np.array(recs, dtype=np.int64).reshape(-1, 1 + len(FIELDS)), errs)
 
 
@@ -270,13 +211,17 @@ def check_frames(
 PHOTOS = ("astronaut", "coffee", "motorcycle_left", "chelsea", "rocket")
 
 
-def photos_file(W: int, H: int) -> Path:
-    """Where :func:`prepare_photos` keeps the mosaics of :data:`PHOTOS` at W x H."""
-    return REPO_ROOT / "build" / "bayer_dv" / f"photos-{W}x{H}.npz"
-
-
 def _photo(name: str, W: int, H: int) -> np.ndarray:
     return mosaic_rggb(fit_image(builtin_image(name), W, H))
+
+
+#: The mosaics of :data:`PHOTOS`, prepared once per size on the pytest side.
+_CACHE = PhotoCache("bayer_dv", PHOTOS, _photo)
+
+
+def photos_file(W: int, H: int) -> Path:
+    """Where :func:`prepare_photos` keeps the mosaics of :data:`PHOTOS` at W x H."""
+    return _CACHE.file(W, H)
 
 
 def prepare_photos(W: int, H: int) -> None:
@@ -285,23 +230,12 @@ def prepare_photos(W: int, H: int) -> None:
     Decoding the pictures inside the simulator's embedded interpreter takes
     ten times as long as in pytest's; the cocotb side reads this file.
     """
-    path = photos_file(W, H)
-    if path.is_file():
-        return
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(f".{os.getpid()}.npz")
-    np.savez(tmp, **{n: _photo(n, W, H) for n in PHOTOS})
-    tmp.replace(path)
+    _CACHE.prepare(W, H)
 
 
 def photo(name: str, W: int, H: int) -> np.ndarray:
     """The RGGB mosaic of photograph ``name`` fitted to W x H (REQ-CAM-1, REQ-CAM-2)."""
-    path = photos_file(W, H)
-    if path.is_file():
-        with np.load(path) as z:
-            if name in z:
-                return z[name]
-    return _photo(name, W, H)
+    return _CACHE.photo(name, W, H)
 
 
 def corner_frames(W: int, H: int, rng: np.random.Generator) -> list[Frame]:
@@ -340,17 +274,3 @@ def corner_frames(W: int, H: int, rng: np.random.Generator) -> list[Frame]:
     for k in range(2):
         add(rng.integers(0, 256, (H, W)), f"random bytes {k}")
     return out
-
-
-def gaps(n: int, rng: np.random.Generator, p_idle: float, long_every: int = 0) -> np.ndarray:
-    """Idle periods before each of ``n`` pixels: geometric with ``p_idle``, and bursts.
-
-    ``long_every``: about every that many pixels a long gap (up to 3 rows of
-    pixels' worth, so a gap may span a row end or the tail of a frame).
-    """
-    g = rng.geometric(1 - p_idle, n) - 1 if p_idle > 0 else np.zeros(n, np.int64)
-    if long_every:
-        hits = rng.random(n) < 1 / long_every
-        g[hits] += rng.integers(50, 400, int(hits.sum()))
-    g[0] = 0
-    return g.astype(np.int64)

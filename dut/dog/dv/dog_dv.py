@@ -1,10 +1,10 @@
 """dog_pyramid's cocotb bench: the stimulus, the monitor of the 24 layer streams, the images.
 
-REQ-DOG-1..5, REQ-SYS-2.  The bench is lockstep like dut/bayer/dv/bayer_dv.py:
-at the falling edge of period ``p`` it samples the outputs of period ``p``
-and drives the inputs of period ``p``.  A stimulus is a list of items
-(:class:`Frame`, :class:`Idle`, :class:`Reset`, :class:`Stray`) turned into
-per-period inputs by :func:`schedule`, which also classifies every frame:
+REQ-DOG-1..5, REQ-SYS-2.  The bench is the pixel bench of dut/dv/pixel_bench.py,
+as bayer_demosaic's: at the falling edge of period ``p`` it samples the
+outputs of period ``p`` and drives the inputs of period ``p``.  A stimulus is a
+list of items (:class:`Frame`, and the pixel bench's ``Idle``, ``Reset`` and
+``Stray``) turned into per-period inputs by :func:`schedule`, which also classifies every frame:
 complete, abandoned by an early ``s_sof_i`` (cut, or silent when cut within
 its first ``R_INIT`` rows: nothing was computed) or the last before a reset.
 The monitor (:func:`run`) works at transaction level: it reads the packed
@@ -15,7 +15,6 @@ where a valid is set; dog_check.py decodes and checks the records.
 from __future__ import annotations
 
 import itertools
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -23,14 +22,15 @@ from typing import Any
 import numpy as np
 from cocotb.triggers import FallingEdge
 
-from siftqual.ground.paths import REPO_ROOT
+from siftqual.dut.dv.pixel_bench import INPUTS as INPUTS
+from siftqual.dut.dv.pixel_bench import Idle, LaneDriver, Lanes, PhotoCache, Reset, Stray
+from siftqual.dut.dv.pixel_bench import gaps as gaps
 
 N_OCT, N_GAUSS = 4, 6
 STREAMS = [(k, i) for k in range(N_OCT) for i in range(N_GAUSS)]
 GW, DW = 12, 13
 #: K_init's radius: a frame cut within its first R_INIT rows computes nothing.
 R_INIT = 3
-INPUTS = ("s_valid_i", "s_data_i", "s_sof_i")
 #: Frame kinds (the module docstring; dog_check.assign says what each may deliver).
 COMPLETE, CUT, SILENT, RESET = "complete", "cut", "silent", "reset"
 
@@ -43,27 +43,6 @@ class Frame:
     label: str
     gaps: np.ndarray | None = None
     n: int | None = None
-
-
-@dataclass
-class Idle:
-    """``periods`` periods without input."""
-
-    periods: int
-
-
-@dataclass
-class Reset:
-    """``rst_ni`` low for ``periods`` periods (asserted after a falling edge's sample)."""
-
-    periods: int
-
-
-@dataclass
-class Stray:
-    """Pixels without ``s_sof_i`` while no frame is open: the block drops them."""
-
-    data: np.ndarray
 
 
 @dataclass
@@ -80,13 +59,9 @@ class Sent:
 
 
 @dataclass
-class Schedule:
+class Schedule(Lanes):
     """Per-period inputs, the frames sent, the reset periods, the periods err_sof_o is due."""
 
-    valid: list[int]
-    data: list[int]
-    sof: list[int]
-    rst: list[int]
     sent: list[Sent]
     resets: list[int]  #: the last period sampled before each reset
     err_periods: list[int]
@@ -102,33 +77,22 @@ def schedule(
     output is out by then), or the segments could not be assigned.
     """
     settle = 32 * W + 1000 if settle is None else settle
-    sch = Schedule([0] * lead, [0] * lead, [0] * lead, [1] * lead, [], [], [])
+    sch = Schedule(*Lanes.lead(lead), [], [], [])
     open_frame: Sent | None = None  # its last pixel has not come
-
-    def pad(k: int, rst: int = 1) -> None:
-        sch.valid.extend([0] * k)
-        sch.data.extend([0] * k)
-        sch.sof.extend([0] * k)
-        sch.rst.extend([rst] * k)
-
     for it in items:
         if isinstance(it, Frame):
             n = W * H if it.n is None else it.n
-            gaps = np.zeros(n, np.int64) if it.gaps is None else np.asarray(it.gaps)[:n]
-            start = len(sch.valid)
-            per = start + np.cumsum(gaps + 1) - 1
+            idle = np.zeros(n, np.int64) if it.gaps is None else np.asarray(it.gaps)[:n]
+            per = sch.periods_of(idle)
             if open_frame is not None:
                 open_frame.kind = SILENT if open_frame.n <= R_INIT * W else CUT
                 sch.err_periods.append(int(per[0]) + 1)
-            pad(int(per[-1]) + 1 - start)
-            for p, v in zip(per.tolist(), it.grey.ravel()[:n].tolist(), strict=True):
-                sch.valid[p], sch.data[p] = 1, int(v)
-            sch.sof[int(per[0])] = 1
-            s = Sent(it, n, int(per[0]), int(per[-1]), len(sch.resets), gapless=not gaps.any())
+            sch.frame(per, it.grey.ravel()[:n].tolist())
+            s = Sent(it, n, int(per[0]), int(per[-1]), len(sch.resets), gapless=not idle.any())
             sch.sent.append(s)
             open_frame = s if n < W * H else None
         elif isinstance(it, Idle):
-            pad(it.periods)
+            sch.pad(it.periods)
         elif isinstance(it, Reset):
             at = len(sch.valid)
             epoch = [s for s in sch.sent if s.epoch == len(sch.resets)]
@@ -138,16 +102,12 @@ def schedule(
                 if s.kind in (COMPLETE, CUT) and at - s.last < settle:
                     raise ValueError(f"{s.frame.label}: its output may be cut by the reset")
             sch.resets.append(at)
-            pad(it.periods, rst=0)
+            sch.pad(it.periods, rst=0)
             open_frame = None
         elif isinstance(it, Stray):
             if open_frame is not None:
                 raise ValueError("stray pixels while a frame is open would be its pixels")
-            for v in np.asarray(it.data).tolist():
-                sch.valid.append(1)
-                sch.data.append(int(v))
-                sch.sof.append(0)
-                sch.rst.append(1)
+            sch.stray(it.data)
         else:
             raise TypeError(f"unknown stimulus item {it!r}")
     if open_frame is not None:
@@ -174,19 +134,15 @@ class Raw:
 
 async def run(dut: Any, sch: Schedule, quiet: int) -> Raw:
     """Drive ``sch``, then run until no valid for ``quiet`` periods; the monitor's records."""
-    clk, rst = dut.clk_i, dut.rst_ni
-    sv, sd, ss = dut.s_valid_i, dut.s_data_i, dut.s_sof_i
-    edge = FallingEdge(clk)
+    edge = FallingEdge(dut.clk_i)
     # Through the GPI handles: the public ``.value`` builds a LogicArray on
     # every read (see bayer_dv.run); the wide vectors are read as bit strings.
     mv, err = dut.m_valid_o._handle, dut.err_sof_o._handle
     mg, md = dut.m_gauss_o._handle, dut.m_dog_o._handle
     mr, mc = dut.m_row_o._handle, dut.m_col_o._handle
-    svh, sdh, ssh = sv._handle, sd._handle, ss._handle
+    driver = LaneDriver(dut, sch)
     raw = Raw()
     n = len(sch.valid)
-    last_v = last_s = 0
-    last_r = 1
     p = idle = 0
     while p < n or idle < quiet:
         await edge
@@ -203,18 +159,7 @@ async def run(dut: Any, sch: Schedule, quiet: int) -> Raw:
             idle += 1
         if err.get_signal_val_long():
             raw.err_periods.append(p)
-        iv, isof, ir = (sch.valid[p], sch.sof[p], sch.rst[p]) if p < n else (0, 0, 1)
-        if ir != last_r:
-            rst.value = last_r = ir
-        # Deposits at once (action 0): nothing reads the inputs before the next rising edge.
-        if iv != last_v:
-            svh.set_signal_val_int(0, iv)
-            last_v = iv
-        if iv:
-            sdh.set_signal_val_int(0, sch.data[p])
-        if isof != last_s:
-            ssh.set_signal_val_int(0, isof)
-            last_s = isof
+        driver.drive(p)
         p += 1
     raw.end = p
     return raw
@@ -228,7 +173,7 @@ PHOTOS = ("astronaut", "coffee", "chelsea", "rocket", "motorcycle_left")
 
 def photos_file(W: int, H: int) -> Path:
     """Where :func:`prepare_photos` keeps the grey photographs at W x H."""
-    return REPO_ROOT / "build" / "dog_dv" / f"photos-{W}x{H}.npz"
+    return _CACHE.file(W, H)
 
 
 def grey_photo(name: str, W: int, H: int) -> np.ndarray:
@@ -245,25 +190,18 @@ def grey_photo(name: str, W: int, H: int) -> np.ndarray:
     return rgb_to_grey(demosaic_rggb(mosaic_rggb(rgb)))
 
 
+#: The grey photographs of :data:`PHOTOS`, prepared once per size on the pytest side.
+_CACHE = PhotoCache("dog_dv", PHOTOS, grey_photo)
+
+
 def prepare_photos(W: int, H: int) -> None:
     """Make :data:`PHOTOS` grey once, on the pytest side (slow in the simulator's interpreter)."""
-    path = photos_file(W, H)
-    if path.is_file():
-        return
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(f".{os.getpid()}.npz")
-    np.savez(tmp, **{n: grey_photo(n, W, H) for n in PHOTOS})
-    tmp.replace(path)
+    _CACHE.prepare(W, H)
 
 
 def photo(name: str, W: int, H: int) -> np.ndarray:
     """Grey photograph ``name`` at W x H, from :func:`prepare_photos`'s file when there."""
-    path = photos_file(W, H)
-    if path.is_file():
-        with np.load(path) as z:
-            if name in z:
-                return z[name]
-    return grey_photo(name, W, H)
+    return _CACHE.photo(name, W, H)
 
 
 def border_rows(n: int) -> list[int]:
@@ -312,13 +250,3 @@ def pattern_frames(W: int, H: int, rng: np.random.Generator) -> list[Frame]:
     out += impulse_frames(W, H)
     add(rng.integers(0, 256, (H, W)), "random bytes")
     return out
-
-
-def gaps(n: int, rng: np.random.Generator, p_idle: float, long_every: int = 0) -> np.ndarray:
-    """Idle periods before each of ``n`` pixels: geometric (a share ``p_idle`` idle), and bursts."""
-    g = rng.geometric(1 - p_idle, n) - 1 if p_idle > 0 else np.zeros(n, np.int64)
-    if long_every:
-        hits = rng.random(n) < 1 / long_every
-        g[hits] += rng.integers(50, 400, int(hits.sum()))
-    g[0] = 0
-    return g.astype(np.int64)

@@ -10,58 +10,49 @@ with its parent.
 
 from __future__ import annotations
 
-import hashlib
 import struct
-import subprocess
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 
-from siftqual.dut.match.dv.match_harness import verilate
-from siftqual.ground.cocotb_build import build_lock
-from siftqual.ground.errors import SiftqualError
-from siftqual.ground.lifeline import die_with_parent
-from siftqual.ground.paths import REPO_ROOT
-from siftqual.ground.sources import cpp_sources, digest, sources
-from siftqual.ground.toolchain import verilator_version
+from siftqual.dut.dv import cpp_harness
 from siftqual.model.types import RxCounters
 
 HARNESS_CORE = "siftqual:frontend:harness"
 TOP_CORE = "siftqual:frontend:top"
-BUILD_ROOT = REPO_ROOT / "build" / "harness"
+BUILD_ROOT = cpp_harness.BUILD_ROOT
 #: The REQ-RX counters in the order of the harness's 'C' record (RxCounters').
 COUNTER_NAMES = tuple(RxCounters.__dataclass_fields__)
 
 
 @dataclass
-class Stimulus:
+class Stimulus(cpp_harness.OpFile):
     """Ops of one harness run, in order (the configuration registers first)."""
 
+    MAGIC: ClassVar[bytes] = b"SQETH001"
     udp_port: int = 20202
     max_payload: int = 8964
     ops: list[bytes] = field(default_factory=list)
 
+    def header(self) -> bytes:
+        return struct.pack("<II", self.udp_port, self.max_payload)
+
     def frame(self, eth: bytes, mac_error: bool = False) -> None:
         """One Ethernet frame, at one byte per clock while the receiver is ready."""
-        self.ops.append(struct.pack("<BBI", 1, int(mac_error), len(eth)) + bytes(eth))
+        self.op(1, "BI", int(mac_error), len(eth), payload=bytes(eth))
 
     def idle(self, cycles: int) -> None:
-        self.ops.append(struct.pack("<BI", 2, cycles))
+        self.op(2, "I", cycles)
 
     def eos(self) -> None:
         """The end-of-stream strobe (REQ-RX-17)."""
-        self.ops.append(b"\x03")
+        self.op(3)
 
     def reset(self, cycles: int = 4) -> None:
-        self.ops.append(struct.pack("<BI", 4, cycles))
-
-    def write(self, path: Path) -> None:
-        with open(path, "wb") as f:
-            f.write(b"SQETH001" + struct.pack("<II", self.udp_port, self.max_payload))
-            f.writelines(self.ops)
-            f.write(b"\x00")
+        self.op(4, "I", cycles)
 
 
 @dataclass
@@ -92,81 +83,46 @@ class Result:
 
 def build(width: int, height: int, num_bufs: int = 2) -> Path:
     """The harness binary for a ``width`` x ``height`` build, built once and cached."""
-    srcs = sources(TOP_CORE)
-    (cpp,) = cpp_sources(HARNESS_CORE)
-    h = hashlib.sha256()
-    h.update(digest(HARNESS_CORE).encode())
-    h.update(f"{width}x{height}/{num_bufs}/{verilator_version()}".encode())
-    out = BUILD_ROOT / f"frontend-{h.hexdigest()[:16]}"
-    exe = out / "Vfrontend_top_tb"
-    with build_lock(out):
-        if not exe.is_file():
-            out.mkdir(parents=True, exist_ok=True)
-            verilate(
-                out,
-                exe.name,
-                [*srcs, cpp],
-                parameters=[("W", width), ("H", height), ("NumBufs", num_bufs)],
-                what="frontend_top",
-                cflags=[f"-DSQ_W={width}", f"-DSQ_H={height}"],
-                top="frontend_top",
-            )
-    return exe
+    return cpp_harness.sized_build(
+        HARNESS_CORE,
+        TOP_CORE,
+        "frontend_top",
+        width,
+        height,
+        "frontend-",
+        parameters=[("NumBufs", num_bufs)],
+    )
 
 
 def run(exe: Path, stim: Stimulus, work: Path, max_cycles: int) -> Result:
     """Run the harness on ``stim`` (at most ``max_cycles``: the watchdog); results parsed."""
-    work.mkdir(parents=True, exist_ok=True)
-    sp, rp = work / "stimulus.bin", work / "result.bin"
-    stim.write(sp)
-    r = subprocess.run(
-        [str(exe), str(sp), str(rp), str(max_cycles)],
-        capture_output=True,
-        text=True,
-        check=False,
-        preexec_fn=die_with_parent,
-    )
-    if r.returncode not in (0, 3):
-        raise SiftqualError(f"front-end harness failed ({r.returncode}): {r.stderr.strip()[-500:]}")
-    return parse_result(rp.read_bytes())
+    return parse_result(cpp_harness.run(exe, stim, work, max_cycles, "front-end harness"))
 
 
-def _frame(data: bytes, i: int, bytes_per_px: int) -> tuple[Frame, int]:
-    fc, bid, flags, sof, eof, n = struct.unpack_from("<HHHQQI", data, i)
-    i += struct.calcsize("<HHHQQI")
-    px = np.frombuffer(data, np.uint8, n * bytes_per_px, i)
+def _frame(rec: cpp_harness.Records, bytes_per_px: int) -> Frame:
+    fc, bid, flags, sof, eof, n = rec.unpack("HHHQQI")
+    px = rec.array(np.uint8, n * bytes_per_px)
     if bytes_per_px > 1:
         px = px.reshape(n, bytes_per_px)
-    return Frame(fc, bid, flags, sof, eof, px), i + n * bytes_per_px
+    return Frame(fc, bid, flags, sof, eof, px)
 
 
 def parse_result(data: bytes) -> Result:
     """Decode a result file."""
-    if data[:8] != b"SQFRE001":
-        raise SiftqualError("not a front-end harness result file")
-    w, h = struct.unpack_from("<II", data, 8)
+    rec = cpp_harness.Records(data, b"SQFRE001", "front-end harness")
+    w, h = rec.unpack("II")
     res = Result(w, h, [], [], {}, 0, 0, False)
-    i = 16
-    while i < len(data):
-        tag, i = data[i : i + 1], i + 1
+    for tag in rec.tags():
         if tag in (b"B", b"F"):
-            fr, i = _frame(data, i, 1 if tag == b"B" else 4)
-            (res.bayer if tag == b"B" else res.rgb).append(fr)
+            (res.bayer if tag == b"B" else res.rgb).append(_frame(rec, 1 if tag == b"B" else 4))
         elif tag == b"C":
-            vals = struct.unpack_from(f"<{len(COUNTER_NAMES)}I", data, i)
+            vals = rec.unpack(f"{len(COUNTER_NAMES)}I")
             res.counters = dict(zip(COUNTER_NAMES, vals, strict=True))
-            i += 4 * len(COUNTER_NAMES)
-        elif tag in (b"Q", b"T", b"X"):
-            (v,) = struct.unpack_from("<Q", data, i)
-            i += 8
-            if tag == b"Q":
-                res.tready_low_cycles = v
-            elif tag == b"T":
-                res.total_cycles = v
-            else:
-                res.timed_out = v != 0
+        elif tag == b"Q":
+            res.tready_low_cycles = rec.u64()
         else:
-            raise SiftqualError(f"corrupt front-end harness result at byte {i - 1}")
+            raise rec.corrupt()
+    res.total_cycles, res.timed_out = rec.total_cycles, rec.timed_out
     return res
 
 

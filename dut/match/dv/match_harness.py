@@ -9,25 +9,21 @@ header sq_stimulus.h), the parameters and the Verilator version.
 
 from __future__ import annotations
 
-import hashlib
-import os
 import struct
-import subprocess
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
-from siftqual.ground.cocotb_build import build_lock
+from siftqual.dut.dv import cpp_harness
+
+# The one Verilator command of every C++ harness is the DV library's; fault_injection
+# and the benches find it here too.
+from siftqual.dut.dv.cpp_harness import verilate as verilate
+from siftqual.dut.dv.cpp_harness import verilator_command as verilator_command
 from siftqual.ground.errors import SiftqualError
-from siftqual.ground.paths import REPO_ROOT
 from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, config_writes
-from siftqual.ground.sources import MATCH_TOP, cpp_sources, digest, include_dirs, sources
-from siftqual.ground.toolchain import (
-    PARAM_CHECK_ARGS,
-    verilator_env,
-    verilator_executable,
-    verilator_version,
-)
+from siftqual.ground.sources import MATCH_TOP, cpp_sources, include_dirs, sources
 from siftqual.ground.variants import parameters
 from siftqual.model.config import PipelineConfig
 from siftqual.model.match_core import Beat, beat_data
@@ -38,7 +34,7 @@ HARNESS_CORE = "siftqual:match:harness"
 (HARNESS,) = cpp_sources(HARNESS_CORE)
 (STIMULUS_DIR,) = include_dirs(HARNESS_CORE)
 STIMULUS_HEADER = STIMULUS_DIR / "sq_stimulus.h"
-BUILD_ROOT = REPO_ROOT / "build" / "harness"
+BUILD_ROOT = cpp_harness.BUILD_ROOT
 
 
 def rtl_sources() -> list[Path]:
@@ -47,34 +43,29 @@ def rtl_sources() -> list[Path]:
 
 
 @dataclass
-class Stimulus:
+class Stimulus(cpp_harness.OpFile):
     """Ops of one harness run, in order."""
 
+    MAGIC: ClassVar[bytes] = b"SQSTIM02"
     seed: int = 1
     stall_percent: int = 0
     ops: list[bytes] = field(default_factory=list)
 
+    def header(self) -> bytes:
+        return struct.pack("<II", self.seed, self.stall_percent)
+
     def reg_write(self, addr: int, value: int) -> None:
         # Values wider than the field are the core's to saturate: clip to 32 bits only.
-        self.ops.append(struct.pack("<BBI", 1, addr, value & 0xFFFFFFFF))
+        self.op(1, "BI", addr, value & 0xFFFFFFFF)
 
     def beat(self, beat: Beat) -> None:
-        self.ops.append(
-            struct.pack("<BBH", 2, int(beat.kind), beat.score)
-            + beat_data(beat).to_bytes(225, "big")
-        )
+        self.op(2, "BH", int(beat.kind), beat.score, payload=beat_data(beat).to_bytes(225, "big"))
 
     def idle(self, cycles: int) -> None:
-        self.ops.append(struct.pack("<BI", 3, cycles))
+        self.op(3, "I", cycles)
 
     def reset(self, cycles: int = 4) -> None:
-        self.ops.append(struct.pack("<BI", 4, cycles))
-
-    def write(self, path: Path) -> None:
-        with open(path, "wb") as f:
-            f.write(b"SQSTIM02" + struct.pack("<II", self.seed, self.stall_percent))
-            f.writelines(self.ops)
-            f.write(b"\x00")
+        self.op(4, "I", cycles)
 
 
 @dataclass
@@ -106,151 +97,42 @@ def hw_variant(variant: str) -> int:
 def build(limit_max: int = 4096, ways: int = 1, variant: str = "base") -> Path:
     """The harness binary for these parameters and variant, built once and cached."""
     extra = parameters(variant)
-    sources = rtl_sources()
-    if not any(p.name == "match_top.sv" for p in sources):
+    if not any(p.name == "match_top.sv" for p in rtl_sources()):
         raise SiftqualError("dut/match/rtl/match_top.sv is missing: the RTL is not built yet")
-    h = hashlib.sha256()
-    h.update(digest(HARNESS_CORE).encode())
-    h.update(f"{limit_max}/{ways}/{verilator_version()}".encode())
-    if extra:  # the base variant keeps its old cache key
-        h.update(repr(sorted(extra.items())).encode())
-    out = BUILD_ROOT / h.hexdigest()[:16]
-    exe = out / "Vmatch_top_tb"
-    with build_lock(out):  # another process may be building the same harness
-        if not exe.is_file():
-            _verilate(out, sources, limit_max, ways, extra)
-    return exe
-
-
-def _verilate(
-    out: Path, sources: list[Path], limit_max: int, ways: int, extra: dict[str, int] | None = None
-) -> None:
-    out.mkdir(parents=True, exist_ok=True)
-    verilate(
-        out,
-        "Vmatch_top_tb",
-        [*sources, HARNESS],
-        parameters=[("LimitMax", limit_max), ("P", ways), *(extra or {}).items()],
-        what="match_top",
+    return cpp_harness.cached_build(
+        HARNESS_CORE,
+        MATCH_TOP,
+        "match_top",
+        f"{limit_max}/{ways}",
+        [("LimitMax", limit_max), ("P", ways), *extra.items()],
+        # The base variant keeps its old cache key.
+        extra=repr(sorted(extra.items())) if extra else "",
     )
-
-
-def verilator_command(
-    out: Path,
-    exe_name: str,
-    files: Iterable[Path],
-    parameters: Iterable[tuple[str, object]] = (),
-    flags: Sequence[str] = (),
-    top: str = "match_top",
-    cflags: Sequence[str] = (),
-) -> list[str]:
-    """The Verilator command line of a C++ harness of ``top`` (``match_top``).
-
-    One for both harnesses (this module's and fault_injection/simulator.py's),
-    so they are built with the same optimisation and X handling: ``flags``
-    (e.g. ``--assert``) go after ``-O3``, ``parameters`` become ``-G``
-    overrides in their order, ``files`` (control files, RTL, the harness
-    .cpp) come last, the executable is ``out / exe_name``, and the folder of
-    :data:`STIMULUS_HEADER` is on the C++ include path, with ``cflags``
-    (e.g. ``-DSQ_W=128``) after it.  frontend_top's harness
-    (dut/frontend/dv/frontend_harness.py) is built by the same command.
-    """
-    return [
-        str(verilator_executable()),
-        "--cc",
-        "--exe",
-        "--build",
-        "-O3",
-        *flags,
-        "--x-assign",
-        "fast",
-        "--x-initial",
-        "fast",
-        *PARAM_CHECK_ARGS,
-        "--top-module",
-        top,
-        *(f"-G{k}={v}" for k, v in parameters),
-        "-Mdir",
-        str(out),
-        "-o",
-        exe_name,
-        "-j",
-        str(os.cpu_count() or 2),
-        "-CFLAGS",
-        "-O2",
-        "-CFLAGS",
-        f"-I{STIMULUS_DIR}",
-        *(a for c in cflags for a in ("-CFLAGS", c)),
-        *map(str, files),
-    ]
-
-
-def verilate(
-    out: Path,
-    exe_name: str,
-    files: Iterable[Path],
-    parameters: Iterable[tuple[str, object]] = (),
-    flags: Sequence[str] = (),
-    what: str = "match_top",
-    cflags: Sequence[str] = (),
-    top: str = "match_top",
-) -> None:
-    """Build :func:`verilator_command`'s harness; a failed build raises with its last lines.
-
-    ``what`` names the build in the message ("Verilator build of WHAT failed").
-    """
-    cmd = verilator_command(out, exe_name, files, parameters, flags, top, cflags)
-    r = subprocess.run(cmd, env=verilator_env(), capture_output=True, text=True, check=False)
-    if r.returncode != 0 or not (out / exe_name).is_file():
-        tail = (r.stderr or r.stdout).strip().splitlines()[-20:]
-        raise SiftqualError(f"Verilator build of {what} failed:\n" + "\n".join(tail))
 
 
 def run(exe: Path, stim: Stimulus, work: Path, max_cycles: int = 4_000_000_000) -> HarnessResult:
     """Run the harness on ``stim``; results parsed."""
-    work.mkdir(parents=True, exist_ok=True)
-    sp, rp = work / "stimulus.bin", work / "result.bin"
-    stim.write(sp)
-    r = subprocess.run(
-        [str(exe), str(sp), str(rp), str(max_cycles)], capture_output=True, text=True, check=False
-    )
-    if r.returncode not in (0, 3):
-        raise SiftqualError(f"harness failed ({r.returncode}): {r.stderr.strip()[-500:]}")
-    return parse_result(rp.read_bytes())
+    return parse_result(cpp_harness.run(exe, stim, work, max_cycles, lifeline=False))
 
 
 def parse_result(data: bytes) -> HarnessResult:
     """Decode a result file."""
-    if data[:8] != b"SQRES001":
-        raise SiftqualError("not a harness result file")
-    packets: list[bytes] = []
-    sofs: list[int] = []
-    ends: list[int] = []
-    regs: dict[int, int] = {}
-    total, timed_out = 0, False
-    i = 8
-    while i < len(data):
-        tag = data[i : i + 1]
-        i += 1
+    rec = cpp_harness.Records(data, b"SQRES001")
+    res = HarnessResult([], [], [], {}, 0, False)
+    for tag in rec.tags():
         if tag == b"P":
-            (n,) = struct.unpack_from("<I", data, i)
-            packets.append(data[i + 4 : i + 4 + n])
-            i += 4 + n
-        elif tag in (b"S", b"E", b"T", b"X"):
-            (v,) = struct.unpack_from("<Q", data, i)
-            i += 8
-            {b"S": sofs, b"E": ends}.get(tag, []).append(v)
-            if tag == b"T":
-                total = v
-            elif tag == b"X":
-                timed_out = v != 0
+            res.packets.append(rec.raw(rec.u32()))
+        elif tag == b"S":
+            res.sof_cycles.append(rec.u64())
+        elif tag == b"E":
+            res.frame_end_cycles.append(rec.u64())
         elif tag == b"R":
-            addr, v = struct.unpack_from("<BI", data, i)
-            regs[addr] = v
-            i += 5
+            addr, v = rec.unpack("BI")
+            res.registers[addr] = v
         else:
-            raise SiftqualError(f"corrupt harness result at byte {i - 1}")
-    return HarnessResult(packets, sofs, ends, regs, total, timed_out)
+            raise rec.corrupt()
+    res.total_cycles, res.timed_out = rec.total_cycles, rec.timed_out
+    return res
 
 
 def stimulus_for(

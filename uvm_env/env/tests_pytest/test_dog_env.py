@@ -10,11 +10,9 @@ simulator run of them all.
 
 from __future__ import annotations
 
-import functools
-
 import pytest
 
-from siftqual.uvm_env.env.dog_runner import SMALL, Result, run
+from siftqual.uvm_env.env.runner import SMALL, run_once
 
 #: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
 pytestmark = pytest.mark.sim
@@ -29,21 +27,9 @@ TESTS = [
 ]
 
 
-# Cached per process: an xdist worker may set module fixtures up more than once.
-@functools.cache
-def _run_all() -> Result:
-    return run(TESTS, SMALL, seed=5, tag="env")
-
-
-@pytest.fixture(scope="module")
-def results() -> Result:
-    """One simulator run of every test (one build, one start-up)."""
-    return _run_all()
-
-
 @pytest.mark.parametrize("test", TESTS)
-def test_pyuvm_test_passes(results: Result, test: str) -> None:
+def test_pyuvm_test_passes(test: str) -> None:
     """REQ-DOG-1..6, REQ-SYS-2, REQ-KPS-3: the pyuvm test passes, every layer of every
     complete frame equal to the model's and nothing else delivered."""
-    assert results.tests == len(TESTS), results.log[-3000:]
-    assert test not in results.failures, results.failures[test]
+    # One simulator run of every test (one build, one start-up), the first time.
+    run_once("dog", TESTS, SMALL, seed=5).assert_passed(test, len(TESTS))

@@ -23,15 +23,15 @@ from siftqual.dut.dog.dv.dog_harness import N_GAUSS, N_OCTAVES, LayerFrame, Orde
 from siftqual.model.pyramid import build_pyramid
 from siftqual.uvm_env.agents.dog_items import ErrSofItem, ExpectedPyramidItem, LayerFrameItem
 from siftqual.uvm_env.env.dog_predictor import ABANDONED, COMPLETE, MAY_CUT, EpochInputs
-from siftqual.uvm_env.env.dog_runner import SMALL, Result, run
 from siftqual.uvm_env.env.dog_scoreboard import compare_epoch
+from siftqual.uvm_env.env.runner import SMALL, Result, run
 
 W, H = SMALL["W"], SMALL["H"]
 
 
 def _run(test: str, fault: str) -> Result:
     env = {"SIFTQUAL_UVM_FAULT": fault, "SIFTQUAL_UVM_FAULT_FRAME": "1"}
-    return run([test], SMALL, seed=3, env=env, tag=f"fault-{fault}")
+    return run("dog", [test], SMALL, seed=3, env=env, tag=f"fault-{fault}")
 
 
 @pytest.mark.sim
@@ -63,12 +63,7 @@ def _run(test: str, fault: str) -> Result:
 )
 def test_fault_is_reported(test: str, fault: str, expected: list[str]) -> None:
     """REQ-DOG-1..6: each injected discrepancy fails the test with its first mismatch."""
-    res = _run(test, fault)
-    assert (res.tests, res.failed) == (1, 1), f"{fault} was not reported as a failure"
-    msg = res.failures[test]
-    assert "DogScoreboard: first mismatch: " in msg, msg[:800]
-    for text in expected:
-        assert text in msg, f"{fault}: {text!r} not in {msg[:800]}"
+    _run(test, fault).assert_reported(test, fault, "DogScoreboard: first mismatch: ", expected)
 
 
 # ---- the comparison alone, on layer frames made from the model ---------------------

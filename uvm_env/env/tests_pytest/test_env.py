@@ -6,14 +6,13 @@ Ethernet frame bit-exact against MatchCore and every status counter equal."""
 
 from __future__ import annotations
 
-import functools
 import json
 import os
 from pathlib import Path
 
 import pytest
 
-from siftqual.uvm_env.env.runner import Result, build_dir_for, run
+from siftqual.uvm_env.env.runner import Result, build_dir_for, run_once
 
 #: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
 pytestmark = pytest.mark.sim
@@ -40,18 +39,11 @@ TRANSPORTS = os.environ.get("SIFTQUAL_UVM_TRANSPORTS", "signal,fast").split(",")
 @pytest.fixture(scope="module", params=TRANSPORTS)
 def results(request: pytest.FixtureRequest) -> tuple[Result, Path, str]:
     """One simulator run of every test per transport (one build, one start-up)."""
-    return _run_all(str(request.param))
-
-
-# Cached per process: an xdist worker tears module and session fixtures down
-# whenever its queue runs dry (nextitem None) and sets them up again for its
-# next batch; the cache keeps the expensive run to one per worker.
-@functools.cache
-def _run_all(transport: str) -> tuple[Result, Path, str]:
-    cov = build_dir_for(PARAMS) / f"coverage-{transport}-{{test}}.json"
+    transport = str(request.param)
+    cov = build_dir_for("match", PARAMS) / f"coverage-{transport}-{{test}}.json"
     env = {"SIFTQUAL_UVM_COVERAGE": str(cov)}
     tests = TESTS + (SIGNAL_ONLY if transport == "signal" else [])
-    return run(tests, PARAMS, seed=7, env=env, tag="env", transport=transport), cov, transport
+    return run_once("match", tests, PARAMS, seed=7, env=env, transport=transport), cov, transport
 
 
 @pytest.mark.parametrize("test", TESTS + SIGNAL_ONLY)
@@ -59,10 +51,7 @@ def test_pyuvm_test_passes(results: tuple[Result, Path, str], test: str) -> None
     res, _, transport = results
     if test in SIGNAL_ONLY and transport != "signal":
         pytest.skip(f"{test} times the input cycle by cycle: signal transport only")
-    assert res.tests == len(TESTS) + (len(SIGNAL_ONLY) if transport == "signal" else 0), res.log[
-        -3000:
-    ]
-    assert test not in res.failures, res.failures[test]
+    res.assert_passed(test, len(TESTS) + (len(SIGNAL_ONLY) if transport == "signal" else 0))
 
 
 def test_coverage_summary(results: tuple[Result, Path, str]) -> None:

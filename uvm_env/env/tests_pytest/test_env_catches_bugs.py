@@ -21,7 +21,7 @@ TEST = "RandomStreamTest"
 
 def _run(fault: str = "", test: str = TEST) -> Result:
     env = {"SIFTQUAL_UVM_FAULT": fault, "SIFTQUAL_UVM_FAULT_FRAME": "2"}
-    return run([test], PARAMS, seed=3, env=env, tag=f"fault-{fault or 'none'}")
+    return run("match", [test], PARAMS, seed=3, env=env, tag=f"fault-{fault or 'none'}")
 
 
 def test_clean_run_passes() -> None:
@@ -43,9 +43,4 @@ def test_clean_run_passes() -> None:
 )
 def test_fault_is_reported(fault: str, expected: list[str]) -> None:
     test = "CornerCasesTest" if fault == "wrong_threshold" else TEST
-    res = _run(fault, test)
-    assert (res.tests, res.failed) == (1, 1), f"{fault} was not reported as a failure"
-    msg = res.failures[test]
-    assert "FrameScoreboard" in msg, msg
-    for text in expected:
-        assert text in msg, f"{fault}: {text!r} not in {msg[:800]}"
+    _run(fault, test).assert_reported(test, fault, "FrameScoreboard", expected)

@@ -8,11 +8,9 @@ end-of-stream position and resets in mid-packet.  One simulator run of them all.
 
 from __future__ import annotations
 
-import functools
-
 import pytest
 
-from siftqual.uvm_env.env.frontend_runner import SMALL, Result, run
+from siftqual.uvm_env.env.runner import SMALL, run_once
 
 #: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
 pytestmark = pytest.mark.sim
@@ -28,21 +26,9 @@ TESTS = [
 ]
 
 
-# Cached per process: an xdist worker may set module fixtures up more than once.
-@functools.cache
-def _run_all() -> Result:
-    return run(TESTS, SMALL, seed=5, tag="env")
-
-
-@pytest.fixture(scope="module")
-def results() -> Result:
-    """One simulator run of every test (one build, one start-up)."""
-    return _run_all()
-
-
 @pytest.mark.parametrize("test", TESTS)
-def test_pyuvm_test_passes(results: Result, test: str) -> None:
+def test_pyuvm_test_passes(test: str) -> None:
     """REQ-RX-1..19, REQ-BAYER-1..5, REQ-GREY-1: the pyuvm test passes, every frame of
     both stages and every counter equal to the model's."""
-    assert results.tests == len(TESTS), results.log[-3000:]
-    assert test not in results.failures, results.failures[test]
+    # One simulator run of every test (one build, one start-up), the first time.
+    run_once("frontend", TESTS, SMALL, seed=5).assert_passed(test, len(TESTS))

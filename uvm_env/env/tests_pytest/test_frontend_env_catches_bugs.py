@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import pytest
 
-from siftqual.uvm_env.env.frontend_runner import SMALL, Result, run
+from siftqual.uvm_env.env.runner import SMALL, Result, run
 
 #: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
 pytestmark = pytest.mark.sim
@@ -20,7 +20,7 @@ TEST = "FrontendSmokeTest"
 
 def _run(fault: str) -> Result:
     env = {"SIFTQUAL_UVM_FAULT": fault, "SIFTQUAL_UVM_FAULT_FRAME": "2"}
-    return run([TEST], SMALL, seed=3, env=env, tag=f"fault-{fault}")
+    return run("frontend", [TEST], SMALL, seed=3, env=env, tag=f"fault-{fault}")
 
 
 @pytest.mark.parametrize(
@@ -35,9 +35,4 @@ def _run(fault: str) -> Result:
     ],
 )
 def test_fault_is_reported(fault: str, expected: list[str]) -> None:
-    res = _run(fault)
-    assert (res.tests, res.failed) == (1, 1), f"{fault} was not reported as a failure"
-    msg = res.failures[TEST]
-    assert "FrontendScoreboard" in msg, msg
-    for text in expected:
-        assert text in msg, f"{fault}: {text!r} not in {msg[:800]}"
+    _run(fault).assert_reported(TEST, fault, "FrontendScoreboard", expected)

@@ -9,7 +9,12 @@ from siftqual.model.match_core import Kind, MatchCore
 from siftqual.model.tx import Transmitter
 from siftqual.model.types import TxFrame
 from siftqual.uvm_env.agents.items import EthFrameItem
-from siftqual.uvm_env.env.stimulus import MALFORMED_ERRORS, SMALL, corner_frames, malformed_frames
+from siftqual.uvm_env.env.match_stimulus import (
+    MALFORMED_ERRORS,
+    SMALL,
+    corner_frames,
+    malformed_frames,
+)
 
 
 def test_eth_item_view_decodes_a_core_packet() -> None:

@@ -1,4 +1,4 @@
-"""Sequences: keypoint streams (frames of beats) and register programming/reading."""
+"""Sequences of match_top: keypoint streams (frames of beats) and register programming/reading."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from siftqual.model.config import PipelineConfig
 from siftqual.model.match_core import CORE_COUNTERS
 from siftqual.uvm_env.agents.items import KpFrameItem, RegItem
 
-from .stimulus import Frames
+from .match_stimulus import Frames
 
 #: REQ-REG-1 addresses of the counters, in MatchCore.counters order (REQ-STAT-1).
 COUNTER_ADDRS = {name: REG[COUNTER_REGS[name]] for name in CORE_COUNTERS}

@@ -1,4 +1,4 @@
-"""Predictor: MatchCore fed with the beats the kp_stream monitor saw and the
+"""Predictor of match_top: MatchCore fed with the beats the kp_stream monitor saw and the
 register writes the reg monitor saw.
 
 Publishes every expected Ethernet frame on ``ap`` (image frame and packet index
@@ -20,19 +20,13 @@ from siftqual.ground.regmap import CONFIG_REGS, REG, REGISTERS, config_values, c
 from siftqual.model.config import PipelineConfig
 from siftqual.model.match_core import Kind, MatchCore
 from siftqual.model.tx import Transmitter
+from siftqual.uvm_env.agents.dv_base_agent import cfg_get
 from siftqual.uvm_env.agents.items import EthFrameItem, KpBeatItem, RegItem
 
 #: REQ-REG-1 addresses of the saturating configuration registers and the value each sets.
 _SCALAR = {REG[n]: REGISTERS[n].fields[0].model_name for n in CONFIG_REGS if REGISTERS[n].write_sat}
 #: The configuration registers (RW, REQ-REG-2: sampled at the next SOF), address order.
 CONFIG_ADDRS = tuple(REG[n] for n in CONFIG_REGS)
-
-
-def _get(comp: object, key: str, default: object) -> object:
-    try:
-        return ConfigDB().get(comp, "", key)
-    except Exception:  # UVMConfigItemNotFound: the default applies
-        return default
 
 
 def config_from_registers(base: PipelineConfig, regs: dict[int, int]) -> PipelineConfig:
@@ -67,10 +61,10 @@ class MatchPredictor(uvm_subscriber):
         self.reg_export = self.reg_in.analysis_export
         cfg: PipelineConfig = ConfigDB().get(self, "", "cfg")
         self.base = cfg
-        self.wrong = _get(self, "fault", "") == "wrong_threshold"
-        self.limit_max = int(_get(self, "limit_max", 4096))  # type: ignore[arg-type]
+        self.wrong = cfg_get(self, "fault", "") == "wrong_threshold"
+        self.limit_max = int(cfg_get(self, "limit_max", 4096))  # type: ignore[arg-type]
         #: {Ecc, Tmr} of the build under test (REQ-HARD-7 HW_VARIANT).
-        self.hw_variant = int(_get(self, "hw_variant", 0))  # type: ignore[arg-type]
+        self.hw_variant = int(cfg_get(self, "hw_variant", 0))  # type: ignore[arg-type]
         self.core = MatchCore(self._model_cfg(cfg), feature_limit_max=self.limit_max)
         # The test's own programming is already in the model; counted again per write.
         self.core.counters["stat_cfg_clamped"] = 0

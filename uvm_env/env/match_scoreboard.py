@@ -1,19 +1,19 @@
-"""Scoreboards: every output Ethernet frame bit-exact (REQ-TX-1..9) and the status
-counters (REQ-STAT-1, REQ-REG-1), compared and failed in check_phase.
+"""Scoreboards of match_top: every output Ethernet frame bit-exact (REQ-TX-1..9) and the
+status counters (REQ-STAT-1, REQ-REG-1), compared and failed in check_phase.
 
 The first mismatch is reported with the Ethernet frame number, the image frame,
 the packet within it, the byte offset and the field (tx_fields), expected and
-actual; missing and extra frames are reported with their count."""
+actual; missing and extra frames are reported with their count (the base's
+:func:`~.dv_base_scoreboard.first_in_order`)."""
 
 from __future__ import annotations
-
-from pyuvm import uvm_component, uvm_tlm_analysis_fifo
 
 from siftqual.model.match_core import MatchCore
 from siftqual.model.tx_fields import describe_byte
 from siftqual.uvm_env.agents.items import EthFrameItem, RegItem
 
-from .sequences import (
+from .dv_base_scoreboard import BlockScoreboard, first_in_order
+from .match_sequences import (
     COUNTER_ADDRS,
     HARDENED_ADDRS,
     HW_VARIANT_ADDR,
@@ -21,15 +21,6 @@ from .sequences import (
     ID_VALUE,
     SCRUB_PASSES_ADDR,
 )
-
-
-def _drain(fifo: uvm_tlm_analysis_fifo) -> list:
-    out = []
-    while True:
-        ok, item = fifo.try_get()
-        if not ok:
-            return out
-        out.append(item)
 
 
 def frame_difference(exp: EthFrameItem, got: EthFrameItem) -> str | None:
@@ -49,56 +40,44 @@ def frame_difference(exp: EthFrameItem, got: EthFrameItem) -> str | None:
     )
 
 
-class FrameScoreboard(uvm_component):
+class FrameScoreboard(BlockScoreboard):
     """Expected frames from the predictor, actual ones from the eth monitor, in order."""
 
-    def build_phase(self) -> None:
-        self.exp_fifo = uvm_tlm_analysis_fifo("exp_fifo", self)
-        self.act_fifo = uvm_tlm_analysis_fifo("act_fifo", self)
-        self.exp_export = self.exp_fifo.analysis_export
-        self.act_export = self.act_fifo.analysis_export
-        self.compared = 0
-        self.errors: list[str] = []
+    block = "match"
+    compares = ("matches", "tx_packets")
+    inputs = ("exp", "act")
 
-    def check_phase(self) -> None:
-        exp: list[EthFrameItem] = _drain(self.exp_fifo)
-        act: list[EthFrameItem] = _drain(self.act_fifo)
-        for e, a in zip(exp, act, strict=False):
-            diff = frame_difference(e, a)
-            if diff is not None:
-                self.errors.append(f"first mismatch: {diff}")
-                break
-            self.compared += 1
-        if len(act) < len(exp):
-            m = exp[len(act)]
-            self.errors.append(
-                f"missing Ethernet frames: {len(exp) - len(act)} of {len(exp)} never arrived "
-                f"(first: image frame {m.frame_index}, packet {m.packet_index})"
-            )
-        elif len(act) > len(exp):
-            self.errors.append(
-                f"extra Ethernet frames: {len(act) - len(exp)} beyond the {len(exp)} expected"
-            )
-        if self.errors:
-            for msg in self.errors:
-                self.logger.error(msg)
-            raise AssertionError("FrameScoreboard: " + "; ".join(self.errors))
-        self.logger.info(f"FrameScoreboard: {self.compared} Ethernet frames bit-exact")
+    def compare(self, got: dict[str, list]) -> list[str]:
+        exp: list[EthFrameItem] = got["exp"]
+        errors, self.compared = first_in_order(
+            exp,
+            got["act"],
+            frame_difference,
+            "Ethernet frames",
+            lambda m: f"image frame {m.frame_index}, packet {m.packet_index}",
+        )
+        return errors
+
+    def summary(self) -> str:
+        return f"{self.compared} Ethernet frames bit-exact"
 
 
-class StatusScoreboard(uvm_component):
+class StatusScoreboard(BlockScoreboard):
     """The last value read from each counter register against MatchCore.counters."""
 
+    block = "match"
+    compares = ("registers",)
+    inputs = ("reg",)
+
     def build_phase(self) -> None:
-        self.reg_fifo = uvm_tlm_analysis_fifo("reg_fifo", self)
-        self.reg_export = self.reg_fifo.analysis_export
+        super().build_phase()
         self.core: MatchCore | None = None  # set by the env: the predictor's model
         #: {Ecc, Tmr} of the build (REQ-HARD-7 HW_VARIANT), set by the env.
         self.hw_variant = 0
 
-    def check_phase(self) -> None:
+    def compare(self, got: dict[str, list]) -> list[str]:
         last: dict[int, int] = {}
-        for it in _drain(self.reg_fifo):
+        for it in got["reg"]:
             it: RegItem
             if not it.write:
                 last[it.addr] = it.value
@@ -115,12 +94,11 @@ class StatusScoreboard(uvm_component):
                     f"counter {name} (0x{addr:02x}): expected {self.core.counters[name]}, "
                     f"actual {last[addr]}"
                 )
-        errors += self._hardened(last)
-        if errors:
-            for msg in errors:
-                self.logger.error(msg)
-            raise AssertionError("StatusScoreboard: " + "; ".join(errors))
-        self.logger.info(f"StatusScoreboard: counters equal {self.core.counters}")
+        return errors + self._hardened(last)
+
+    def summary(self) -> str:
+        assert self.core is not None
+        return f"counters equal {self.core.counters}"
 
     def _hardened(self, last: dict[int, int]) -> list[str]:
         """REQ-REG-1, REQ-HARD-7: HW_VARIANT is the build's {Ecc, Tmr}; the ECC and TMR
