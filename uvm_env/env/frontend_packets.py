@@ -16,7 +16,9 @@ import numpy as np
 
 from siftqual.camera.camera import CAMERA_IP, CAMERA_MAC, CAMERA_PORT, DUT_IP, DUT_MAC
 from siftqual.model.config import PipelineConfig
-from siftqual.net.checksum import internet_checksum
+from siftqual.net.edit import fix_ip_checksum as fix_ip_checksum  # the case tables edit frames
+from siftqual.net.edit import poke as poke
+from siftqual.net.edit import u16 as u16
 from siftqual.net.packets import (
     ETHERTYPE_IPV4,
     GVSP_PAYLOAD,
@@ -64,27 +66,6 @@ def udp(
         payload,
         pad,
     ).pack(udp_checksum_on=checksum)
-
-
-def fix_ip_checksum(frame: bytes) -> bytes:
-    """The frame with its IPv4 header checksum recomputed over 4*IHL bytes."""
-    f = bytearray(frame)
-    hl = 4 * (f[14] & 0x0F)
-    f[24:26] = b"\x00\x00"
-    f[24:26] = internet_checksum(bytes(f[14 : 14 + hl])).to_bytes(2, "big")
-    return bytes(f)
-
-
-def poke(frame: bytes, offset: int, value: bytes, fix_ip: bool = True) -> bytes:
-    """The frame with ``value`` at ``offset`` (the IPv4 checksum made valid again)."""
-    f = bytearray(frame)
-    f[offset : offset + len(value)] = value
-    return fix_ip_checksum(bytes(f)) if fix_ip else bytes(f)
-
-
-def u16(v: int) -> bytes:
-    """Big-endian u16."""
-    return (v & 0xFFFF).to_bytes(2, "big")
 
 
 def with_options(frame: bytes, words: int, rng: np.random.Generator) -> bytes:

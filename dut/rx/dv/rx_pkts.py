@@ -15,7 +15,9 @@ import struct
 
 from siftqual.camera.camera import CAMERA_IP, CAMERA_MAC, CAMERA_PORT, DUT_IP, DUT_MAC
 from siftqual.model.config import PipelineConfig
-from siftqual.net.checksum import internet_checksum
+from siftqual.net.edit import fix_ip_checksum as fix_ip_checksum  # the case tables edit frames
+from siftqual.net.edit import poke as poke
+from siftqual.net.edit import u16 as u16
 from siftqual.net.packets import (
     ETHERTYPE_IPV4,
     IP_FLAG_DF,
@@ -91,27 +93,6 @@ def gvsp(status: int, block_id: int, fmt_byte: int, packet_id: int, rest: bytes)
     """A GVSP header with every field raw (EI bit, any format), then ``rest``."""
     hdr = struct.pack(">HHBBH", status, block_id, fmt_byte, packet_id >> 16, packet_id & 0xFFFF)
     return hdr + rest
-
-
-def fix_ip_checksum(frame: bytes) -> bytes:
-    """The frame with its IPv4 header checksum recomputed over 4*IHL bytes."""
-    f = bytearray(frame)
-    hl = 4 * (f[14] & 0x0F)
-    f[24:26] = b"\x00\x00"
-    f[24:26] = internet_checksum(bytes(f[14 : 14 + hl])).to_bytes(2, "big")
-    return bytes(f)
-
-
-def poke(frame: bytes, offset: int, value: bytes, fix_ip: bool = True) -> bytes:
-    """The frame with ``value`` written at ``offset`` (the IP checksum fixed again)."""
-    f = bytearray(frame)
-    f[offset : offset + len(value)] = value
-    return fix_ip_checksum(bytes(f)) if fix_ip else bytes(f)
-
-
-def u16(v: int) -> bytes:
-    """Big-endian u16."""
-    return v.to_bytes(2, "big")
 
 
 def arp() -> bytes:
