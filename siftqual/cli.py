@@ -183,10 +183,9 @@ def cmd_qualify(args: argparse.Namespace) -> int:
 
 def cmd_bench(args: argparse.Namespace) -> int:
     """Quality and speed benchmarks, side by side."""
-    from siftqual.bench.run import SECTIONS
     from siftqual.bench.run import main as bench_main
 
-    bench_main(args.out, full=not args.quick, sections=args.only or SECTIONS)
+    bench_main(args.out, full=not args.quick, sections=args.only)
     return 0
 
 

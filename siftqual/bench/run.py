@@ -47,9 +47,11 @@ def block_sections() -> dict[str, ModuleType]:
     return {n: plugins[n] for n in order}
 
 
-#: Parts of the benchmark, in run order: each block with a bench plugin between the
-#: model's speed and the environment's.
-SECTIONS = (*MODEL_SECTIONS, *block_sections(), *TAIL_SECTIONS)
+def section_names() -> tuple[str, ...]:
+    """Parts of the benchmark, in run order: each block with a bench plugin between the
+    model's speed and the environment's (read when asked: the blocks are those of the
+    environment at the time, SIFTQUAL_BLOCK_PATH included)."""
+    return (*MODEL_SECTIONS, *block_sections(), *TAIL_SECTIONS)
 
 
 def _git_revision() -> str | None:
@@ -106,10 +108,10 @@ def run_quality(full: bool = True) -> quality_table.QualitySummary:
     return quality_table.summarise(pairs + stereo)
 
 
-#: The title each section prints before it runs (none for quality's own table).
+#: The title each section but the blocks' prints before it runs (none for quality's
+#: own table); a block's is its bench plugin's TITLE.
 TITLES = {
     "speed": "",
-    **{n: f"\n{m.TITLE}" for n, m in block_sections().items()},
     "env": "\nVerification environment vs plain Verilator C++ harness (same DUT, same stimulus):",
     "fault_injection": (
         "\nFault injection (2048x1088, 490 features, LimitMax 512, SBU over every bit, 2 jobs):"
@@ -119,9 +121,11 @@ TITLES = {
 
 @contextmanager
 def _timed(elapsed: dict[str, float], name: str) -> Iterator[None]:
-    """Time one section into ``elapsed[name]``, its :data:`TITLES` entry printed first."""
-    if name in TITLES:
-        print(TITLES[name], flush=True)
+    """Time one section into ``elapsed[name]``, its title printed first."""
+    plugins = block_sections()
+    title = f"\n{plugins[name].TITLE}" if name in plugins else TITLES.get(name)
+    if title is not None:
+        print(title, flush=True)
     t0 = time.perf_counter()
     try:
         yield
@@ -129,16 +133,20 @@ def _timed(elapsed: dict[str, float], name: str) -> Iterator[None]:
         elapsed[name] = time.perf_counter() - t0
 
 
-def main(out_dir: Path, full: bool = True, sections: Sequence[str] = SECTIONS) -> dict[str, object]:
+def main(
+    out_dir: Path, full: bool = True, sections: Sequence[str] | None = None
+) -> dict[str, object]:
     """Run the benchmark, print the tables, write ``out_dir/bench.json``; return its content.
 
     ``full=False`` is the quick version: a handful of small pairs per set
     (plus the stereo pair) and three timing repetitions.  ``sections``
     picks what to run (the others are null in the JSON).
     """
-    unknown = set(sections) - set(SECTIONS)
+    known = section_names()
+    sections = known if sections is None else tuple(sections)
+    unknown = set(sections) - set(known)
     if unknown:
-        raise ValueError(f"unknown bench sections {sorted(unknown)}; known: {SECTIONS}")
+        raise ValueError(f"unknown bench sections {sorted(unknown)}; known: {known}")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     reps = FULL_REPS if full else QUICK_REPS
@@ -213,6 +221,6 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--out", type=Path, default=Path("build/bench"))
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--only", nargs="+", choices=SECTIONS, default=list(SECTIONS))
+    ap.add_argument("--only", nargs="+", choices=section_names())
     a = ap.parse_args()
     main(a.out, full=not a.quick, sections=a.only)
