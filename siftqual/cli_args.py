@@ -5,6 +5,7 @@ blocks' ``sim`` plugins)."""
 from __future__ import annotations
 
 import argparse
+import sys
 
 from siftqual.ground.errors import SiftqualError
 from siftqual.model.config import PipelineConfig
@@ -68,3 +69,13 @@ def capture_size(args: argparse.Namespace, packets: list[bytes]) -> tuple[int, i
             f"{args.pcap}: no BayerRG8 image leader on UDP port {port}; give --size WxH"
         )
     return found
+
+
+def sim_verdict(difference: str | None, what: str) -> int:
+    """The end of ``siftqual sim``: the first difference from the model on stderr and
+    exit status 1, or that the RTL's ``what`` equals the model's and 0."""
+    if difference:
+        print(f"siftqual: sim: RTL differs from the model: {difference}", file=sys.stderr)
+        return 1
+    print(f"RTL output identical to the model ({what})")
+    return 0

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -230,8 +229,6 @@ def run(args: argparse.Namespace) -> int:
         f"{o.frames} frame(s), {o.matches} matches, {o.packets} packets, "
         f"{mean:.0f} cycles/frame mean, {o.total_cycles} cycles"
     )
-    if o.difference:
-        print(f"siftqual: sim: RTL differs from the model: {o.difference}", file=sys.stderr)
-        return 1
-    print("RTL output identical to the model (packets and status registers)")
-    return 0
+    from siftqual.cli_args import sim_verdict
+
+    return sim_verdict(o.difference, "packets and status registers")

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -157,7 +156,7 @@ def accepts(path: Path) -> bool:
 def run(args: argparse.Namespace) -> int:
     """``siftqual sim CAPTURE``: the RTL front end (receiver, demosaic, grey; the pyramid
     too with ``--dump-stages``) on a GVSP capture, compared with the model."""
-    from siftqual.cli_args import capture_size, config
+    from siftqual.cli_args import capture_size, config, sim_verdict
     from siftqual.net.pcap import read_frames
 
     args.pcap = args.keypoints
@@ -180,11 +179,7 @@ def run(args: argparse.Namespace) -> int:
             f"{pm:.0f} cycles/frame mean ({pm / (w * h):.3f} x W*H), "
             f"latency {p.latency.get((0, 5), 0)} cycles to G[0][5]"
         )
-    if c.difference:
-        print(f"siftqual: sim: RTL differs from the model: {c.difference}", file=sys.stderr)
-        return 1
     what = "frames, RGB, grey and receiver counters"
     if c.pyramid is not None:
         what += "; every Gaussian and DoG layer of every octave"
-    print(f"RTL output identical to the model ({what})")
-    return 0
+    return sim_verdict(c.difference, what)
