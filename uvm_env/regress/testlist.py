@@ -9,6 +9,7 @@ shows that one entry as an error.
 
 from __future__ import annotations
 
+import ast
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -133,21 +134,39 @@ def _param_sets(where: str, value: Any) -> tuple[dict[str, int], ...]:
     return tuple(sets)
 
 
+def _sources_of(path: Path) -> str:
+    """The text of a cocotb module and of the sibling modules it imports relatively
+    (``from . import x``, ``from .x import y``): an entry module made by
+    ``entry_points`` lists test classes defined beside it."""
+    text = path.read_text()
+    tree = ast.parse(text, str(path))
+    parts = [text]
+    for node in tree.body:
+        if isinstance(node, ast.ImportFrom) and node.level == 1:
+            names = [node.module] if node.module else [a.name for a in node.names]
+            for name in names:
+                sibling = path.parent / f"{name.split('.')[0]}.py"
+                if sibling.is_file():
+                    parts.append(sibling.read_text())
+    return "\n".join(parts)
+
+
 def _missing(test_dir: Path, module: str, testcases: tuple[str, ...]) -> str | None:
     """Why the module or a testcase is absent, or None when all are there."""
     # A dotted module (a package's, for its relative imports) is checked by its
-    # last part; importing it here would need the simulator.
+    # last part; importing it here would need the simulator.  A testcase is an
+    # async function or a test class of the module or of a sibling it imports.
     path = test_dir / f"{module.rsplit('.', 1)[-1]}.py"
     if not path.is_file():
         return f"cocotb test module {path} not found"
-    text = path.read_text()
+    text = _sources_of(path)
     absent = [
         tc
         for tc in testcases
         if not re.search(rf"^\s*(async\s+def|class)\s+{re.escape(tc)}\b", text, re.M)
     ]
     if absent:
-        return f"testcase(s) {', '.join(absent)} not found in {path}"
+        return f"testcase(s) {', '.join(absent)} not found in {path} or its siblings"
     return None
 
 

@@ -278,6 +278,24 @@ def test_missing_module_fails_that_entry_only(tmp_path: Path) -> None:
     assert JUnitXml.fromfile(str(out / "junit.xml")).errors == 1
 
 
+def test_testcases_are_found_through_the_entry_modules_siblings(tmp_path: Path) -> None:
+    """An entry module made by entry_points lists test classes of its siblings: their
+    names are found there, and a misspelt one is still that entry's error."""
+    path = tmp_path / "tl.yaml"
+    entry = (
+        "  - {{name: {n}, module: siftqual.uvm_env.env.dog_cocotb_tests, test_dir: uvm_env/env,"
+        " toplevel: dog_pyramid, sources: [dog/rtl/dog_pyramid.sv], testcases: [{tc}]}}\n"
+    )
+    path.write_text(
+        "tests:\n"
+        + entry.format(n="good", tc="DogSmokeTest")
+        + entry.format(n="bad", tc="DogSmokTest")
+    )
+    good, bad = testlist.load(path)
+    assert good.error is None
+    assert bad.error and "DogSmokTest" in bad.error
+
+
 def test_timeout_kills_the_job(smoke: tuple[int, Path], tmp_path: Path) -> None:
     # Reuses the smoke profile's kp_filter build; half a second is far below its run time.
     path = tmp_path / "tl.yaml"
