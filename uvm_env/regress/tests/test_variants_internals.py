@@ -115,7 +115,10 @@ def test_scheduled_on_its_variants_with_their_parameters(variant: str, shape: di
     # The block smoke entries run on base only (their hardened twins are nightly), and
     # so do the front end's and the pyramid's (they have no Tmr or Ecc parameter).
     unc = [] if shape["Ecc"] else ["top_uncorrectable"]
-    assert left_out == ["kp_filter", "engine", *unc, "uvm_frontend_smoke", "uvm_dog_smoke"]
+    # (in testlist order: the blocks' fragments come in block order)
+    assert sorted(left_out) == sorted(
+        ["kp_filter", "engine", *unc, "uvm_frontend_smoke", "uvm_dog_smoke"]
+    )
 
 
 def test_not_scheduled_on_base() -> None:
@@ -131,7 +134,8 @@ def test_not_scheduled_on_base() -> None:
         nightly = opt.profile == "nightly"
         ways = [f"{u}_ways" for u in upsets] if nightly else []
         twins = ["kp_filter_hardened", "engine_hardened"] if nightly else []
-        assert [e.name for e in runner.not_scheduled(entries, opt)] == twins + upsets + ways
+        left_out = [e.name for e in runner.not_scheduled(entries, opt)]
+        assert sorted(left_out) == sorted(twins + upsets + ways)
     # The other smoke entries are untouched by the new one.
     base, _ = runner.select(entries, runner.Options(profile="smoke"))
     assert {j.entry.name for j in base} == {
