@@ -125,3 +125,14 @@ def disc_offsets(radius: int) -> tuple[np.ndarray, np.ndarray]:
     dy, dx = np.meshgrid(d, d, indexing="ij")
     inside = dy * dy + dx * dx <= radius * radius
     return dy[inside].astype(np.int64), dx[inside].astype(np.int64)
+
+
+#: Engine budget (dut/sift/README.md, "The credit rule"): orientation and
+#: descriptor engines per octave, the cycles an engine spends on a keypoint
+#: beyond its samples, the share of an octave row's cycles the engines compute
+#: in (eighths: the rest is for window copies), and the credit's depth in rows
+#: of refill.
+DEFAULT_ENGINES = (12, 8, 4, 2)
+ENGINE_FIXED_CYCLES = 512
+COPY_SHARE_Q3 = 7
+BUDGET_DEPTH_ROWS = 4
