@@ -69,10 +69,11 @@ def load_beats(keypoints: Path, frames: Path | None, rows: int) -> list[Beat]:
             meta = [(f, int(v[0].get("block_id", 0)), 0) for f, v in sorted(by_frame.items())]
         beats: list[Beat] = []
         for frame, block_id, flags in meta:
-            beats.append(Beat.sof(frame, block_id, flags, rows))
+            # As the pipeline's detector sends it: the flags on EOF only (REQ-KPS-4).
+            beats.append(Beat.sof(frame, block_id, 0, rows))
             for kp in sorted(by_frame.get(frame, []), key=lambda k: int(k["index"])):
                 beats.append(Beat.kp(bytes(from_hex(kp["record"])), int(kp["score"])))
-            beats.append(Beat.eof())
+            beats.append(Beat.eof(flags))
     except (KeyError, TypeError, ValueError) as exc:
         raise SiftqualError(f"{keypoints}: malformed keypoint or frame line ({exc})") from exc
     if not beats:

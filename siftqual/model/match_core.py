@@ -2,9 +2,10 @@
 
 This is the predictor of ``match_top`` (dut/match): REQ-KPS-1..3 framing and
 its error repair around the matcher (REQ-MATCH) and the transmitter
-(REQ-TX), with the REQ-STAT counters the core's registers expose
-(REQ-REG-1).  It works on decoded records, so a stream read from
-``keypoints.jsonl`` or produced by a test feeds it directly.
+(REQ-TX), the frame's flags taken from SOF and EOF (REQ-KPS-4), with the
+REQ-STAT counters the core's registers expose (REQ-REG-1).  It works on
+decoded records, so a stream read from ``keypoints.jsonl`` or produced by a
+test feeds it directly.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import numpy as np
 from .config import FEATURE_LIMIT_MAX, PipelineConfig
 from .constants import SCORE_BITS
 from .matcher import OVER_LIMIT, SUPPRESSED, Matcher
-from .record import RECORD_BYTES, unpack
+from .record import RECORD_BYTES, mark_flagged, unpack
 from .tx import Transmitter
 from .types import TxFrame
 
@@ -55,14 +56,14 @@ class Kind(IntEnum):
 
 @dataclass(frozen=True)
 class Beat:
-    """One beat: a record for KP, frame metadata for SOF."""
+    """One beat: a record for KP, frame metadata for SOF, the late flags for EOF."""
 
     kind: Kind
     record: bytes = b""  #: 225 bytes, MSB first (REQ-REC-2), KP only
     score: int = 0  #: |v| (12 bits), KP only
     frame_count: int = 0  #: SOF only
     block_id: int = 0  #: SOF only
-    flags: int = 0  #: SOF only
+    flags: int = 0  #: SOF: the flags known at the frame's start; EOF: its final flags
     rows: int = 0  #: the frame's rows H (12 bits; 0: one band), SOF only
 
     @staticmethod
@@ -79,8 +80,8 @@ class Beat:
         return Beat(Kind.KP, record=rec, score=int(score))
 
     @staticmethod
-    def eof() -> Beat:
-        return Beat(Kind.EOF)
+    def eof(flags: int = 0) -> Beat:
+        return Beat(Kind.EOF, flags=flags)
 
 
 @dataclass
@@ -95,13 +96,18 @@ class CoreFrame:
     d2: np.ndarray
     admitted: list[tuple[int, int]]  #: (beat index in the frame, slot) per bank write
     inputs: np.ndarray  #: (N, 225) the records of the frame's KP beats, in order
+    #: (S, 225) the bank's records at EOF in slot order, as the detector sent them
+    #: (tx.records are these as sent: bit 1798 OR-ed with the flags, REQ-KPS-4)
+    stored: np.ndarray
+    sof_flags: int = 0  #: the frame's SOF flags
+    eof_flags: int = 0  #: its EOF's (0 when a SOF closed it, REQ-KPS-2); tx.flags is the OR
 
 
 @dataclass
 class _Open:
     frame_count: int
     block_id: int
-    flags: int
+    flags: int  #: the SOF's
     rows: int
     records: list[bytes] = field(default_factory=list)
     scores: list[int] = field(default_factory=list)
@@ -136,13 +142,13 @@ class MatchCore:
         if beat.kind == Kind.SOF:
             if self._open is not None:  # REQ-KPS-2: a SOF closes the open frame
                 self._count("kp_stream_errors")
-                out = self._close()
+                out = self._close(0)  # with its SOF's flags: the new SOF's are the new frame's
             self._open = _Open(beat.frame_count, beat.block_id, beat.flags, beat.rows)
         elif beat.kind == Kind.KP and self._open is not None:
             self._open.records.append(beat.record)
             self._open.scores.append(beat.score)
         elif beat.kind == Kind.EOF and self._open is not None:
-            out = self._close()
+            out = self._close(beat.flags)
         else:  # KP or EOF outside a frame, or the reserved kind
             self._count("kp_stream_errors")
         return out
@@ -154,10 +160,13 @@ class MatchCore:
             out.extend(self.feed(b))
         return out
 
-    def _close(self) -> list[bytes]:
+    def _close(self, eof_flags: int) -> list[bytes]:
+        """Close the open frame; its flags are SOF | EOF (REQ-KPS-4), which the
+        matcher's decisions never read."""
         fr = self._open
         assert fr is not None
         self._open = None
+        flags = (fr.flags | eof_flags) & 0xFFFF
         n = len(fr.records)
         recs = (
             np.frombuffer(b"".join(fr.records), dtype=np.uint8).reshape(n, RECORD_BYTES)
@@ -167,11 +176,12 @@ class MatchCore:
         dec = unpack(recs)
         score = np.array(fr.scores, np.int64)
         fm = self.matcher.frame(dec.x, dec.y, score, fr.rows, dec.desc, dec.second)
+        stored = recs[fm.stored_idx]
         tx = TxFrame(
             frame_count=fr.frame_count,
             block_id=fr.block_id,
-            flags=fr.flags,
-            records=recs[fm.stored_idx],
+            flags=flags,
+            records=mark_flagged(stored, flags),
             matches=fm.matches,
             kp_in=n,
             kp_suppressed=int((fm.fate == SUPPRESSED).sum()),
@@ -187,7 +197,21 @@ class MatchCore:
         self._count("frames_out")
         self._count("tx_packets", len(packets))
         self._count("tx_bytes", sum(len(p) for p in packets))
-        self.frames.append(CoreFrame(tx, packets, fm.fate, fm.d1, fm.j1, fm.d2, fm.admitted, recs))
+        self.frames.append(
+            CoreFrame(
+                tx,
+                packets,
+                fm.fate,
+                fm.d1,
+                fm.j1,
+                fm.d2,
+                fm.admitted,
+                recs,
+                stored,
+                fr.flags & 0xFFFF,
+                eof_flags & 0xFFFF,
+            )
+        )
         return packets
 
 
@@ -201,10 +225,18 @@ def sof_data(frame_count: int, block_id: int, flags: int, rows: int = 0) -> int:
     )
 
 
+def eof_data(flags: int) -> int:
+    """The 1800-bit data word of an EOF beat in the RTL: the frame's final flags in
+    bits 15..0, where SOF has its own (REQ-KPS-4, dut/match/README.md)."""
+    return flags & 0xFFFF
+
+
 def beat_data(beat: Beat) -> int:
     """The 1800-bit ``kp_data_i`` word of a beat as an integer (bit 0 = LSB)."""
     if beat.kind == Kind.KP:
         return int.from_bytes(beat.record, "big")
     if beat.kind == Kind.SOF:
         return sof_data(beat.frame_count, beat.block_id, beat.flags, beat.rows)
+    if beat.kind == Kind.EOF:
+        return eof_data(beat.flags)
     return 0

@@ -20,7 +20,7 @@ from .keypoints import Detections, detect
 from .match_core import Beat
 from .matcher import OVER_LIMIT, SUPPRESSED, FrameMatch, Matcher
 from .pyramid import Octave, build_pyramid
-from .record import pack
+from .record import mark_flagged, pack
 from .types import RxFrame, TxFrame
 
 
@@ -34,18 +34,24 @@ class FrameResult:
     det: Detections  #: the keypoint stream in order (REQ-KP-6), second orientations included
     theta_k: np.ndarray  #: per keypoint (REQ-ORI-4, REQ-ORI-5)
     desc: np.ndarray  #: (N, 136) uint16 per keypoint (REQ-DESC-4)
-    records: np.ndarray  #: (N, 225) uint8 per keypoint (REQ-REC)
+    #: (N, 225) uint8 per keypoint as the detector streams them (REQ-REC): bit 1798
+    #: is 0, the flags are final only at the frame's end (REQ-KPS-4)
+    records: np.ndarray
     match: FrameMatch  #: matcher decisions (REQ-MATCH)
-    tx: TxFrame  #: what goes to the transmitter (REQ-TX-1)
+    #: what goes to the transmitter (REQ-TX-1): the flags of SOF | EOF and the
+    #: stored records with bit 1798 set when they are non-zero (REQ-KPS-4)
+    tx: TxFrame
     octaves: list[Octave] | None = field(default=None, repr=False)
 
     def beats(self) -> list[Beat]:
-        """The frame as the detector streams it to the matcher (REQ-KPS-1): SOF with
-        the sensor's rows, one KP per detection with its score, EOF."""
+        """The frame as the detector streams it to the matcher (REQ-KPS-1, REQ-KPS-4):
+        SOF with the sensor's rows and flags 0 (the front end's flags are final only
+        with the frame's last pixel), one KP per detection with its score, EOF with
+        the frame's flags."""
         rx = self.rx
         kps = (Beat.kp(r, int(s)) for r, s in zip(self.records, self.det.score, strict=True))
         rows = int(self.grey.shape[0])
-        return [Beat.sof(rx.frame_count, rx.block_id, rx.flags, rows), *kps, Beat.eof()]
+        return [Beat.sof(rx.frame_count, rx.block_id, 0, rows), *kps, Beat.eof(rx.flags)]
 
     @property
     def kp_detected(self) -> list[int]:
@@ -112,14 +118,16 @@ class FramePipeline:
                 f"frame is {w}x{h}, pipeline built for {self.cfg.width}x{self.cfg.height}"
             )
         rgb, grey, octaves, det, theta, desc = self.detect_frame(rx.bayer)
-        flagged = np.full(len(det), int(rx.flags != 0), np.int64)
+        # The detector's records leave before the frame's flags are final: bit 1798
+        # is the matcher's to set (REQ-KPS-4).
+        flagged = np.zeros(len(det), np.int64)
         records = pack(desc, det.x, det.y, det.octave, theta, det.polarity, flagged, det.second)
         fm = self.matcher.frame(det.x, det.y, det.score, self.cfg.height, desc, det.second)
         tx = TxFrame(
             frame_count=rx.frame_count,
             block_id=rx.block_id,
-            flags=rx.flags,
-            records=records[fm.stored_idx],
+            flags=rx.flags,  # SOF (0) | EOF (rx.flags)
+            records=mark_flagged(records[fm.stored_idx], rx.flags),
             matches=fm.matches,
             kp_in=len(det),
             kp_suppressed=int((fm.fate == SUPPRESSED).sum()),

@@ -10,6 +10,8 @@ from .constants import DESC_BITS, DESC_LEN
 
 RECORD_BITS = 1800
 RECORD_BYTES = RECORD_BITS // 8
+#: REQ-REC-1 "frame flagged": set by the matcher as a record leaves (REQ-KPS-4).
+FLAGGED_BIT = 1798
 
 # Field positions (LSB index, width) after the descriptor bits.
 _FIELDS = {
@@ -18,7 +20,7 @@ _FIELDS = {
     "octave": (1790, 2),
     "orient": (1792, 5),
     "polarity": (1797, 1),
-    "flagged": (1798, 1),
+    "flagged": (FLAGGED_BIT, 1),
     "second": (1799, 1),
 }
 
@@ -97,6 +99,16 @@ def unpack(records: np.ndarray) -> Records:
     d = lsb[:, : DESC_LEN * DESC_BITS].reshape(n, DESC_LEN, DESC_BITS)
     desc = (d << np.arange(DESC_BITS)).sum(axis=2).astype(np.uint16)
     return Records(desc=desc, **{name: field(*pw) for name, pw in _FIELDS.items()})
+
+
+def mark_flagged(records: np.ndarray, flags: int) -> np.ndarray:
+    """The records as the transmitter sends them (REQ-KPS-4): a copy with bit 1798
+    OR-ed with ``flags != 0``; the records given (the bank's) are left unchanged."""
+    out = np.array(records, dtype=np.uint8, copy=True)
+    if flags and out.size:
+        # Byte 0 holds bits 1799..1792 (REQ-REC-2).
+        out[:, 0] |= np.uint8(1 << (FLAGGED_BIT - (RECORD_BITS - 8)))
+    return out
 
 
 def to_hex(record: np.ndarray) -> str:

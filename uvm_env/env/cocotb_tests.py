@@ -23,6 +23,7 @@ TESTS = [
     t.CornerCasesTest,
     t.BackpressureTest,
     t.MalformedStreamTest,
+    t.LateFlagsTest,
     reg.RegisterChangeTest,
     reg.ConfigExtremesTest,
     reg.RegisterReadbackTest,

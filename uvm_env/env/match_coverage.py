@@ -69,6 +69,10 @@ class MatchCoverage(uvm_subscriber):
                 "ties",
                 "matches",
                 "bank_swaps",
+                "flags_none",
+                "flags_sof_only",
+                "flags_eof_only",
+                "flags_sof_and_eof",
                 "eth_stall_cycles",
                 "kp_wait_cycles",
             ),
@@ -105,6 +109,9 @@ class MatchCoverage(uvm_subscriber):
         b["search_above_threshold"] += int((d1 > thr).sum())
         b["ties"] += int((d2 == d1).sum())
         b["matches"] += int(fr.tx.matches.shape[0])
+        # REQ-KPS-4: where the frame's flags came from.
+        where = {(0, 0): "none", (1, 0): "sof_only", (0, 1): "eof_only", (1, 1): "sof_and_eof"}
+        b["flags_" + where[int(fr.sof_flags != 0), int(fr.eof_flags != 0)]] += 1
         # The registers the frame ran with: a write takes effect at the next SOF
         # (REQ-REG-2) and a frame normally closes at its EOF, before that SOF.  (A
         # frame closed by the SOF that applies new registers is sampled with the new.)

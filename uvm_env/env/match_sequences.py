@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 from pyuvm import uvm_sequence
 
 from siftqual.ground.regmap import COUNTER_REGS, HARDENED_REGS, REG, REGISTERS, config_writes
@@ -9,7 +10,7 @@ from siftqual.model.config import PipelineConfig
 from siftqual.model.match_core import CORE_COUNTERS
 from siftqual.uvm_env.agents.items import KpFrameItem, RegItem
 
-from .match_stimulus import Frames
+from .match_stimulus import Frames, eof_flag_frames, sof_eof_flag_frames
 
 #: REQ-REG-1 addresses of the counters, in MatchCore.counters order (REQ-STAT-1).
 COUNTER_ADDRS = {name: REG[COUNTER_REGS[name]] for name in CORE_COUNTERS}
@@ -32,6 +33,26 @@ class KpFramesSeq(uvm_sequence):
             item = KpFrameItem("kp_frame", beats)
             await self.start_item(item)
             await self.finish_item(item)
+
+
+class EofFlagsSeq(KpFramesSeq):
+    """REQ-KPS-4: frames as the whole pipeline's detector sends them, the flags arriving
+    only on EOF (SOF flags 0, record bit 1798 = 0)."""
+
+    def __init__(
+        self, name: str = "eof_flags", rng: np.random.Generator | None = None, fc0: int = 0
+    ) -> None:
+        super().__init__(name, eof_flag_frames(rng or np.random.default_rng(0), fc0))
+
+
+class SofEofFlagsSeq(KpFramesSeq):
+    """REQ-KPS-4, REQ-KPS-2: flags on SOF and on EOF (equal, disjoint, overlapping), a
+    frame closed by the next SOF, a stray EOF with flags."""
+
+    def __init__(
+        self, name: str = "sof_eof_flags", rng: np.random.Generator | None = None, fc0: int = 0
+    ) -> None:
+        super().__init__(name, sof_eof_flag_frames(rng or np.random.default_rng(0), fc0))
 
 
 class RegProgramSeq(uvm_sequence):

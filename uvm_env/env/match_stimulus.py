@@ -36,12 +36,13 @@ def frame_beats(
     flags: int = 0,
     scores: np.ndarray | None = None,
     rows: int = 0,
+    eof_flags: int = 0,
 ) -> list[Beat]:
-    """SOF (with the frame's ``rows``), one KP per record with its score (0 when
-    ``scores`` is left out), EOF (REQ-KPS-1)."""
+    """SOF (with the frame's ``rows`` and ``flags``), one KP per record with its score
+    (0 when ``scores`` is left out), EOF with ``eof_flags`` (REQ-KPS-1, REQ-KPS-4)."""
     sc = np.zeros(len(records), np.int64) if scores is None else scores
     kps = (Beat.kp(r, int(v)) for r, v in zip(records, sc, strict=True))
-    return [Beat.sof(fc, bid, flags, rows), *kps, Beat.eof()]
+    return [Beat.sof(fc, bid, flags, rows), *kps, Beat.eof(eof_flags)]
 
 
 def records(desc: np.ndarray, x: np.ndarray, y: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -113,6 +114,51 @@ def random_frames(rng: np.random.Generator, counts: list[int], fc0: int = 0) -> 
         frame_beats(r, (fc0 + k) & 0xFFFF, (fc0 + k + 1) & 0xFFFF, k & 0x1F, scores[k], RANDOM_ROWS)
         for k, r in enumerate(recs)
     ]
+
+
+#: REQ-RX-14 flag sets the front end gives at a frame's end, 0 (clean) included, and
+#: the reserved bit 15: each sets bit 1798 of the records sent (REQ-KPS-4).
+LATE_FLAGS = (0x0001, 0, 0x0005, 0x0004, 0x001F, 0, 0x0002, 0x8000, 0x0008, 0x0010)
+
+
+def eof_flag_frames(rng: np.random.Generator, fc0: int = 0) -> Frames:
+    """REQ-KPS-4 as the whole pipeline's detector sends it: SOF flags 0, records with
+    bit 1798 = 0, the frame's flags on EOF only (``LATE_FLAGS`` in turn), random
+    related frames of random sizes with scores."""
+    counts = [int(c) for c in rng.integers(0, 12, len(LATE_FLAGS))]
+    recs = random_records(rng, counts)
+    out: Frames = []
+    for k, (r, fl) in enumerate(zip(recs, LATE_FLAGS, strict=True)):
+        r = r.copy()
+        r[:, 0] &= 0xBF  # bit 1798: the detector does not know the flags yet
+        sc = rng.integers(0, 1 << SCORE_BITS, len(r))
+        out.append(frame_beats(r, fc0 + k, fc0 + k + 1, 0, sc, RANDOM_ROWS, eof_flags=fl))
+    return out
+
+
+def sof_eof_flag_frames(rng: np.random.Generator, fc0: int = 0) -> Frames:
+    """REQ-KPS-4, REQ-KPS-2: flags on SOF and EOF (equal, disjoint, overlapping, one of
+    them 0), records with bit 1798 random; a frame closed by the next SOF takes its
+    own SOF's flags only, and an EOF outside a frame (dropped) its flags with it."""
+    pairs = [(0x0001, 0x0001), (0x0004, 0x0010), (0x0003, 0x0006), (0x0008, 0), (0, 0)]
+    pairs += [(0x8000, 0x7FFF), (0, 0x0002)]
+    recs = random_records(rng, [int(c) for c in rng.integers(1, 10, len(pairs) + 2)])
+    out: Frames = [
+        frame_beats(r, fc0 + k, fc0 + k + 1, s, None, RANDOM_ROWS, eof_flags=e)
+        for k, (r, (s, e)) in enumerate(zip(recs, pairs, strict=False))
+    ]
+    n = len(pairs)
+    # A frame with SOF flags 0x0002 that the next SOF (flags 0x0010) closes, then that
+    # frame's EOF with 0x0001, then a stray EOF with flags.
+    a, b = recs[n], recs[n + 1]
+    out.append([Beat.sof(fc0 + n, fc0 + n + 1, 0x0002, RANDOM_ROWS), *(Beat.kp(x) for x in a)])
+    out.append(frame_beats(b, fc0 + n + 1, fc0 + n + 2, 0x0010, None, RANDOM_ROWS, eof_flags=1))
+    out.append([Beat.eof(0x0004)])
+    return out
+
+
+#: Stream errors of :func:`sof_eof_flag_frames`: the closing SOF and the stray EOF.
+SOF_EOF_FLAG_ERRORS = 2
 
 
 def unit(v: int) -> np.ndarray:

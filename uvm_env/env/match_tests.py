@@ -29,14 +29,17 @@ from .match_env import MatchEnv
 from .match_sequences import (
     ID_ADDR,
     STATUS_ADDR,
+    EofFlagsSeq,
     KpFramesSeq,
     ReadStatusSeq,
     RegProgramSeq,
     RegReadSeq,
+    SofEofFlagsSeq,
 )
 from .match_stimulus import (
     MALFORMED_ERRORS,
     SMALL,
+    SOF_EOF_FLAG_ERRORS,
     Frames,
     corner_frames,
     frame_beats,
@@ -252,6 +255,35 @@ class MalformedStreamTest(MatchBaseTest):
     def check_phase(self) -> None:
         errors = self.env.predictor.core.counters["kp_stream_errors"]
         assert errors == MALFORMED_ERRORS, f"model counted {errors} stream errors"
+
+
+class LateFlagsTest(MatchBaseTest):
+    """REQ-KPS-4, REQ-KPS-2, REQ-TX-5: a frame's flags are SOF | EOF, in every header and in
+    bit 1798 of every record sent: first flags on EOF only (the whole pipeline's
+    detector), then on both, a frame closed by a SOF (its own SOF flags only) and a
+    stray EOF; bit-exact against the model, with output stalls."""
+
+    stall_percent = 20
+
+    def config(self) -> PipelineConfig:
+        return SMALL.replace(feature_limit=8, suppress_radius=1, ratio_enable=True)
+
+    async def stream(self) -> None:
+        rng = np.random.default_rng(self.seed)
+        for seq in (EofFlagsSeq("eof_flags", rng), SofEofFlagsSeq("sof_eof_flags", rng, 100)):
+            self.expect_frames(seq.frames, seq.get_name())
+            await seq.start(self.env.kp.seqr)
+
+    def check_phase(self) -> None:
+        core = self.env.predictor.core
+        errors = core.counters["kp_stream_errors"]
+        assert errors == SOF_EOF_FLAG_ERRORS, f"model counted {errors} stream errors"
+        seen = {(fr.sof_flags != 0, fr.eof_flags != 0) for fr in core.frames}
+        assert seen == {(False, False), (True, False), (False, True), (True, True)}, seen
+        for fr in core.frames:  # what the scoreboard compared the DUT's bytes with
+            assert fr.tx.flags == fr.sof_flags | fr.eof_flags
+            if fr.tx.flags:
+                assert (fr.tx.records[:, 0] & 0x40).all(), "a flagged frame's record unflagged"
 
 
 class SparseStreamTest(MatchBaseTest):

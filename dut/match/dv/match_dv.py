@@ -110,11 +110,14 @@ def kp_beats(
     meta: list[tuple[int, int, int]] | None = None,
     scores: list[np.ndarray] | None = None,
     rows: int = 0,
+    eof_flags: list[int] | None = None,
 ) -> list[Beat]:
     """SOF, KP..., EOF per frame of (N, 225) records (REQ-KPS-1).
 
-    ``scores`` gives each frame's KP scores (0 when left out: the budget then
-    keeps the first ``feature_limit`` candidates); ``rows`` the SOF's rows.
+    ``meta`` gives each SOF's (frame_count, block_id, flags), ``eof_flags`` each
+    EOF's flags (REQ-KPS-4; 0 when left out); ``scores`` each frame's KP scores
+    (0 when left out: the budget then keeps the first ``feature_limit``
+    candidates); ``rows`` the SOF's rows.
     """
     beats: list[Beat] = []
     for i, recs in enumerate(frames):
@@ -122,7 +125,7 @@ def kp_beats(
         sc = scores[i] if scores is not None else np.zeros(len(recs), np.int64)
         beats.append(Beat.sof(fc, bid, flags, rows))
         beats.extend(Beat.kp(r, int(v)) for r, v in zip(recs, sc, strict=True))
-        beats.append(Beat.eof())
+        beats.append(Beat.eof(eof_flags[i] if eof_flags is not None else 0))
     return beats
 
 

@@ -145,7 +145,7 @@ def expected(beats: list[Beat], cfg: PipelineConfig, limit_max: int) -> tuple[Ma
         )
         for i, s in fr.admitted:
             exp.writes.append((n % 2, s, match_dv.rec_int(fr.inputs[i])))
-        for s, rec in enumerate(tx.records):
+        for s, rec in enumerate(fr.stored):  # read back from the bank: unflagged
             if prev_count:
                 exp.queries.append((s, match_dv.rec_int(rec)))
         prev_count = tx.kp_stored
@@ -352,9 +352,10 @@ async def feature_budget(dut) -> None:  # noqa: ANN001
 
 @watchdog.test()
 async def malformed_streams(dut) -> None:  # noqa: ANN001
-    """REQ-KPS-1, REQ-KPS-2: KP/EOF before any SOF, KP/EOF after EOF, reserved beats
-    (also inside a frame), SOF inside a frame (closes it, then opens the new one),
-    empty frames; each repaired event counts once, nothing hangs."""
+    """REQ-KPS-1, REQ-KPS-2, REQ-KPS-4: KP/EOF before any SOF, KP/EOF after EOF, reserved
+    beats (also inside a frame), SOF inside a frame (closes it with its own SOF flags,
+    then opens the new one), empty frames, EOF flags OR-ed into the SOF's (a dropped
+    EOF's never); each repaired event counts once, nothing hangs."""
     await clock.start(dut)
     bench = Bench(dut, 3)
     rng = np.random.default_rng(3)
@@ -362,21 +363,24 @@ async def malformed_streams(dut) -> None:  # noqa: ANN001
     rsv = Beat(Kind.RESERVED, record=bytes(225))
     beats = [
         Beat.kp(a[0]),
-        Beat.eof(),
+        Beat.eof(0x0010),  # outside a frame: dropped, its flags too
         rsv,
         Beat.sof(5, 6, 1),
         *(Beat.kp(r) for r in a[:4]),
         rsv,
         *(Beat.kp(r) for r in a[4:]),
-        Beat.sof(6, 7, 0),  # closes frame 5
+        Beat.sof(6, 7, 0),  # closes frame 5 with flags 1
         *(Beat.kp(r) for r in c),
-        Beat.eof(),
+        Beat.eof(0xA5A4),
         Beat.kp(c[0]),
-        Beat.eof(),
+        Beat.eof(0x0004),
         Beat.sof(7, 8, 2),
-        Beat.eof(),  # empty frame
-        Beat.sof(8, 9, 0),
-        Beat.sof(9, 10, 0),  # closes an empty frame
+        Beat.eof(0x5A5B),  # empty frame, flags 0x5A5B
+        Beat.sof(11, 12, 0xFFFF),
+        *(Beat.kp(r) for r in c),
+        Beat.eof(0xFFFF),
+        Beat.sof(8, 9, 0x0100),
+        Beat.sof(9, 10, 0),  # closes an empty frame with flags 0x0100
         *(Beat.kp(r) for r in a),
         # SOFs that close a frame with every SOF field bit 1, then 0: the held SOF
         # (the frame that opens after the close) takes every value of its fields

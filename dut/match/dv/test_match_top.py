@@ -348,26 +348,31 @@ async def corners(dut) -> None:  # noqa: ANN001
 
 @watchdog.test()
 async def long_run(dut) -> None:  # noqa: ANN001
-    """REQ-MATCH-1, REQ-TX-1, REQ-TX-3, REQ-TX-9: 22 frames in a row (banks swap, frame n
-    overwrites n-2, prev_count follows), frame_count/block_id wrap, IPv4 identification
-    continues, random backpressure and input gaps."""
+    """REQ-MATCH-1, REQ-TX-1, REQ-TX-3, REQ-TX-9, REQ-KPS-4: 22 frames in a row (banks
+    swap, frame n overwrites n-2, prev_count follows), frame_count/block_id wrap, IPv4
+    identification continues, random backpressure and input gaps; frame flags on SOF
+    only, on EOF only, on both and on neither (headers and record bit 1798)."""
     await clock.start(dut)
     mon = EthMonitor(dut, 4)
     rng = np.random.default_rng(4)
     counts = [int(c) for c in rng.integers(0, 9, 22)]
     counts[5] = 0
     frames = random_frames(rng, counts, relate=0.8)
-    meta = [((0xFFFE + k) & 0xFFFF, (0xFFFD + k) & 0xFFFF, k & 0x1F) for k in range(22)]
+    meta = [
+        ((0xFFFE + k) & 0xFFFF, (0xFFFD + k) & 0xFFFF, k & 0x15 if k % 2 else 0) for k in range(22)
+    ]
+    eof_flags = [(k >> 1) & 0x0B | (0x8000 if k == 21 else 0) for k in range(22)]
     cfg = SMALL.replace(feature_limit=6, suppress_radius=1, ratio_enable=True)
-    beats = match_dv.kp_beats(frames, meta)
+    beats = match_dv.kp_beats(frames, meta, eof_flags=eof_flags)
     await run_case(dut, mon, cfg, [Step(beats)], p_ready=0.7, gap=0.3, what="22 frames")
 
 
 @watchdog.test()
 async def malformed(dut) -> None:  # noqa: ANN001
-    """REQ-KPS-1, REQ-KPS-2: KP and EOF before any SOF, reserved beats in and out of a
-    frame, SOF without EOF (the open frame is closed and sent, then the new one opens),
-    KP after EOF; each counted once in KP_STREAM_ERRORS, bytes equal the model."""
+    """REQ-KPS-1, REQ-KPS-2, REQ-KPS-4: KP and EOF before any SOF, reserved beats in and
+    out of a frame, SOF without EOF (the open frame is closed and sent with its own SOF
+    flags, then the new one opens), KP after EOF, EOF flags on a frame and on dropped
+    EOFs; each counted once in KP_STREAM_ERRORS, bytes equal the model."""
     await clock.start(dut)
     mon = EthMonitor(dut, 5)
     rng = np.random.default_rng(5)
@@ -375,25 +380,26 @@ async def malformed(dut) -> None:  # noqa: ANN001
     rsv = Beat(Kind.RESERVED, record=bytes(225))
     beats = [
         Beat.kp(a[0]),
-        Beat.eof(),
+        Beat.eof(0x0001),  # dropped, its flags with it
         rsv,
         Beat.sof(0, 1),
         *(Beat.kp(r) for r in a[:3]),
         rsv,
         *(Beat.kp(r) for r in a[3:]),
-        Beat.sof(1, 2),  # SOF without EOF
+        Beat.sof(1, 2, 0x0008),  # SOF without EOF: frame 0 closes unflagged
         *(Beat.kp(r) for r in b),
-        Beat.eof(),
+        Beat.eof(0x0002),  # frame 1: 0x000A
         Beat.kp(b[0]),
-        Beat.eof(),
+        Beat.eof(0x0010),  # dropped
         Beat.sof(2, 3, 4),
-        Beat.sof(3, 4),  # closes an empty frame
+        Beat.sof(3, 4),  # closes an empty frame with flags 4
         *(Beat.kp(r) for r in c),
-        Beat.eof(),
+        Beat.eof(0x0001),
     ]
     cfg = SMALL.replace(feature_limit=8, suppress_radius=0)
     pred = await run_case(dut, mon, cfg, [Step(beats)], p_ready=0.6, what="malformed")
     assert pred.core.counters["kp_stream_errors"] == 8
+    assert [f.tx.flags for f in pred.core.frames] == [0, 0x000A, 4, 1]
 
 
 @watchdog.test()

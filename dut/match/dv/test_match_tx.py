@@ -8,8 +8,9 @@ The bench plays the rest of match_top: it pulses ``start_i`` with a frame's
 job, answers record reads after a chosen latency as a bank would, holds the
 frame's matches in a first-word-fall-through FIFO model, and sinks the
 Ethernet stream with random stalls.  Expected bytes come from
-``Transmitter(cfg).send(TxFrame(...))`` with the same records, matches and
-counters; the IPv4 identification carries over from frame to frame as in the
+``Transmitter(cfg).send(TxFrame(...))`` with the same matches and counters
+and the bank's records as match_tx sends them (bit 1798 OR-ed with the
+frame's flags, REQ-KPS-4); the IPv4 identification carries over from frame to frame as in the
 model.  One coroutine drives every port once per clock: inputs are written
 after the rising edge and handshakes read at the falling edge, when
 everything has settled.
@@ -17,6 +18,7 @@ everything has settled.
 
 from __future__ import annotations
 
+import dataclasses
 import random
 from collections import deque
 from dataclasses import dataclass, field
@@ -32,7 +34,7 @@ from siftqual.ground import sources as manifest
 from siftqual.ground import toolchain
 from siftqual.ground.regmap import CFG_FIELDS
 from siftqual.model.config import PipelineConfig
-from siftqual.model.record import RECORD_BYTES
+from siftqual.model.record import RECORD_BYTES, mark_flagged, unpack
 from siftqual.model.tx import Transmitter, pack_matches, parse_output
 from siftqual.model.types import TxFrame
 
@@ -43,7 +45,7 @@ DV = Path(__file__).resolve().parent
 ROOT = DV.parents[2]
 SOURCES = manifest.sources(manifest.MATCH_TOP)
 TOP = "match_tx"
-N_COCOTB_TESTS = 6
+N_COCOTB_TESTS = 7
 _U16 = 0xFFFF
 
 
@@ -101,7 +103,8 @@ def frame_end_word(fr: TxFrame) -> int:
 
 
 def random_frame(rng: random.Random, frame_count: int, n_rec: int, n_match: int) -> TxFrame:
-    """A frame's records (random bits: the transmitter passes them unchanged) and matches."""
+    """A frame's records (random bits: the transmitter passes them unchanged but for bit
+    1798, REQ-KPS-4), its matches and its flags (0 in about a quarter of the frames)."""
     records = np.frombuffer(rng.randbytes(n_rec * RECORD_BYTES), dtype=np.uint8)
     matches = np.array(
         [
@@ -113,7 +116,7 @@ def random_frame(rng: random.Random, frame_count: int, n_rec: int, n_match: int)
     return TxFrame(
         frame_count=frame_count & _U16,
         block_id=rng.randrange(1 << 16),
-        flags=rng.randrange(1 << 16),
+        flags=rng.randrange(1 << 16) if rng.random() < 0.75 else 0,
         records=records.reshape(n_rec, RECORD_BYTES).copy(),
         matches=matches,
         kp_in=n_rec + rng.randrange(0, 100),
@@ -140,7 +143,8 @@ def expected(jobs: list[Job], identification: int = 0) -> tuple[list[bytes], int
     for job in jobs:
         tx = Transmitter(job.cfg)
         tx.identification = identification
-        out.extend(tx.send(job.frame))
+        fr = job.frame
+        out.extend(tx.send(dataclasses.replace(fr, records=mark_flagged(fr.records, fr.flags))))
         identification = tx.identification
         packets += tx.packets_sent
         sent += tx.bytes_sent
@@ -477,11 +481,34 @@ async def reset_mid_packet(dut: object) -> None:
     await run_jobs(dut, rng, [Job(DEFAULT, d)], Knobs(p_ready=0.8, latency=(1, 3)))
 
 
+@watchdog.test()
+async def late_flags(dut: object) -> None:
+    """REQ-KPS-4, REQ-TX-5: the frame's flags (one bit, all bits, none) in every header and
+    in bit 1798 of every record sent, whichever the bank's record holds; a clean frame
+    sends the bank's records as they are."""
+    await setup(dut)
+    rng = random.Random(17)
+    jobs = []
+    for k, flags in enumerate((0x0001, 0, 0xFFFF, 0x8000, 0)):
+        fr = random_frame(rng, k, 8, 3)
+        fr.flags = flags
+        fr.records[::2, 0] &= 0xBF  # bit 1798 0 and 1 in the bank
+        fr.records[1::2, 0] |= 0x40
+        jobs.append(Job(DEFAULT, fr))
+    bench = await run_jobs(dut, rng, jobs, Knobs(p_ready=0.7, latency=(1, 3)))
+    parsed = parse_output(bench.frames, DEFAULT, first_identification=0)
+    for job, got in zip(jobs, parsed, strict=True):
+        assert got.flags == job.frame.flags
+        want = [1] * 8 if job.frame.flags else [0, 1] * 4
+        assert unpack(got.records).flagged.tolist() == want
+
+
 # --- pytest ------------------------------------------------------------------
 
 
 def test_match_tx_sim() -> None:
-    """REQ-TX-1..9, REQ-KPS-3: the cocotb tests above on Verilator, bytes equal to the model."""
+    """REQ-TX-1..9, REQ-KPS-3, REQ-KPS-4: the cocotb tests above on Verilator, bytes equal
+    to the model."""
     build.run(TOP, SOURCES, Path(__file__).stem, DV, n_tests=N_COCOTB_TESTS)
 
 

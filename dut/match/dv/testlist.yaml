@@ -142,7 +142,7 @@ tests:
     toplevel: match_tx
     testcases:
       [empty_frame, packet_boundaries, payload_and_addresses, backpressure, full_rate,
-       reset_mid_packet]
+       reset_mid_packet, late_flags]
     seeds: [1, 2]
 
   - name: ecc_ram
@@ -191,8 +191,8 @@ tests:
     test_dir: uvm_env/env
     toplevel: match_top
     testcases:
-      [SmokeRealImagesTest, CornerCasesTest, MalformedStreamTest, RegisterChangeTest,
-       ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest, KeypointFloodTest,
+      [SmokeRealImagesTest, CornerCasesTest, MalformedStreamTest, LateFlagsTest,
+       RegisterChangeTest, ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest, KeypointFloodTest,
        FifoFullTest]
     params: [{LimitMax: 64, P: 1}]
     profiles: [smoke]
@@ -204,8 +204,8 @@ tests:
     toplevel: match_top
     testcases:
       [SmokeRealImagesTest, RandomStreamTest, CornerCasesTest, BackpressureTest,
-       MalformedStreamTest, ConfigExtremesTest, RegisterReadbackTest, SparseStreamTest,
-       KeypointFloodTest, FifoFullTest]
+       MalformedStreamTest, LateFlagsTest, ConfigExtremesTest, RegisterReadbackTest,
+       SparseStreamTest, KeypointFloodTest, FifoFullTest]
     params: [{LimitMax: 64, P: 1}, {LimitMax: 64, P: 4}]
     seeds: [1, 2, 3]
     profiles: [nightly]

@@ -36,6 +36,20 @@ requirements:
   - pytest:dut/match/dv/test_match_kp_filter.py::test_lint
   coverpoints:
   - code:match_kp_filter
+- id: REQ-KPS-4
+  tests:
+  - regress:uvm_smoke.LateFlagsTest
+  - regress:kp_filter.malformed_streams
+  - pytest:siftqual/model/tests/test_match_core.py::test_late_flags_reach_header_and_records
+  - pytest:siftqual/model/tests/test_match_core.py::test_implicit_close_uses_the_open_frames_sof_flags
+  also:
+  - regress:top.malformed
+  - regress:tx.late_flags
+  - pytest:dut/match/dv/test_match_tx.py::test_match_tx_sim
+  - pytest:siftqual/model/tests/test_pipeline.py::test_records_decode_to_detections
+  coverpoints:
+  - code:match_kp_filter
+  - code:match_tx
 - id: REQ-MATCH-1
   tests:
   - regress:uvm_smoke.SmokeRealImagesTest

@@ -2,8 +2,12 @@
 //
 // * Framing and repair, REQ-KPS-1/2: a KP or EOF outside a frame and a
 //   reserved beat are dropped and counted; a SOF inside a frame first
-//   closes that frame like an EOF (its metadata waits in pend meanwhile),
-//   then opens the new one.
+//   closes that frame like an EOF with no flags (its metadata waits in pend
+//   meanwhile), then opens the new one.
+// * Late flags, REQ-KPS-4: an EOF ORs its flags (kp_data_i[15:0]) into the
+//   frame's SOF flags in meta; meta_o is stable from then until the close,
+//   and match_tx sends it in every header and as bit 1798 of every record.
+//   No decision here reads the flags.
 // * Suppression, REQ-MATCH-2: against the last SuppDepth candidates (the
 //   keypoints not suppressed) of this frame.  With r <= 15, |dx| > r already
 //   gives dx^2 > r^2, so each comparator only squares 4-bit magnitudes; the
@@ -260,8 +264,9 @@ module match_kp_filter
             if (!open_q) begin
               stream_err_d = 1'b1;
             end else begin
-              open_d  = 1'b0;
-              state_d = after_eof(search, stored_q);
+              open_d       = 1'b0;
+              meta_d.flags = meta_q.flags | data_q[FlagsW-1:0];  // REQ-KPS-4
+              state_d      = after_eof(search, stored_q);
             end
           end
           KindSof: begin
@@ -501,6 +506,16 @@ module match_kp_filter
   State_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
       state_q inside {StIdle, StBeat, StBudget, StFetch, StLoad, StQuery, StSearch, StClose})
     else $error("match_kp_filter: illegal state %0d", state_q);
+  // REQ-KPS-4: the frame's flags only grow, at its EOF, and from the EOF
+  // (or the closing SOF) to the close the metadata match_tx sends holds.
+  MetaEof_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      state_q == StBeat && kind_q == KindEof && open_q
+      |=> meta_q == {$past(meta_q.frame_count), $past(meta_q.block_id),
+                     $past(meta_q.flags) | $past(data_q[FlagsW-1:0])})
+    else $error("match_kp_filter: EOF flags not OR-ed into the frame's flags");
+  MetaHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      closing_o && $past(closing_o) |-> $stable(meta_q))
+    else $error("match_kp_filter: frame metadata changed while the frame closes");
   // Never more stored keypoints than slots.
   Stored_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
       32'(stored_q) <= LimitMax)

@@ -12,6 +12,7 @@ package match_pkg;
   localparam int unsigned XLsb = 1768;
   localparam int unsigned YLsb = 1779;
   localparam int unsigned SecondBit = 1799;  // REQ-REC-1: a second orientation
+  localparam int unsigned FlaggedBit = 1798;  // REQ-REC-1: frame flagged (REQ-KPS-4)
   // L1 distance of two descriptors: at most 136 * 8191 < 2^21.
   localparam int unsigned DistW = 21;
   localparam int unsigned SuppDepth = 16;  // REQ-MATCH-2
@@ -30,11 +31,14 @@ package match_pkg;
   } kind_e;
 
   // Frame metadata carried by SOF (kp_data_i[47:0]); the frame's rows follow
-  // in kp_data_i[59:48].
+  // in kp_data_i[59:48].  EOF carries the frame's final flags in
+  // kp_data_i[15:0], where SOF has its own; the frame's flags are the OR of
+  // both (REQ-KPS-4).
+  localparam int unsigned FlagsW = 16;
   typedef struct packed {
-    logic [15:0] frame_count;
-    logic [15:0] block_id;
-    logic [15:0] flags;
+    logic [15:0]       frame_count;
+    logic [15:0]       block_id;
+    logic [FlagsW-1:0] flags;
   } frame_meta_t;
   localparam int unsigned RowsLsb = 48;
 

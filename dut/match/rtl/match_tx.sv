@@ -11,6 +11,10 @@
 // waiting) that runs ahead of the packets over the frame's slots, so a
 // bank latency of up to a record's 225 byte times costs no output cycle.
 //
+// The frame's flags (meta_i.flags, SOF | EOF: REQ-KPS-4) go into every SQ
+// header and, when non-zero, are OR-ed into bit 1798 of every record as its
+// first byte leaves; the bank keeps the record the detector sent.
+//
 // Tmr = 1 (REQ-HARD-1): every flop but the two 1800-bit record buffers
 // front_q and back_q (datapath, REQ-HARD-2) is a prim_tmr_reg, here and in
 // eth_udp_tx.
@@ -62,6 +66,8 @@ module match_tx
   localparam int unsigned MaxKpPer = (2047 - SqHdrBytes) / RecBytes;  // 9
   localparam int unsigned PerW = 7;  // up to (2047 - 16) / 16 = 126
   localparam int unsigned PayW = 11;  // payload bytes, at most 2041
+  // Bit 1798 in a record's first byte on the wire (bits 1799..1792, REQ-REC-2).
+  localparam int unsigned FlagByteBit = FlaggedBit - (RecordW - 8);
 
   typedef enum logic [1:0] {
     PktKeypoints = 2'd1,
@@ -173,6 +179,10 @@ module match_tx
   logic front_valid_q, back_valid_q;
   logic [7:0] front_cnt_q;
 
+  // REQ-KPS-4: bit 1798 of a record sent is set when the frame is flagged.
+  logic [7:0] rec_flag;
+  assign rec_flag = 8'((front_cnt_q == '0) && (meta_q.flags != '0)) << FlagByteBit;
+
   assign body      = (pay_idx_q >= PayW'(SqHdrBytes));
   // Match and FRAME_END items start at payload byte 16, so the low bits of
   // the payload index are the byte within the item.
@@ -190,7 +200,7 @@ module match_tx
         unique case (ptype_q)
           PktKeypoints: begin
             pay_valid = front_valid_q;
-            pay_data  = front_q[RecordW-1 -: 8];
+            pay_data  = front_q[RecordW-1 -: 8] | rec_flag;
           end
           PktMatches: begin
             pay_valid = m_valid_i;
@@ -606,6 +616,14 @@ module match_tx
     else $error("match_tx: pop of an empty match FIFO");
   StartIdle_A: assert property (@(posedge clk_i) disable iff (!chk_on_q) start_i |-> !busy_o)
     else $error("match_tx: start while busy");
+  // REQ-KPS-4: a flagged frame's record leaves with bit 1798 set (its first byte),
+  // and the frame's metadata holds for the whole job.
+  RecFlag_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      kp_fire && front_cnt_q == '0 && meta_q.flags != '0 |-> pay_data[FlagByteBit])
+    else $error("match_tx: a record of a flagged frame sent without bit 1798");
+  MetaHold_A: assert property (@(posedge clk_i) disable iff (!chk_on_q)
+      state_q != StIdle |=> $stable(meta_q))
+    else $error("match_tx: frame metadata changed during the frame's job");
 `endif
 `endif
 // verilog_format: on

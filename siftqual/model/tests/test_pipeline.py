@@ -15,6 +15,7 @@ from siftqual.model.constants import (
     EMIT_LAG,
     MARGIN,
 )
+from siftqual.model.match_core import Kind
 from siftqual.model.matcher import STORED
 from siftqual.model.pipeline import FramePipeline
 from siftqual.model.record import unpack
@@ -67,7 +68,8 @@ def test_shifted_pair_matches_agree_with_shift(spec, name, dx, dy):
 
 
 def test_records_decode_to_detections(spec):
-    """REQ-REC-1, REQ-REC-2, REQ-KPS-1: every record holds its detection's fields, flag included."""
+    """REQ-REC-1, REQ-REC-2, REQ-KPS-1, REQ-KPS-4: every record holds its detection's
+    fields; the stream's records leave unflagged, those sent carry the frame's flag."""
     m1, _ = _pair(spec, "astronaut", 0, 0)
     for flags in (0, 0x11):
         res = FramePipeline(CFG).process(RxFrame(5, 77, flags, m1))
@@ -79,11 +81,17 @@ def test_records_decode_to_detections(spec):
         assert np.array_equal(u.orient, res.theta_k >> 3)
         assert np.array_equal(u.polarity, det.polarity)
         assert np.array_equal(u.desc, res.desc)
-        assert (u.flagged == (1 if flags else 0)).all()
+        assert (u.flagged == 0).all()  # the detector does not know the flags yet
         assert np.array_equal(u.second, det.second)
-        # the transmitter gets the stored records, in slot (= stream) order
-        assert np.array_equal(res.tx.records, res.records[res.match.stored_idx])
+        # the transmitter gets the stored records, in slot (= stream) order, bit 1798
+        # set by the matcher from SOF | EOF (REQ-KPS-4)
+        sent = res.tx.records.copy()
+        assert (unpack(sent).flagged == (1 if flags else 0)).all() and res.tx.flags == flags
+        sent[:, 0] &= 0xBF
+        assert np.array_equal(sent, res.records[res.match.stored_idx])
         assert (np.diff(res.match.stored_idx) > 0).all()
+        beats = res.beats()
+        assert (beats[0].flags, beats[-1].kind, beats[-1].flags) == (0, Kind.EOF, flags)
 
 
 def test_txframe_counts_and_carried_fields(spec):

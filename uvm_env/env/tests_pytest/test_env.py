@@ -1,7 +1,7 @@
 """The pyuvm tests of match_top pass on the LimitMax 64, P 1 build, on both transports
 (``signal``: match_top's pins from Python; ``fast``: the fast path's match_tb_top).
 
-REQ-KPS-1..3, REQ-MATCH-1..8, REQ-TX-1..9, REQ-STAT-1, REQ-REG-1, REQ-REG-2: every output
+REQ-KPS-1..4, REQ-MATCH-1..8, REQ-TX-1..9, REQ-STAT-1, REQ-REG-1, REQ-REG-2: every output
 Ethernet frame bit-exact against MatchCore and every status counter equal."""
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ TESTS = [
     "CornerCasesTest",
     "BackpressureTest",
     "MalformedStreamTest",
+    "LateFlagsTest",
     "RegisterChangeTest",
     "ConfigExtremesTest",
     "RegisterReadbackTest",
@@ -72,6 +73,9 @@ def test_coverage_summary(results: tuple[Result, Path, str]) -> None:
     ):
         assert bins[name] > 0, f"CornerCasesTest never hit {name}: {bins}"
     assert bins["bank_swaps"] >= 20
+    flags = json.loads(Path(str(cov).replace("{test}", "LateFlagsTest")).read_text())["bins"]
+    for name in ("flags_none", "flags_sof_only", "flags_eof_only", "flags_sof_and_eof"):
+        assert flags[name] > 0, f"LateFlagsTest never hit {name}: {flags}"
     back = json.loads(Path(str(cov).replace("{test}", "BackpressureTest")).read_text())
     if transport == "signal":  # the fast sink counts no stall cycles
         assert back["bins"]["eth_stall_cycles"] > 0
