@@ -105,6 +105,12 @@ requirements:
   - pytest:siftqual/model/tests/test_detect.py::test_random_dog_model_keypoints_are_spec_keypoints
   - pytest:siftqual/model/tests/test_pipeline.py::test_chain_against_independent_oracles
   - pytest:siftqual/model/tests/test_spec_tables.py::test_detector_constants
+- id: REQ-KP-7
+  tests:
+  - pytest:siftqual/model/tests/test_engine_budget.py::test_cost_counts_both_discs
+  - pytest:siftqual/model/tests/test_engine_budget.py::test_a_burst_beyond_the_depth_drops_the_last_in_stream_order
+  - pytest:siftqual/model/tests/test_engine_budget.py::test_refill_per_row_restores_the_credit
+  - pytest:siftqual/model/tests/test_engine_budget.py::test_pipeline_flags_a_frame_that_dropped_keypoints
 - id: REQ-ORI-1
   tests:
   - pytest:siftqual/model/tests/test_descriptor.py::test_orientation_and_descriptor_equal_loop_oracle

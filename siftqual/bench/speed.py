@@ -21,8 +21,9 @@ import numpy as np
 
 from siftqual.model.config import PipelineConfig
 from siftqual.model.demosaic import demosaic_rggb, rgb_to_grey
+from siftqual.model.descriptor import describe_all
 from siftqual.model.keypoints import detect
-from siftqual.model.pipeline import FramePipeline, describe_all
+from siftqual.model.pipeline import FramePipeline
 from siftqual.model.pyramid import build_pyramid
 from siftqual.model.record import pack
 from siftqual.model.types import RxFrame

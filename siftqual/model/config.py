@@ -58,6 +58,9 @@ class PipelineConfig:
     tx_src_port: int = RESETS["tx_src_port"]
     tx_dst_port: int = RESETS["tx_dst_port"]
     tx_max_payload: int = RESETS["tx_max_payload"]
+    #: Orientation and descriptor engines per octave of the keypoint core the model
+    #: stands for (REQ-KP-7); None: no engine budget, the algorithm alone.
+    engines: tuple[int, ...] | None = None
 
     def __post_init__(self) -> None:
         w, h = self.width, self.height

@@ -127,7 +127,7 @@ def disc_offsets(radius: int) -> tuple[np.ndarray, np.ndarray]:
     return dy[inside].astype(np.int64), dx[inside].astype(np.int64)
 
 
-#: Engine budget (dut/sift/README.md, "The credit rule"): orientation and
+#: Engine budget (REQ-KP-7): orientation and
 #: descriptor engines per octave, the cycles an engine spends on a keypoint
 #: beyond its samples, the share of an octave row's cycles the engines compute
 #: in (eighths: the rest is for window copies), and the credit's depth in rows
@@ -136,3 +136,6 @@ DEFAULT_ENGINES = (12, 8, 4, 2)
 ENGINE_FIXED_CYCLES = 512
 COPY_SHARE_Q3 = 7
 BUDGET_DEPTH_ROWS = 4
+
+#: REQ-RX-14 flag bit 5: the keypoint core dropped keypoints (REQ-KP-7).
+KP_OVERFLOW = 1 << 5

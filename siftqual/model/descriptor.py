@@ -25,7 +25,9 @@ from .constants import (
     ori_weights,
 )
 from .gradient import atan2q, window_gradients
+from .keypoints import Detections
 from .orientation import dominant_orientation, orientation_histogram, second_orientation
+from .pyramid import Octave
 
 
 @dataclass(frozen=True)
@@ -177,3 +179,35 @@ def describe(
             for name in Described.__dataclass_fields__:
                 getattr(out, name)[sel] = getattr(part, name)
     return out
+
+
+def describe_all(
+    octaves: list[Octave], det: Detections
+) -> tuple[Detections, np.ndarray, np.ndarray]:
+    """The keypoint stream: every detection with its orientation and descriptor,
+    each followed by its second orientation where it has one (REQ-ORI-5, REQ-KP-6).
+
+    Returns the stream's detections (``second`` set on the added entries),
+    theta_k and the descriptors, one row per keypoint of the stream.
+    """
+    n = len(det)
+    theta = np.zeros(n, np.int64)
+    desc = np.zeros((n, DESC_LEN), np.uint16)
+    has2 = np.zeros(n, bool)
+    theta2 = np.zeros(n, np.int64)
+    desc2 = np.zeros((n, DESC_LEN), np.uint16)
+    for k in range(len(octaves)):
+        for i in (1, 2, 3):
+            sel = np.nonzero((det.octave == k) & (det.layer == i))[0]
+            if sel.size:
+                d = describe(octaves[k].gauss[i], i, det.r[sel], det.c[sel], det.step[sel])
+                theta[sel], desc[sel] = d.theta_k, d.desc
+                has2[sel], theta2[sel], desc2[sel] = d.has2, d.theta2, d.desc2
+    idx = np.repeat(np.arange(n), 1 + has2.astype(np.int64))
+    second = np.zeros(idx.shape[0], bool)
+    second[1:] = idx[1:] == idx[:-1]
+    stream = det.take(idx)
+    stream.second = second.astype(np.int64)
+    theta_s = np.where(second, theta2[idx], theta[idx])
+    desc_s = np.where(second[:, None], desc2[idx], desc[idx]).astype(np.uint16)
+    return stream, theta_s, desc_s

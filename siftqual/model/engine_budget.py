@@ -1,6 +1,6 @@
-"""The detector's engine budget: which keypoints a burst beyond the engines drops.
+"""The detector's engine budget: which keypoints a burst beyond the engines drops (REQ-KP-7).
 
-The design of dut/sift/README.md ("The credit rule"), which the keypoint core
+The rule of dut/SPEC.md REQ-KP-7, which the keypoint core (dut/sift)
 implements.  Each octave has a credit counter in engine cycles, refilled once per octave
 row and spent in stream order (REQ-KP-6): a rule of counts, not of time, so
 the model and the RTL drop the same keypoints whatever the input's idle

@@ -13,14 +13,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .config import PipelineConfig
-from .constants import DESC_LEN, N_OCTAVES
+from .constants import KP_OVERFLOW, N_OCTAVES
 from .demosaic import demosaic_rggb, rgb_to_grey
-from .descriptor import describe
-from .keypoints import Detections, detect
+from .keypoint_stream import KeypointStream, keypoint_stream
+from .keypoints import Detections
 from .match_core import Beat
 from .matcher import OVER_LIMIT, SUPPRESSED, FrameMatch, Matcher
-from .pyramid import Octave, build_pyramid
-from .record import mark_flagged, pack
+from .pyramid import Octave
+from .record import mark_flagged
 from .types import RxFrame, TxFrame
 
 
@@ -41,6 +41,8 @@ class FrameResult:
     #: what goes to the transmitter (REQ-TX-1): the flags of SOF | EOF and the
     #: stored records with bit 1798 set when they are non-zero (REQ-KPS-4)
     tx: TxFrame
+    #: detections the engine budget dropped, per octave (REQ-KP-7)
+    kp_dropped: list[int] = field(default_factory=lambda: [0] * N_OCTAVES)
     octaves: list[Octave] | None = field(default=None, repr=False)
 
     def beats(self) -> list[Beat]:
@@ -51,7 +53,8 @@ class FrameResult:
         rx = self.rx
         kps = (Beat.kp(r, int(s)) for r, s in zip(self.records, self.det.score, strict=True))
         rows = int(self.grey.shape[0])
-        return [Beat.sof(rx.frame_count, rx.block_id, 0, rows), *kps, Beat.eof(rx.flags)]
+        eof = Beat.eof(eof_flags(rx.flags, self.kp_dropped))
+        return [Beat.sof(rx.frame_count, rx.block_id, 0, rows), *kps, eof]
 
     @property
     def kp_detected(self) -> list[int]:
@@ -59,36 +62,10 @@ class FrameResult:
         return np.bincount(self.det.octave, minlength=N_OCTAVES).tolist()
 
 
-def describe_all(
-    octaves: list[Octave], det: Detections
-) -> tuple[Detections, np.ndarray, np.ndarray]:
-    """The keypoint stream: every detection with its orientation and descriptor,
-    each followed by its second orientation where it has one (REQ-ORI-5, REQ-KP-6).
-
-    Returns the stream's detections (``second`` set on the added entries),
-    theta_k and the descriptors, one row per keypoint of the stream.
-    """
-    n = len(det)
-    theta = np.zeros(n, np.int64)
-    desc = np.zeros((n, DESC_LEN), np.uint16)
-    has2 = np.zeros(n, bool)
-    theta2 = np.zeros(n, np.int64)
-    desc2 = np.zeros((n, DESC_LEN), np.uint16)
-    for k in range(len(octaves)):
-        for i in (1, 2, 3):
-            sel = np.nonzero((det.octave == k) & (det.layer == i))[0]
-            if sel.size:
-                d = describe(octaves[k].gauss[i], i, det.r[sel], det.c[sel], det.step[sel])
-                theta[sel], desc[sel] = d.theta_k, d.desc
-                has2[sel], theta2[sel], desc2[sel] = d.has2, d.theta2, d.desc2
-    idx = np.repeat(np.arange(n), 1 + has2.astype(np.int64))
-    second = np.zeros(idx.shape[0], bool)
-    second[1:] = idx[1:] == idx[:-1]
-    stream = det.take(idx)
-    stream.second = second.astype(np.int64)
-    theta_s = np.where(second, theta2[idx], theta[idx])
-    desc_s = np.where(second[:, None], desc2[idx], desc[idx]).astype(np.uint16)
-    return stream, theta_s, desc_s
+def eof_flags(rx_flags: int, dropped: list[int]) -> int:
+    """The flags the keypoint stream's EOF carries: the receiver's, with KP_OVERFLOW
+    when the engine budget dropped keypoints (REQ-KP-7, REQ-KPS-4)."""
+    return rx_flags | (KP_OVERFLOW if sum(dropped) else 0)
 
 
 class FramePipeline:
@@ -99,16 +76,15 @@ class FramePipeline:
         self.keep_pyramid = keep_pyramid
         self.matcher = Matcher(cfg)
 
-    def detect_frame(
-        self, bayer: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, list[Octave], Detections, np.ndarray, np.ndarray]:
-        """Front end only: rgb, grey, pyramid, the keypoint stream, theta_k, descriptors."""
+    def detect_frame(self, bayer: np.ndarray) -> tuple[np.ndarray, np.ndarray, KeypointStream]:
+        """Front end and keypoint core: rgb, grey and the keypoint stream (pyramid,
+        detections with the engine budget of REQ-KP-7, orientations, descriptors,
+        records)."""
         rgb = demosaic_rggb(bayer)
         grey = rgb_to_grey(rgb)
-        octaves = build_pyramid(grey)
-        found = detect(octaves, self.cfg.contrast_threshold, self.cfg.width, self.cfg.height)
-        det, theta, desc = describe_all(octaves, found)
-        return rgb, grey, octaves, det, theta, desc
+        cfg = self.cfg
+        ks = keypoint_stream(grey, cfg.contrast_threshold, cfg.width, cfg.height, cfg.engines)
+        return rgb, grey, ks
 
     def process(self, rx: RxFrame) -> FrameResult:
         """One frame through every stage."""
@@ -117,17 +93,17 @@ class FramePipeline:
             raise ValueError(
                 f"frame is {w}x{h}, pipeline built for {self.cfg.width}x{self.cfg.height}"
             )
-        rgb, grey, octaves, det, theta, desc = self.detect_frame(rx.bayer)
-        # The detector's records leave before the frame's flags are final: bit 1798
-        # is the matcher's to set (REQ-KPS-4).
-        flagged = np.zeros(len(det), np.int64)
-        records = pack(desc, det.x, det.y, det.octave, theta, det.polarity, flagged, det.second)
+        rgb, grey, ks = self.detect_frame(rx.bayer)
+        det, theta, desc, records = ks.det, ks.theta, ks.desc, ks.records
+        # The detector's records carry bit 1798 = 0 (REQ-KPS-4); the matcher takes
+        # the frame's flags at EOF, the receiver's and the core's KP_OVERFLOW.
+        flags = eof_flags(rx.flags, ks.dropped)
         fm = self.matcher.frame(det.x, det.y, det.score, self.cfg.height, desc, det.second)
         tx = TxFrame(
             frame_count=rx.frame_count,
             block_id=rx.block_id,
-            flags=rx.flags,  # SOF (0) | EOF (rx.flags)
-            records=mark_flagged(records[fm.stored_idx], rx.flags),
+            flags=flags,  # SOF (0) | EOF
+            records=mark_flagged(records[fm.stored_idx], flags),
             matches=fm.matches,
             kp_in=len(det),
             kp_suppressed=int((fm.fate == SUPPRESSED).sum()),
@@ -144,5 +120,6 @@ class FramePipeline:
             records=records,
             match=fm,
             tx=tx,
-            octaves=octaves if self.keep_pyramid else None,
+            kp_dropped=ks.dropped,
+            octaves=ks.octaves if self.keep_pyramid else None,
         )

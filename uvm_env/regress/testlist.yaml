@@ -50,6 +50,7 @@ sources:
   # each entry's toplevel picks its module.
   eth: siftqual:eth:udp_tx
   prim: siftqual:prim:all
+  sift_core_tb: siftqual:sift:core_tb
 
 tests:
 

@@ -56,6 +56,8 @@ PATCH = gen_sift_pkg.PATCH
 C = gen_sift_pkg.CENTRE
 #: The bench photographs, at a size that keeps the pyramid quick.
 WIDTH, HEIGHT = 320, 240
+#: The bench's photographs (siftqual/bench/dog.py PHOTOS), as the front end makes them grey.
+PHOTOS = ("astronaut", "coffee", "rocket")
 #: Real keypoints per window and per has2 value.
 PER_KIND = 2
 
@@ -115,7 +117,7 @@ def make_jobs() -> list[dict[str, Any]]:
     """Every window at real keypoints (with and without has2) and the corner cases."""
     import numpy as np
 
-    from siftqual.bench.dog import greys
+    from siftqual.dut.dog.dv.dog_dv import grey_photo
     from siftqual.model.config import PipelineConfig
     from siftqual.model.constants import DESC_GEOMETRY
     from siftqual.model.descriptor import _describe_window, layer_window
@@ -126,7 +128,7 @@ def make_jobs() -> list[dict[str, Any]]:
     nrng = np.random.default_rng(13)
     wins = {key: layer_window(*key) for key in DESC_GEOMETRY}
     found: dict[tuple[int, int, bool], list[dict[str, Any]]] = {}
-    for grey in greys(WIDTH, HEIGHT):
+    for grey in [grey_photo(p, WIDTH, HEIGHT) for p in PHOTOS]:
         octaves = build_pyramid(grey)
         det = detect(octaves, PipelineConfig().contrast_threshold, WIDTH, HEIGHT)
         for n in range(len(det)):

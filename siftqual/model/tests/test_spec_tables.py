@@ -33,6 +33,7 @@ SUITE = [
     "test_matcher.py",
     "test_pipeline.py",
     "test_match_core.py",
+    "test_engine_budget.py",
     "test_spec_tables.py",
 ]
 

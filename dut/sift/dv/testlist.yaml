@@ -1,0 +1,29 @@
+# Regression entries of the keypoint core (sift_core behind dog_pyramid, through
+# sift_core_tb): a fragment of the central testlist (uvm_env/regress/testlist.yaml,
+# where the keys are described), named by this block's description (block.yaml:
+# testlist).  Each run makes its own case in the simulator (photographs at the
+# build's size through the model, siftqual.dut.sift.dv.sift_dv.default_case): per
+# clock Python, so small frames on every profile and 640x480 at night.  The engine
+# counts are small, so that the credit rule acts (REQ-KP-7) and the build is quick.
+
+tests:
+
+  - name: sift_core_small
+    module: test_sift_core
+    toplevel: sift_core_tb
+    sources: sift_core_tb
+    testcases: [stream, stream_back_pressure]
+    params: [{W: 256, H: 128, NE0: 2, NE1: 1, NE2: 1, NE3: 1}]
+    variants: [base]
+    profiles: [nightly]
+    timeout: 1200
+
+  - name: sift_core_vga
+    module: test_sift_core
+    toplevel: sift_core_tb
+    sources: sift_core_tb
+    testcases: [stream]
+    params: [{W: 640, H: 480, NE0: 4, NE1: 2, NE2: 1, NE3: 1}]
+    variants: [base]
+    profiles: [nightly]
+    timeout: 3600
