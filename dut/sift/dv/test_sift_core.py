@@ -11,6 +11,7 @@ timing.  The constants of sift_core_pkg equal the model's.
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
@@ -137,10 +138,11 @@ def test_photographs() -> None:
     256x128 back to back, with idle input, a reset and an early start: bit-exact."""
     w, h = 256, 128
     frames = [_photo(p, w, h) for p in ("astronaut", "coffee")]
-    _run_case("photos-256x128", frames, ["stream", "idle_input", "reset_mid_frame", "early_sof"],
-              flags=0x11)  # fmt: skip
+    cases = ["stream", "stream_back_pressure", "idle_input", "reset_mid_frame", "early_sof"]
+    _run_case("photos-256x128", frames, cases, flags=0x11)
 
 
+@pytest.mark.slow
 def test_dense_noise_and_back_pressure() -> None:
     """REQ-KP-7: a burst beyond the credit drops the model's keypoints, flagged; the
     output's back-pressure changes nothing."""
@@ -150,6 +152,29 @@ def test_dense_noise_and_back_pressure() -> None:
     blocks = np.kron(rng.integers(0, 2, (h // 4, w // 4)) * 255, np.ones((4, 4))).astype(np.uint8)
     frames = [noise, blocks, _photo("chelsea", w, h)]
     _run_case("dense-128x64", frames, "stream_back_pressure", engines=(1, 1, 1, 1))
+
+
+@pytest.mark.slow
+def test_vga() -> None:
+    """REQ-KP-1..7, REQ-ORI-1..5, REQ-DESC-1..4, REQ-KPS-1: photographs at 640x480 with
+    4, 2, 1, 1 engines, bit-exact."""
+    w, h = 640, 480
+    frames = [_photo(p, w, h) for p in ("rocket", "chelsea")]
+    _run_case("photos-640x480", frames, "stream", engines=(4, 2, 1, 1))
+
+
+@pytest.mark.slow
+def test_full_size() -> None:
+    """REQ-KP-1..7, REQ-DESC-1..4, REQ-KPS-1: a photograph at 2048x1088 with the default
+    12, 8, 4, 2 engines, bit-exact and nothing dropped."""
+    from siftqual.model.constants import DEFAULT_ENGINES
+
+    w, h = 2048, 1088
+    path = sift_dv.write_case("photo-2048x1088", [_photo("coffee", w, h)], 0, 8, DEFAULT_ENGINES)
+    with np.load(path) as z:
+        assert json.loads(bytes(z["meta"]).decode())["drops"] == [[0, 0, 0, 0]]
+    build.run(TOP, SRCS, "test_sift_core", DV, {"W": w, "H": h}, testcase="stream",
+              extra_env={sift_dv.CASE_ENV: str(path)})  # fmt: skip
 
 
 def test_lint() -> None:

@@ -434,6 +434,7 @@ def test_sift_detect_small() -> None:
     )  # fmt: skip
 
 
+@pytest.mark.slow
 def test_sift_detect_deep_octaves() -> None:
     """REQ-KP-1..5 in octaves 2 and 3 at 256x256."""
     ddv.prepare_photos(TALL["W"], TALL["H"])
