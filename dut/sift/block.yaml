@@ -31,4 +31,7 @@ fault_sites:
   - ["*.credit_q*",                            control, sift_credit]
   - ["*.u_merge.*",                            control, sift_merger]
   - ["*",                                      control, sift_control]
+plugins:
+  bench: siftqual.bench.sift
+  sim: siftqual.sim_sift
 testlist: dv/testlist.yaml

@@ -47,9 +47,10 @@ def test_matching_core_addresses_never_move() -> None:
 def test_model_resets_and_ranges_are_the_rdls() -> None:
     """REQ-SYS-3: PipelineConfig's defaults are the RDL reset values, every
     register of the model has a range or is a bit field, and no RDL value is
-    unknown to the model."""
+    unknown to the model (the build parameters, the size and the engines of
+    REQ-KP-7, are no registers)."""
     cfg = PipelineConfig()
-    names = {f.name for f in dataclasses.fields(cfg)} - {"width", "height"}
+    names = {f.name for f in dataclasses.fields(cfg)} - {"width", "height", "engines"}
     assert set(regmap.RESETS) == names
     for name, reset in regmap.RESETS.items():
         v = getattr(cfg, name)

@@ -27,6 +27,7 @@ module sift_core_tb #(
   output logic [3:0][31:0] dropped_o,
   output logic [3:0][31:0] lost_o,
   output logic [3:0][15:0] det_overflow_o,
+  output logic [3:0][31:0] busy_o,
   output logic [15:0]      frames_o,
   output logic             err_sof_o
 );
@@ -71,6 +72,6 @@ module sift_core_tb #(
     .eof_i(eof), .eof_flags_i(flags_i),
     .contrast_i,
     .kp_valid_o, .kp_ready_i, .kp_kind_o, .kp_data_o, .kp_score_o,
-    .dropped_o, .lost_o, .det_overflow_o, .frames_o
+    .dropped_o, .lost_o, .det_overflow_o, .busy_o, .frames_o
   );
 endmodule

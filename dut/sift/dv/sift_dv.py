@@ -30,6 +30,8 @@ from siftqual.ground.paths import REPO_ROOT
 KP, SOF, EOF = 0, 1, 2
 #: Environment variable naming the case file of a run.
 CASE_ENV = "SIFT_CORE_CASE"
+#: Environment variable naming a file the stream test writes the RTL's beats to.
+OUT_ENV = "SIFT_CORE_OUT"
 #: REQ-RX-14 bit the core sets when the credit rule dropped keypoints.
 KP_OVERFLOW = 1 << 5
 
@@ -39,6 +41,7 @@ class Beat:
     kind: int
     data: int
     score: int = 0
+    cycle: int = -1  #: the period it was taken in (RTL beats only)
 
 
 def model_beats(
@@ -222,10 +225,12 @@ async def run(
             ready.set_signal_val_int(0, rdy)
         if kv.get_signal_val_long() and rdy and lanes_rst(lanes, p):
             kind = kk.get_signal_val_long()
-            got.append(Beat(kind, int(kd.get_signal_val_binstr(), 2), ks.get_signal_val_long()))
+            data = int(kd.get_signal_val_binstr(), 2)
+            got.append(Beat(kind, data, ks.get_signal_val_long(), p))
             eofs += kind == EOF
         driver.drive(p)
         p += 1
+    dump(dut, got, lanes, p)
     return got
 
 
@@ -263,6 +268,34 @@ def check_cut(got: list[Beat], want: list[Beat]) -> int:
             raise AssertionError("a cut frame's EOF lacks KP_OVERFLOW")
         n += 1
     return n
+
+
+def first_pixels(script_lanes: Lanes) -> list[int]:
+    """The period of each frame's first pixel."""
+    return [p for p, s in enumerate(script_lanes.sof) if s]
+
+
+def dump(dut: Any, got: list[Beat], lanes: Lanes, cycles: int) -> None:
+    """The RTL's beats, the frames' first-pixel periods, the run's cycles and each
+    octave's engine-busy cycles and counters, to the file OUT_ENV names."""
+    path = os.environ.get(OUT_ENV)
+    if not path:
+        return
+
+    def words(sig: Any, n: int, bits: int) -> list[int]:
+        v = int(sig.value)
+        return [(v >> (bits * k)) & ((1 << bits) - 1) for k in range(n)]
+
+    doc = {
+        "first_pixels": first_pixels(lanes),
+        "cycles": cycles,
+        "busy": words(dut.busy_o, 4, 32),
+        "dropped": words(dut.dropped_o, 4, 32),
+        "lost": words(dut.lost_o, 4, 32),
+        "det_overflow": words(dut.det_overflow_o, 4, 16),
+        "beats": [[b.kind, f"{b.data:x}", b.score, b.cycle] for b in got],
+    }
+    Path(path).write_text(json.dumps(doc))
 
 
 def expected() -> list[Beat]:

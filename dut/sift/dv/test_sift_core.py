@@ -135,23 +135,23 @@ def _run_case(
 
 def test_photographs() -> None:
     """REQ-KP-1..7, REQ-ORI-1..5, REQ-DESC-1..4, REQ-REC-1, REQ-KPS-4: photographs at
-    256x128 back to back, with idle input, a reset and an early start: bit-exact."""
+    256x128 back to back, a reset in mid-frame and an early start: bit-exact."""
     w, h = 256, 128
     frames = [_photo(p, w, h) for p in ("astronaut", "coffee")]
-    cases = ["stream", "stream_back_pressure", "idle_input", "reset_mid_frame", "early_sof"]
-    _run_case("photos-256x128", frames, cases, flags=0x11)
+    _run_case("photos-256x128", frames, ["stream", "reset_mid_frame", "early_sof"], flags=0x11)
 
 
 @pytest.mark.slow
 def test_dense_noise_and_back_pressure() -> None:
-    """REQ-KP-7: a burst beyond the credit drops the model's keypoints, flagged; the
-    output's back-pressure changes nothing."""
+    """REQ-KP-7, REQ-SYS-2: a burst beyond the credit drops the model's keypoints,
+    flagged; the output's back-pressure and idle input change nothing."""
     w, h = 128, 64
     rng = np.random.default_rng(11)
     noise = rng.integers(0, 256, (h, w), dtype=np.uint8)
     blocks = np.kron(rng.integers(0, 2, (h // 4, w // 4)) * 255, np.ones((4, 4))).astype(np.uint8)
     frames = [noise, blocks, _photo("chelsea", w, h)]
-    _run_case("dense-128x64", frames, "stream_back_pressure", engines=(1, 1, 1, 1))
+    cases = ["stream", "stream_back_pressure", "idle_input"]
+    _run_case("dense-128x64", frames, cases, engines=(1, 1, 1, 1))
 
 
 @pytest.mark.slow

@@ -51,6 +51,7 @@ module sift_core #(
   output logic [3:0][31:0]              dropped_o,
   output logic [3:0][31:0]              lost_o,
   output logic [3:0][15:0]              det_overflow_o,
+  output logic [3:0][31:0]              busy_o,
   output logic [15:0]                   frames_o
 );
 
@@ -99,7 +100,8 @@ module sift_core #(
       .lb_o          (lb[k]),
       .dropped_o     (dropped_o[k]),
       .lost_o        (lost_o[k]),
-      .det_overflow_o(det_overflow_o[k])
+      .det_overflow_o(det_overflow_o[k]),
+      .busy_o        (busy_o[k])
     );
   end
 

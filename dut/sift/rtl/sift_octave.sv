@@ -43,7 +43,8 @@ module sift_octave #(
   // status
   output logic [31:0]               dropped_o,    // credit rule (saturating)
   output logic [31:0]               lost_o,       // windows overwritten before their copy
-  output logic [15:0]               det_overflow_o
+  output logic [15:0]               det_overflow_o,
+  output logic [31:0]               busy_o        // engine-cycles busy (utilisation, saturating)
 );
 
   import sift_core_pkg::*;
@@ -259,7 +260,19 @@ module sift_octave #(
     );
   end
   logic unused_eng;
-  assign unused_eng = ^{e_load_slot, e_busy};
+  assign unused_eng = ^e_load_slot;
+
+  // Utilisation: the engines busy this cycle, summed over cycles.
+  logic [EngW:0] n_busy;
+  always_comb begin
+    n_busy = '0;
+    for (int e = 0; e < NE; e++) n_busy += (EngW + 1)'(e_busy[e]);
+  end
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) busy_o <= '0;
+    else if (busy_o <= 32'hFFFF_FFFF - 32'(n_busy)) busy_o <= busy_o + 32'(n_busy);
+    else busy_o <= '1;
+  end
 
   // ---- copier ----
   // IDLE: the head is a frame end (a sequence number, no engine), lost
