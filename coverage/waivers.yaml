@@ -21,8 +21,17 @@
 waivers:
   # ---- line and branch holes ---------------------------------------------------------
   - what:
+      - "code:match_tx:toggle:*:rec_flag"
+    rationale: >-
+      rec_flag is the mask OR-ed into a record's first byte as it leaves (REQ-KPS-4):
+      one bit, FlagByteBit (bit 1798 of the record, bit 6 of byte 0), is
+      `front_cnt_q == 0 && flags != 0`; the other seven are constant 0 by
+      construction.  The one bit toggles in LateFlagsTest (uvm_smoke), and the
+      assertion RecFlag_A checks it on every record sent.
+    approved_by: verification lead
+  - what:
       - "code:match_engine:line:dut/match/rtl/match_engine.sv:260:case"
-      - "code:match_tx:line:dut/match/rtl/match_tx.sv:281:case"
+      - "code:match_tx:line:dut/match/rtl/match_tx.sv:291:case"
       - "code:eth_udp_tx:line:dut/eth/rtl/eth_udp_tx.sv:199:case"
       - "code:match_top:line:dut/match/rtl/match_top.sv:353:case"
     rationale: >-
@@ -33,7 +42,7 @@ waivers:
       control-class campaign records such crashes (campaign.class_x_outcome.control/crash).
     approved_by: verification lead
   - what:
-      - "code:match_kp_filter:line:dut/match/rtl/match_kp_filter.sv:314:case"
+      - "code:match_kp_filter:line:dut/match/rtl/match_kp_filter.sv:319:case"
       - "code:match_budget:line:dut/match/rtl/match_budget.sv:274:case"
     rationale: >-
       The `default` arm of a case over a state register whose states fill its
@@ -55,7 +64,7 @@ waivers:
       Verilator instruments their lines, but nothing calls them at run time.
     approved_by: verification lead
   - what:
-      - "code:match_kp_filter:branch:dut/match/rtl/match_kp_filter.sv:194:cond_then"
+      - "code:match_kp_filter:branch:dut/match/rtl/match_kp_filter.sv:198:cond_then"
     rationale: >-
       sat_inc() at 2^32 - 1: a frame of 4.3e9 keypoints (34 s of stream at 125 MHz,
       hours of simulation).  Frames within REQ-SYS-1 sizes hold far fewer.  The same
@@ -63,7 +72,7 @@ waivers:
       which make qualify runs.
     approved_by: verification lead
   - what:
-      - "code:match_tx:branch:dut/match/rtl/match_tx.sv:274:else"
+      - "code:match_tx:branch:dut/match/rtl/match_tx.sv:284:else"
     rationale: >-
       StDesc waiting for eth_udp_tx: match_tx enters StDesc two cycles after the last
       payload byte of the previous packet was accepted.  By then eth_udp_tx is back in
