@@ -4,7 +4,7 @@
 // and the error reaction.
 //
 // The five DoG streams of the octave (D[k][j] with G[k][j+1] of dog_pyramid)
-// go into line buffers, one ring per layer (sift_dog_lines).  While D[k][4]
+// go into line buffers, one ring per layer (dog_ring, the pyramid's line-buffer ring).  While D[k][4]
 // row R = r + 1, column C arrives, the detector reads column C of rows
 // R-2..R of every layer (D[k][4] row R is the value arriving), shifts it into
 // a 5 x 3 x 3 window and tests the centre (r, c - 1) ... that is (R-1, C-1)
@@ -137,7 +137,7 @@ module sift_detect #(
       end
     end
 
-    sift_dog_lines #(
+    dog_ring #(
       .Width (DW),
       .Depth (Wk),
       .NSlots(N)

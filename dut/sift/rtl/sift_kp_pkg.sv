@@ -33,7 +33,7 @@ package sift_kp_pkg;
   // The per-axis correction is at most 2^(k-1) <= 4 (REQ-KP-5): 4 signed bits.
   localparam int unsigned CorrW = 4;
 
-  // Line-buffer rows of D[k][j] (sift_dog_lines): rows r-1..r+1 for the
+  // Line-buffer rows of D[k][j] (dog_ring): rows r-1..r+1 for the
   // detection of row r while D[k][4] row r+1 arrives, the Lead rows in
   // between, and one row of slack for the column skew of the cascade.
   function automatic int unsigned ring_rows(int unsigned j);
