@@ -6,7 +6,7 @@ VENV := .venv
 STAMP := $(VENV)/.installed
 BIN := $(VENV)/bin
 
-.PHONY: all venv test test-fast test-slow qualify bench lint regs clean
+.PHONY: all venv test test-fast test-slow qualify bench lint lint-hdl regs clean
 
 all: test
 
@@ -53,12 +53,18 @@ regs: $(STAMP)
 # (dut/regs: their generator is checked by a drift test) and match_l1_dist.sv,
 # whose unpacked-array function arguments verible's parser does not take.
 HDL_LINTED := $(filter-out %_reg_pkg.sv %/match_l1_dist.sv,$(wildcard dut/*/rtl/*.sv))
+# sift_pkg.sv is generated from the model (its drift test checks it); the
+# formatter would put each of its table words on a line of its own.
+HDL_FORMATTED := $(filter-out %/sift_pkg.sv,$(HDL_LINTED))
 
-lint: $(STAMP)
+lint: lint-hdl
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
+
+## make lint-hdl: verible's lint and format check of the RTL, clang-format of the harnesses
+lint-hdl: $(STAMP)
 	$(BIN)/verible-verilog-lint --rules_config=.rules.verible_lint --waiver_files=.verible_lint.waiver $(HDL_LINTED) coverage/sva/match_cover.sv
-	$(BIN)/verible-verilog-format --flagfile=.verible_format.flags --verify --inplace $(HDL_LINTED)
+	$(BIN)/verible-verilog-format --flagfile=.verible_format.flags --verify --inplace $(HDL_FORMATTED)
 	$(BIN)/clang-format --style=file --dry-run --Werror $(wildcard dut/*/dv/harness/*.cpp dut/*/dv/harness/*.h dut/dv/harness/*.h fault_injection/harness/*.cpp fault_injection/harness/*.h uvm_env/fastpath/c/*.cpp)
 
 clean:

@@ -24,7 +24,7 @@ module sift_atan2q #(
   assign ay = y_i[W-1] ? W'(-y_i) : W'(y_i);
 
   logic [W-1:0] mx_q, mn_q;
-  logic         swap_q, xneg_q, yneg_q, zero_q;
+  logic swap_q, xneg_q, yneg_q, zero_q;
   always_ff @(posedge clk_i) begin
     swap_q <= ay > ax;
     mx_q   <= (ay > ax) ? ay : ax;
@@ -42,7 +42,7 @@ module sift_atan2q #(
   end
 
   logic [31:0] ge_q;
-  logic        swap2_q, xneg2_q, yneg2_q, zero2_q;
+  logic swap2_q, xneg2_q, yneg2_q, zero2_q;
   always_ff @(posedge clk_i) begin
     ge_q    <= ge;
     swap2_q <= swap_q;
@@ -57,7 +57,9 @@ module sift_atan2q #(
     j = '0;
     for (int n = 0; n < 32; n++) j = j + 8'(ge_q[n]);
     q = swap2_q ? 8'd64 - j : j;
-    unique case ({xneg2_q, yneg2_q})
+    unique case ({
+      xneg2_q, yneg2_q
+    })
       2'b00:   theta = q;
       2'b10:   theta = 8'd128 - q;
       2'b11:   theta = 8'd128 + q;

@@ -63,7 +63,7 @@ module sift_core #(
   end
   assign oct_rst_n = rst_ni && !flush_q;
 
-  logic [3:0]            res_valid, res_pop;
+  logic [3:0] res_valid, res_pop;
   logic [3:0][ResW-1:0]  res_data;
   logic [3:0][KeyW-1:0]  lb;
 
@@ -81,10 +81,17 @@ module sift_core #(
       assign col[i] = ColWk'(l_col_i[k][i]);
     end
     logic unused_pos;
-    assign unused_pos = ^{l_row_i[k], l_col_i[k], l_gauss_i[k][0], l_gauss_i[k][4], l_gauss_i[k][5]};
+    assign unused_pos = ^{l_row_i[k], l_col_i[k],
+                          l_gauss_i[k][0], l_gauss_i[k][4], l_gauss_i[k][5]};
 
     sift_octave #(
-      .W(W), .H(H), .K(k), .NE(NEk), .NR(NR), .QDepth(QDepth), .ResDepth(ResDepth)
+      .W(W),
+      .H(H),
+      .K(k),
+      .NE(NEk),
+      .NR(NR),
+      .QDepth(QDepth),
+      .ResDepth(ResDepth)
     ) u_octave (
       .clk_i,
       .rst_ni        (oct_rst_n),
@@ -105,8 +112,12 @@ module sift_core #(
     );
   end
 
-  sift_merge #(.H(H), .ResW(ResW)) u_merge (
-    .clk_i, .rst_ni,
+  sift_merge #(
+    .H(H),
+    .ResW(ResW)
+  ) u_merge (
+    .clk_i,
+    .rst_ni,
     .res_valid_i      (res_valid),
     .res_data_i       (res_data),
     .res_pop_o        (res_pop),

@@ -15,7 +15,9 @@ package sift_core_pkg;
   localparam int unsigned CostW = 12;
   function automatic logic [CostW-1:0] cost(input logic [1:0] layer, input logic [1:0] step1);
     // step1 = t + 1
-    unique case ({layer, step1})
+    unique case ({
+      layer, step1
+    })
       {2'd1, 2'd0}: return CostW'(1215);
       {2'd1, 2'd1}: return CostW'(1399);
       {2'd1, 2'd2}: return CostW'(1583);

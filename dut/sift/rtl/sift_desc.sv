@@ -48,10 +48,10 @@ module sift_desc #(
   assign s1 = rs[7:5] + 3'd1;
 
   logic [VW-1:0] v_a;
-  logic [4:0]    sb0_a, sb1_a;
-  logic [2:0]    o_a;
-  logic [5:0]    ws0_a, ws1_a, f0_a, f1_a;
-  logic          v_ok_a, last_a;
+  logic [4:0] sb0_a, sb1_a;
+  logic [2:0] o_a;
+  logic [5:0] ws0_a, ws1_a, f0_a, f1_a;
+  logic v_ok_a, last_a;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -86,7 +86,7 @@ module sift_desc #(
   logic [VW-1:0] v_b;
   logic [10:0]   w_b   [4];
   logic [7:0]    idx_b [4];
-  logic          v_ok_b, last_b;
+  logic v_ok_b, last_b;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -113,7 +113,7 @@ module sift_desc #(
   // Stage C: times v.
   logic [PW-1:0] p_c   [4];
   logic [7:0]    idx_c [4];
-  logic          v_ok_c, last_c;
+  logic v_ok_c, last_c;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin

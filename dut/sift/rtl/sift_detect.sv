@@ -191,7 +191,7 @@ module sift_detect #(
 
   // ---- S1: the column into the window --------------------------------------
 
-  logic                s1_valid_q, s1_tok_q;
+  logic s1_valid_q, s1_tok_q;
   logic [RowWk-1:0]    s1_row_q;
   logic [ColWk-1:0]    s1_col_q;
   logic [DW-1:0]       s1_live_q;
@@ -223,7 +223,7 @@ module sift_detect #(
 
   // win_q[j][y][x]: D[k][j] at row R-2+y, column C-2+x of the last beat.
   logic signed [4:0][2:0][2:0][DW-1:0] win_q;
-  logic                s2_valid_q, s2_tok_q;
+  logic s2_valid_q, s2_tok_q;
   logic [RowWk-1:0]    s2_row_q;
   logic [ColWk-1:0]    s2_col_q;
 
@@ -320,10 +320,11 @@ module sift_detect #(
     end
   end
 
-  logic                         s3_tok_q;
-  logic [3:1]                   s3_cand_q, s3_pol_q;
-  logic signed [3:1][1:0]       s3_step_q;
-  logic signed [3:1][DerW-1:0]  s3_dxx_q, s3_dyy_q, s3_dxy_q;
+  logic s3_tok_q;
+  logic [3:1] s3_cand_q, s3_pol_q;
+  logic signed [3:1][1:0] s3_step_q;
+  logic signed [3:1][DerW-1:0] s3_dxx_q, s3_dyy_q, s3_dxy_q;
+  logic signed [3:1][DerW:0] s3_tr;  // the Hessian's trace, one bit wider
   logic signed [3:1][DiffW-1:0] s3_sx_q, s3_ux_q, s3_sy_q, s3_uy_q;
   logic signed [3:1][DW-1:0]    s3_v_q;
   logic [RowWk-1:0]             s3_r_q;
@@ -367,15 +368,21 @@ module sift_detect #(
 
   // ---- S3: products of the edge test ------------------------------------
 
-  logic                           s4_tok_q;
-  logic [3:1]                     s4_cand_q, s4_pol_q;
-  logic signed [3:1][1:0]         s4_step_q;
-  logic signed [3:1][2*DerW-1:0]  s4_pxy_q, s4_pm_q;
-  logic signed [3:1][2*DerW+1:0]  s4_pt_q;
-  logic signed [3:1][DiffW-1:0]   s4_sx_q, s4_ux_q, s4_sy_q, s4_uy_q;
+  logic s4_tok_q;
+  logic [3:1] s4_cand_q, s4_pol_q;
+  logic signed [3:1][1:0] s4_step_q;
+  logic signed [3:1][2*DerW-1:0] s4_pxy_q, s4_pm_q;
+  logic signed [3:1][2*DerW+1:0] s4_pt_q;
+  logic signed [3:1][DiffW-1:0] s4_sx_q, s4_ux_q, s4_sy_q, s4_uy_q;
   logic signed [3:1][DW-1:0]      s4_v_q;
   logic [RowWk-1:0]               s4_r_q;
   logic [ColWk-1:0]               s4_c_q;
+
+  always_comb begin
+    for (int i = 1; i <= 3; i++) begin
+      s3_tr[i] = (DerW + 1)'($signed(s3_dxx_q[i])) + (DerW + 1)'($signed(s3_dyy_q[i]));
+    end
+  end
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -398,11 +405,9 @@ module sift_detect #(
       s4_cand_q <= abandon ? '0 : s3_cand_q;
       if (s3_cand_q != '0) begin
         for (int i = 1; i <= 3; i++) begin
-          logic signed [DerW:0] tr;
-          tr = (DerW + 1)'($signed(s3_dxx_q[i])) + (DerW + 1)'($signed(s3_dyy_q[i]));
           s4_pxy_q[i] <= (2 * DerW)'($signed(s3_dxx_q[i])) * (2 * DerW)'($signed(s3_dyy_q[i]));
           s4_pm_q[i]  <= (2 * DerW)'($signed(s3_dxy_q[i])) * (2 * DerW)'($signed(s3_dxy_q[i]));
-          s4_pt_q[i]  <= (2 * DerW + 2)'(tr) * (2 * DerW + 2)'(tr);
+          s4_pt_q[i]  <= (2 * DerW + 2)'($signed(s3_tr[i])) * (2 * DerW + 2)'($signed(s3_tr[i]));
         end
         s4_pol_q  <= s3_pol_q;
         s4_step_q <= s3_step_q;
@@ -510,21 +515,25 @@ module sift_detect #(
       rptr_q  <= rptr_q + PtrW'(pop);
       count_q <= count_q + (PtrW + 1)'(n_push) - (PtrW + 1)'(pop);
       if (n_lost != '0) begin
-        overflow_o <= (overflow_o > 16'hffff - 16'(n_lost)) ? 16'hffff
-                                                             : overflow_o + 16'(n_lost);
+        overflow_o <= (overflow_o > 16'hffff - 16'(n_lost)) ? 16'hffff : overflow_o + 16'(n_lost);
       end
     end
   end
 
   // ---- Refinement ------------------------------------------------------------
 
-  typedef enum logic [1:0] {RIdle, RDiv, RHold, RDone} rstate_e;
+  typedef enum logic [1:0] {
+    RIdle,
+    RDiv,
+    RHold,
+    RDone
+  } rstate_e;
   rstate_e st_q;
-  cand_t   cur_q, head;
-  logic    got_x_q, got_y_q, twice_q;
+  cand_t cur_q, head;
+  logic got_x_q, got_y_q, twice_q;
   logic signed [CorrW-1:0] qx, qy, qx_q, qy_q;
-  logic    busy_x, busy_y, done_x, done_y, start;
-  logic    out_free;
+  logic busy_x, busy_y, done_x, done_y, start;
+  logic out_free;
 
   assign head     = fifo_q[rptr_q];
   assign out_free = !kp_valid_o || kp_ready_i;

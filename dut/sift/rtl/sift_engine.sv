@@ -55,15 +55,15 @@ module sift_engine #(
 
   import sift_pkg::*;
 
-  localparam int unsigned MW = 13;     // m <= isqrt(2 * 4080^2) = 5770
-  localparam int unsigned AccW = 41;   // REQ-DESC-3 bins, < 2^41
+  localparam int unsigned MW = 13;  // m <= isqrt(2 * 4080^2) = 5770
+  localparam int unsigned AccW = 41;  // REQ-DESC-3 bins, < 2^41
   localparam int unsigned MetaW = TagW + 10;
   localparam int unsigned GLat = 5 + IsqrtLat;  // issue to m, theta (see the header)
 
   // ---------------------------------------------------------------------------
   // Slots and jobs.
-  logic [1:0]       full_q;
-  logic             wr_slot_q, rd_slot_q;
+  logic [1:0] full_q;
+  logic wr_slot_q, rd_slot_q;
   logic [BankW-1:0] base_q  [2];
   logic [3:0]       win_q   [2];  // window index 3 (layer - 1) + step
   logic [TagW-1:0]  tag_q   [2];
@@ -96,7 +96,7 @@ module sift_engine #(
   assign load_slot_o  = wr_slot_q;
 
   // Window memory: datapath only, no reset (a job reads only what was loaded).
-  logic [GW-1:0] mem_q [2][NR][PatchN];
+  logic [GW-1:0] mem_q[2][NR][PatchN];
   always_ff @(posedge clk_i) begin
     if (win_we_i && (win_col_i < 6'(PatchN))) begin
       for (int b = 0; b < int'(NR); b++) mem_q[wr_slot_q][b][win_col_i] <= win_data_i[b];
@@ -105,7 +105,13 @@ module sift_engine #(
 
   // ---------------------------------------------------------------------------
   // Control.
-  typedef enum logic [2:0] {Idle, OriRun, OriWait, DescRun, DescWait} state_e;
+  typedef enum logic [2:0] {
+    Idle,
+    OriRun,
+    OriWait,
+    DescRun,
+    DescWait
+  } state_e;
   state_e state_q;
   logic [9:0]       cnt_q;
   logic             pass2_q;   // the running descriptor pass is the second
@@ -132,7 +138,7 @@ module sift_engine #(
   logic [135:0][AccW-1:0] desc_h;
   logic [AccW-1:0] desc_s;
 
-  assign ori_clear  = (state_q == Idle) && full_q[rd_slot_q];
+  assign ori_clear = (state_q == Idle) && full_q[rd_slot_q];
 
   // desc_done is a pulse; a hand-over delayed by a busy normaliser keeps it.
   logic desc_held_q;
@@ -226,7 +232,7 @@ module sift_engine #(
   endfunction
 
   logic [BankW-1:0] bm2_q, b02_q, bp2_q;
-  logic [5:0]       xm2_q, x02_q, xp2_q;
+  logic [5:0] xm2_q, x02_q, xp2_q;
   always_ff @(posedge clk_i) begin
     bm2_q <= bank_of(cur_base_q, int'(PatchC) + int'(dy1) - 1);
     b02_q <= bank_of(cur_base_q, int'(PatchC) + int'(dy1));
@@ -259,14 +265,27 @@ module sift_engine #(
   end
 
   logic [MW-1:0] m_g;
-  sift_isqrt #(.InW(26)) u_isqrt (.clk_i, .n_i(sq5_q), .root_o(m_g));
+  sift_isqrt #(
+    .InW(26)
+  ) u_isqrt (
+    .clk_i,
+    .n_i(sq5_q),
+    .root_o(m_g)
+  );
 
   logic [7:0] theta_a;  // stage 4 + AtanLat
-  sift_atan2q #(.W(MW)) u_atan (.clk_i, .y_i(gy4_q), .x_i(gx4_q), .theta_o(theta_a));
+  sift_atan2q #(
+    .W(MW)
+  ) u_atan (
+    .clk_i,
+    .y_i(gy4_q),
+    .x_i(gx4_q),
+    .theta_o(theta_a)
+  );
 
   // theta from stage 4 + AtanLat to GLat.
   localparam int unsigned ThDly = GLat - 4 - AtanLat;
-  logic [7:0] th_dly_q [ThDly];
+  logic [7:0] th_dly_q[ThDly];
   always_ff @(posedge clk_i) begin
     th_dly_q[0] <= theta_a;
     for (int k = 1; k < int'(ThDly); k++) th_dly_q[k] <= th_dly_q[k-1];
@@ -276,7 +295,7 @@ module sift_engine #(
 
   // The ROM word's weights from stage 1 to GLat; valid and last from 0.
   localparam int unsigned WDly = GLat - 1;
-  logic [25:0] w_dly_q [WDly];
+  logic [25:0] w_dly_q[WDly];
   always_ff @(posedge clk_i) begin
     w_dly_q[0] <= rom_q[25:0];
     for (int k = 1; k < int'(WDly); k++) w_dly_q[k] <= w_dly_q[k-1];
@@ -315,8 +334,11 @@ module sift_engine #(
   end
   assign ori_start = ori_last_q[1];
 
-  sift_ori #(.MW(MW)) u_ori (
-    .clk_i, .rst_ni,
+  sift_ori #(
+    .MW(MW)
+  ) u_ori (
+    .clk_i,
+    .rst_ni,
     .clear_i  (ori_clear),
     .valid_i  (v_g && ori_pass),
     .m_i      (m_g),
@@ -329,8 +351,12 @@ module sift_engine #(
     .theta2_o (ori_theta2)
   );
 
-  sift_desc #(.MW(MW), .AccW(AccW)) u_desc (
-    .clk_i, .rst_ni,
+  sift_desc #(
+    .MW(MW),
+    .AccW(AccW)
+  ) u_desc (
+    .clk_i,
+    .rst_ni,
     .clear_i  (desc_clear),
     .theta_k_i(theta_q),
     .valid_i  (v_g && !ori_pass),
@@ -350,8 +376,13 @@ module sift_engine #(
   logic [MetaW-1:0] meta, res_meta;
   assign meta = {cur_tag_q, theta_q, pass2_q, pass2_q || !has2_q};
 
-  sift_norm #(.AccW(AccW), .NDiv(NDiv), .MetaW(MetaW)) u_norm (
-    .clk_i, .rst_ni,
+  sift_norm #(
+    .AccW(AccW),
+    .NDiv(NDiv),
+    .MetaW(MetaW)
+  ) u_norm (
+    .clk_i,
+    .rst_ni,
     .ready_o    (norm_ready),
     .start_i    (desc_clear),
     .h_i        (desc_h),

@@ -26,7 +26,7 @@ module sift_fifo #(
 
   (* no_rw_check *)
   logic [Width-1:0] mem[Depth];
-  logic [PtrW-1:0]  wptr_q, rptr_q;
+  logic [PtrW-1:0] wptr_q, rptr_q;
   logic [CntW-1:0]  stored_q;  // words in the RAM, the head excluded
   logic             head_q;
 

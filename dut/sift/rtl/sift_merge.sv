@@ -44,17 +44,20 @@ module sift_merge #(
   import sift_core_pkg::*;
 
   // ---- metadata FIFOs (a frame's SOF and flags wait here for its turn) ----
-  logic        meta_valid, flags_valid, meta_pop, flags_pop;
+  logic meta_valid, flags_valid, meta_pop, flags_pop;
   logic [31:0] meta;
   logic [15:0] flags;
-  logic [2:0]  unused_cnt_a, unused_cnt_b;
-  logic        unused_full_a, unused_full_b;
+  logic [2:0] unused_cnt_a, unused_cnt_b;
+  logic unused_full_a, unused_full_b;
   // The metadata FIFOs are cleared with the octaves; the newest frame's
   // metadata go back in the cycle after.
-  logic        fifo_rst_n, repush_q, cut_q;
+  logic fifo_rst_n, repush_q, cut_q;
   logic [31:0] last_meta_q;
   assign fifo_rst_n = rst_ni && !flush_i;
-  sift_fifo #(.Width(32), .Depth(4)) u_meta (
+  sift_fifo #(
+    .Width(32),
+    .Depth(4)
+  ) u_meta (
     .clk_i,
     .rst_ni (fifo_rst_n),
     .push_i (sof_i || repush_q),
@@ -65,7 +68,10 @@ module sift_merge #(
     .valid_o(meta_valid),
     .count_o(unused_cnt_a)
   );
-  sift_fifo #(.Width(16), .Depth(4)) u_flags (
+  sift_fifo #(
+    .Width(16),
+    .Depth(4)
+  ) u_flags (
     .clk_i,
     .rst_ni (fifo_rst_n),
     .push_i (eof_i),

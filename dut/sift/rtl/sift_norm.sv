@@ -37,7 +37,13 @@ module sift_norm
   localparam int unsigned Rounds = 136 / NDiv;
   localparam int unsigned CW = $clog2(Rounds + 1);
 
-  typedef enum logic [2:0] {Idle, Sum, DivStart, DivWait, Out} state_e;
+  typedef enum logic [2:0] {
+    Idle,
+    Sum,
+    DivStart,
+    DivWait,
+    Out
+  } state_e;
   state_e state_q;
   logic [CW-1:0]   cnt_q;
   logic [AccW-1:0] hq_q [136];
@@ -68,10 +74,20 @@ module sift_norm
 
   for (genvar k = 0; k < NDiv; k++) begin : g_div
     logic [NumW-1:0] num;
-    assign num = NumW'(state_q == DivWait ? hq_q[(NDiv + k) % 136] : hq_q[k]) << 16;
-    sift_div #(.NumW(NumW), .DenW(AccW), .QW(DescQW)) u_div (
-      .clk_i, .rst_ni, .start_i(div_start), .num_i(num), .den_i(den),
-      .busy_o(busy[k]), .done_o(done[k]), .quot_o(quot[k])
+    assign num = NumW'(state_q == DivWait ? hq_q[(NDiv+k)%136] : hq_q[k]) << 16;
+    sift_div #(
+      .NumW(NumW),
+      .DenW(AccW),
+      .QW(DescQW)
+    ) u_div (
+      .clk_i,
+      .rst_ni,
+      .start_i(div_start),
+      .num_i(num),
+      .den_i(den),
+      .busy_o(busy[k]),
+      .done_o(done[k]),
+      .quot_o(quot[k])
     );
   end
 
@@ -98,7 +114,7 @@ module sift_norm
         end
         Sum: begin
           sp_q <= sp_q + part;
-          for (int j = 0; j < 136; j++) hq_q[j] <= hq_q[(j + NDiv) % 136];
+          for (int j = 0; j < 136; j++) hq_q[j] <= hq_q[(j+NDiv)%136];
           cnt_q <= cnt_q - 1'b1;
           if (cnt_q == CW'(1)) begin
             cnt_q   <= CW'(Rounds);
@@ -111,7 +127,7 @@ module sift_norm
         end
         DivWait: begin
           if (done[0]) begin
-            for (int j = 0; j < 136; j++) hq_q[j] <= hq_q[(j + NDiv) % 136];
+            for (int j = 0; j < 136; j++) hq_q[j] <= hq_q[(j+NDiv)%136];
             for (int j = 0; j < 136 - int'(NDiv); j++) q_q[j] <= q_q[j+NDiv];
             for (int k = 0; k < int'(NDiv); k++) q_q[136-NDiv+k] <= quot[k];
             if (cnt_q == '0) begin

@@ -49,7 +49,7 @@ module sift_octave #(
 
   import sift_core_pkg::*;
 
-  localparam int unsigned IfDepth = 64;           // keypoints posted, not yet collected
+  localparam int unsigned IfDepth = 64;  // keypoints posted, not yet collected
   localparam int unsigned SeqW = $clog2(IfDepth);
   localparam int unsigned RefillK = (NE * (W << K) * CopyShareQ3) >> 3;
   localparam int unsigned DepthK = DepthRows * RefillK;
@@ -64,8 +64,13 @@ module sift_octave #(
   logic signed [12:0] det_v;
   logic signed [1:0] det_step;
 
-  sift_detect #(.W(W), .H(H), .K(K)) u_detect (
-    .clk_i, .rst_ni,
+  sift_detect #(
+    .W(W),
+    .H(H),
+    .K(K)
+  ) u_detect (
+    .clk_i,
+    .rst_ni,
     .d_valid_i    (l_valid_i[5:1]),
     .d_data_i     (l_dog_i),
     .d_row_i      (l_row_i[5:1]),
@@ -91,8 +96,8 @@ module sift_octave #(
   // their frames (each counts frame starts from reset).  open_q: the
   // detector is inside a frame (from its D[k][4] start to frame_done).
   logic [1:0] det_frm_q;
-  logic       open_q, dropped_frm_q, fin_req_q;
-  logic       d4_sof;
+  logic open_q, dropped_frm_q, fin_req_q;
+  logic d4_sof;
   assign d4_sof = l_valid_i[5] && l_row_i[5] == '0 && l_col_i[5] == '0;
 
   // ---- credit rule ----
@@ -106,7 +111,8 @@ module sift_octave #(
   assign kp_cost    = cost(det_layer, det_step1);
   assign refilled   = (CreditW + RowWk)'(credit_q)
                     + (CreditW + RowWk)'(det_r - crow_q) * (CreditW + RowWk)'(RefillK);
-  assign credit_now = (refilled > (CreditW + RowWk)'(DepthK)) ? CreditW'(DepthK) : CreditW'(refilled);
+  assign credit_now = (refilled > (CreditW + RowWk)'(DepthK)) ? CreditW'(DepthK)
+                                                              : CreditW'(refilled);
 
   // ---- admission queue ----
   typedef struct packed {
@@ -190,8 +196,12 @@ module sift_octave #(
     end
   end
 
-  sift_fifo #(.Width(KpW), .Depth(QDepth)) u_queue (
-    .clk_i, .rst_ni,
+  sift_fifo #(
+    .Width(KpW),
+    .Depth(QDepth)
+  ) u_queue (
+    .clk_i,
+    .rst_ni,
     .push_i (q_push),
     .wdata_i(q_in),
     .full_o (q_full),
@@ -208,8 +218,13 @@ module sift_octave #(
   logic [ColWk-1:0] rd_col;
   logic             rd_en;
   for (genvar i = 1; i <= 3; i++) begin : g_win
-    sift_window #(.Wk(Wk), .Hk(Hk), .NR(NR)) u_win (
-      .clk_i, .rst_ni,
+    sift_window #(
+      .Wk(Wk),
+      .Hk(Hk),
+      .NR(NR)
+    ) u_win (
+      .clk_i,
+      .rst_ni,
       .s_valid_i   (l_valid_i[i]),
       .s_data_i    (l_gauss_i[i]),
       .s_row_i     (l_row_i[i]),
@@ -237,8 +252,12 @@ module sift_octave #(
   logic [SlotW-1:0] job_base;
 
   for (genvar e = 0; e < NE; e++) begin : g_eng
-    sift_engine #(.NR(NR), .TagW(SeqW)) u_engine (
-      .clk_i, .rst_ni,
+    sift_engine #(
+      .NR(NR),
+      .TagW(SeqW)
+    ) u_engine (
+      .clk_i,
+      .rst_ni,
       .load_ready_o(e_load_ready[e]),
       .load_slot_o (e_load_slot[e]),
       .win_we_i    (e_we[e]),
@@ -279,7 +298,12 @@ module sift_octave #(
   // (counted, dropped), or complete with an engine free: COPY reads the 37
   // patch columns, one a clock, each written into the engine the cycle
   // after (the ring's read register); then the job is posted.
-  typedef enum logic [1:0] {CIdle, CCopy, CLast, CPost} cst_e;
+  typedef enum logic [1:0] {
+    CIdle,
+    CCopy,
+    CLast,
+    CPost
+  } cst_e;
   cst_e cst_q;
   logic [5:0] ccol_q;         // column being read
   logic       cwe_q;          // the ring's output holds column ccol_q - 1
@@ -288,7 +312,7 @@ module sift_octave #(
   logic inflight_full;
   assign inflight_full = (seq_q - next_q) == SeqW'(IfDepth - 1);
 
-  logic [2:0] hl;   // head layer one-hot into the ring outputs
+  logic [2:0] hl;  // head layer one-hot into the ring outputs
   assign hl = 3'(1) << (q_head.layer - 2'd1);
   always_comb begin
     win_data = '0;
@@ -342,11 +366,12 @@ module sift_octave #(
   end
 
   // In-flight table: what the record needs besides the engine's result.
-  kp_t inflight_q [IfDepth];
+  kp_t inflight_q[IfDepth];
   logic post_fin, post_job;
   assign post_fin = cst_q == CIdle && q_valid && q_head.fin && !inflight_full;
   assign post_job = cst_q == CPost && !head_lost;
-  assign q_pop = post_fin || (cst_q == CPost) || (cst_q == CIdle && q_valid && !q_head.fin && head_lost);
+  assign q_pop = post_fin || (cst_q == CPost)
+              || (cst_q == CIdle && q_valid && !q_head.fin && head_lost);
 
   always_ff @(posedge clk_i) begin
     if (post_fin || post_job) inflight_q[seq_q] <= q_head;
@@ -447,8 +472,12 @@ module sift_octave #(
   end
 
   logic [$clog2(ResDepth+1)-1:0] r_count;
-  sift_fifo #(.Width(ResW), .Depth(ResDepth)) u_results (
-    .clk_i, .rst_ni,
+  sift_fifo #(
+    .Width(ResW),
+    .Depth(ResDepth)
+  ) u_results (
+    .clk_i,
+    .rst_ni,
     .push_i (r_push),
     .wdata_i(r_in),
     .full_o (r_full),
@@ -487,7 +516,6 @@ module sift_octave #(
       lb_row = det_scan;
     end
   end
-  assign lb_o = lb_zero ? '0
-              : lb_inf  ? '1 : KeyW'((KeyW'(lb_row) + KeyW'(EmitLag)) << K);
+  assign lb_o = lb_zero ? '0 : lb_inf ? '1 : KeyW'((KeyW'(lb_row) + KeyW'(EmitLag)) << K);
 
 endmodule

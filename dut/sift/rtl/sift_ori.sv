@@ -66,15 +66,21 @@ module sift_ori #(
   end
 
   // Post-processing.
-  typedef enum logic [2:0] {Idle, Scan1, Scan2, Div, Wait} state_e;
+  typedef enum logic [2:0] {
+    Idle,
+    Scan1,
+    Scan2,
+    Div,
+    Wait
+  } state_e;
   state_e state_q;
   logic [5:0] n_q;  // scan position: the bin at ring position 0
 
   logic [HsW-1:0] hs_q [32];
   logic [HsW-1:0] best_q, l_q, u_q, best2_q, l2_q, u2_q;
-  logic [4:0]     bstar_q, b2_q;
-  logic           found_q, has2_q;
-  logic [7:0]     theta_k_q, theta2_q;
+  logic [4:0] bstar_q, b2_q;
+  logic found_q, has2_q;
+  logic [7:0] theta_k_q, theta2_q;
   logic           done_q;
 
   logic [HsW-1:0] hs_d [32];
@@ -88,7 +94,7 @@ module sift_ori #(
 
   // Scan 2's candidate: a peak outside b*-1..b*+1.
   logic [4:0] n5;
-  logic       near, peak, take2;
+  logic near, peak, take2;
   assign n5    = n_q[4:0];
   assign near  = (n5 == bstar_q) || (n5 == bstar_q - 5'd1) || (n5 == bstar_q + 5'd1);
   assign peak  = (hs_q[0] > hs_q[31]) && (hs_q[0] >= hs_q[1]);
@@ -120,13 +126,33 @@ module sift_ori #(
   logic busy1, busy2;
   assign div_start = state_q == Div;
 
-  sift_div_round #(.AW(DivW), .BW(DivW), .QW(8)) u_off1 (
-    .clk_i, .rst_ni, .start_i(div_start), .a_i(a1), .b_i(b1),
-    .busy_o(busy1), .done_o(done1), .q_o(off1)
+  sift_div_round #(
+    .AW(DivW),
+    .BW(DivW),
+    .QW(8)
+  ) u_off1 (
+    .clk_i,
+    .rst_ni,
+    .start_i(div_start),
+    .a_i(a1),
+    .b_i(b1),
+    .busy_o(busy1),
+    .done_o(done1),
+    .q_o(off1)
   );
-  sift_div_round #(.AW(DivW), .BW(DivW), .QW(8)) u_off2 (
-    .clk_i, .rst_ni, .start_i(div_start), .a_i(a2), .b_i(b2),
-    .busy_o(busy2), .done_o(done2), .q_o(off2)
+  sift_div_round #(
+    .AW(DivW),
+    .BW(DivW),
+    .QW(8)
+  ) u_off2 (
+    .clk_i,
+    .rst_ni,
+    .start_i(div_start),
+    .a_i(a2),
+    .b_i(b2),
+    .busy_o(busy2),
+    .done_o(done2),
+    .q_o(off2)
   );
 
   // 8 Hs[b2] >= 5 Hs[b*].
@@ -154,7 +180,7 @@ module sift_ori #(
     end else begin
       done_q <= 1'b0;
       if (state_q == Scan1 || state_q == Scan2) begin
-        for (int b = 0; b < 32; b++) hs_q[b] <= hs_q[(b + 1) % 32];
+        for (int b = 0; b < 32; b++) hs_q[b] <= hs_q[(b+1)%32];
       end
       unique case (state_q)
         Idle: begin

@@ -119,7 +119,8 @@ module sift_window #(
   // Complete: row r + M_i of the keypoint's frame is written (or the ring
   // has moved on to a later frame: every row of this one is).
   assign q_complete_o = (frm_q != q_frm_i)
-                     || (done_any_q && {1'b0, done_row_q} >= (RowW + 1)'(q_row_i) + (RowW + 1)'(q_margin_i));
+                     || (done_any_q
+                         && {1'b0, done_row_q} >= (RowW + 1)'(q_row_i) + (RowW + 1)'(q_margin_i));
 
   // Lost: the slot of row r - M_i has been taken again, that is the row now
   // written is NR or more rows after it.
