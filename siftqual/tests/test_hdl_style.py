@@ -29,6 +29,8 @@ def test_rtl_passes_verible_and_clang_format() -> None:
         check=False,
     )
     report = "\n".join(
-        line for line in (proc.stdout + proc.stderr).splitlines() if not line.startswith(str(venv_bin))
+        line
+        for line in (proc.stdout + proc.stderr).splitlines()
+        if not line.startswith(str(venv_bin))
     )
     assert proc.returncode == 0, report

@@ -86,6 +86,7 @@ def test_bank_ram_maps_to_ramb36(work: Path) -> None:
     assert r.bram == 50 and r.bram18 == 50
 
 
+@pytest.mark.slow  # three Yosys runs, a minute; make qualify runs it (the testplan's)
 def test_pyramid_line_buffers_map_to_block_ram(work: Path) -> None:
     """REQ-SYS-2, REQ-DOG-4: a pyramid ring slot (one 2048 x 12 row of a blur's
     vertical pass) is one RAMB36E1 on the XC7K410T and one NX_RAM on the

@@ -906,9 +906,12 @@ NIGHTLY_BUILDS = ("p4", "p4-hardened")
 )
 def test_match_top(shape: str) -> None:
     """REQ-KPS-1..3, REQ-MATCH-1..8, REQ-TX-1..9, REQ-STAT-1, REQ-REG-1, REQ-REG-2 on
-    LimitMax 64 with P 4 and P 1 (every test), and the default build; REQ-HARD-1..8 on
-    the hardened variant (P 4): the same bytes, counters and cycles, upsets repaired."""
-    p1 = ["real_images", "corners", "long_run", "malformed", "stream_timing"]
+    LimitMax 64 with P 4 (every test) and P 1 (corners, a long run, malformed input;
+    real images and timing are make qualify's smoke entry top_smoke), and the default
+    build; REQ-HARD-1..8 on the hardened variant (P 4): the same bytes, counters and
+    cycles, upsets repaired."""
+    # real_images and stream_timing at P 1 are make qualify's smoke entry top_smoke.
+    p1 = ["corners", "long_run", "malformed"]
     tests = {"p4": SMALL_TESTS, "p1": p1, "p4-hardened": HARDENED_TESTS}
     build.run(
         TOP,

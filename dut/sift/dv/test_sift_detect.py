@@ -427,16 +427,29 @@ async def deep_octaves(dut) -> None:  # noqa: ANN001
     dut._log.info("exit lag behind r << k, input lines, per octave: %s", lags(sch, out, 1))
 
 
-SMALL_TESTS = ("photos_back_to_back", "contrast_at_threshold", "idle_cuts_resets", "overflow_burst")
+#: make test's share of the 128x64 testcases; the rest run nightly on the same build.
+SMALL_TESTS = ("photos_back_to_back", "idle_cuts_resets", "overflow_burst")
+SMALL_NIGHTLY = ("contrast_at_threshold",)
 
 
-def test_sift_detect_small() -> None:
-    """REQ-KP-1..6 at 128x64: photographs, corners, robustness, overflow."""
+def _small(tests: tuple[str, ...]) -> None:
     ddv.prepare_photos(SMALL["W"], SMALL["H"])
     build.run(
         TOP, SRCS, "test_sift_detect", DV, {**SMALL, "FifoDepth": 16},
-        testcase=list(SMALL_TESTS), n_tests=len(SMALL_TESTS),
+        testcase=list(tests), n_tests=len(tests),
     )  # fmt: skip
+
+
+def test_sift_detect_small() -> None:
+    """REQ-KP-1..6 at 128x64: photographs, margin spots, idle input, early starts,
+    resets, overflow."""
+    _small(SMALL_TESTS)
+
+
+@pytest.mark.slow
+def test_sift_detect_small_contrast() -> None:
+    """REQ-KP-2 at 128x64: the threshold at a keypoint's |v| keeps it, one above drops it."""
+    _small(SMALL_NIGHTLY)
 
 
 @pytest.mark.slow

@@ -14,8 +14,11 @@ import pytest
 
 from siftqual.uvm_env.env.runner import SMALL, run_once
 
-#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
-pytestmark = pytest.mark.sim
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).  The
+#: nightly set's: make qualify's smoke regression runs the same tests on the same
+#: build (entry uvm_dog_smoke, dut/dog/dv/testlist.yaml) on every commit, and
+#: make test builds this environment in test_dog_env_catches_bugs.
+pytestmark = [pytest.mark.sim, pytest.mark.slow]
 
 TESTS = [
     "DogSmokeTest",

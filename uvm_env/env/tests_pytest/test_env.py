@@ -35,9 +35,19 @@ TESTS = [
 SIGNAL_ONLY = ["SparseStreamTest"]
 #: SIFTQUAL_UVM_TRANSPORTS=signal skips the fast path (e.g. while it is being changed).
 TRANSPORTS = os.environ.get("SIFTQUAL_UVM_TRANSPORTS", "signal,fast").split(",")
+#: The signal transport's run is the nightly set's: the smoke regression of make
+#: qualify (entry uvm_smoke, dut/match/dv/testlist.yaml) runs these tests on the
+#: same build and transport on every commit, so make test keeps the fast path.
+NIGHTLY_TRANSPORTS = ("signal",)
 
 
-@pytest.fixture(scope="module", params=TRANSPORTS)
+@pytest.fixture(
+    scope="module",
+    params=[
+        pytest.param(t, marks=pytest.mark.slow) if t in NIGHTLY_TRANSPORTS else t
+        for t in TRANSPORTS
+    ],
+)
 def results(request: pytest.FixtureRequest) -> tuple[Result, Path, str]:
     """One simulator run of every test per transport (one build, one start-up)."""
     transport = str(request.param)

@@ -117,6 +117,7 @@ def test_dask_local_cluster_gives_the_same_results(smoke: tuple[int, Path], tmp_
     assert summary["executor"].startswith("dask tcp://127.0.0.1:")
 
 
+@pytest.mark.slow  # a second cluster of the same jobs; the local cluster's test stays
 def test_dask_jobqueue_cluster_spec_gives_the_same_results(
     smoke: tuple[int, Path], tmp_path: Path
 ) -> None:
