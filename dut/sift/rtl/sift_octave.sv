@@ -1,16 +1,18 @@
 // One octave of the keypoint core (dut/sift/README.md, "The keypoint
 // core"): the detector, the credit rule, the admission queue, the window
-// rings of G[k][1..3], the copier, NE engines and the collector that puts
-// the octave's records, in the detector's order, into its result FIFO.
+// rings of G[k][1..3], the copier, NE engines and the reorder store that
+// gives the octave's records, in the detector's order, to the merger.
 //
 // Order: the queue keeps the detector's (r, c, i) order; the copier gives
-// each keypoint it posts to an engine the next sequence number; the
-// collector takes results by sequence number only, so records leave in
-// the detector's order whatever the engines' timing.  A frame's end is a
-// marker through the same queue and sequence, so the result FIFO holds the
-// frame's records and then its END.  lb_o is the emission line below which
-// no later record of the current frame can fall: the row of the oldest
-// keypoint not yet collected, else the detector's scan row.
+// each keypoint it posts to an engine the next sequence number; each
+// result is written into its sequence number's entry of the reorder store
+// as soon as it is done, and the store is read in sequence order, so
+// records leave in the detector's order whatever the engines' timing and
+// no engine waits for another.  A frame's end is a marker through the
+// same queue and sequence, so the store gives the frame's records and then
+// its END.  lb_o is the emission line below which no later record of the
+// current frame can fall: the row of the oldest keypoint not yet read
+// from the store, else the detector's scan row.
 module sift_octave #(
   parameter int unsigned W = 2048,
   parameter int unsigned H = 1088,
@@ -49,7 +51,8 @@ module sift_octave #(
 
   import sift_core_pkg::*;
 
-  localparam int unsigned IfDepth = 64;  // keypoints posted, not yet collected
+  // Sequence numbers posted and not yet read; two record entries each.
+  localparam int unsigned IfDepth = ResDepth / 2;
   localparam int unsigned SeqW = $clog2(IfDepth);
   localparam int unsigned RefillK = (NE * (W << K) * CopyShareQ3) >> 3;
   localparam int unsigned DepthK = DepthRows * RefillK;
@@ -308,9 +311,9 @@ module sift_octave #(
   logic [5:0] ccol_q;         // column being read
   logic       cwe_q;          // the ring's output holds column ccol_q - 1
   logic [EngW-1:0] ceng_q;
-  logic [SeqW-1:0] seq_q, next_q;
+  logic [SeqW-1:0] seq_q;
   logic inflight_full;
-  assign inflight_full = (seq_q - next_q) == SeqW'(IfDepth - 1);
+  logic lost_frm_q;  // a window of this frame was lost (the END says so)
 
   logic [2:0] hl;  // head layer one-hot into the ring outputs
   assign hl = 3'(1) << (q_head.layer - 2'd1);
@@ -373,8 +376,13 @@ module sift_octave #(
   assign q_pop = post_fin || (cst_q == CPost)
               || (cst_q == CIdle && q_valid && !q_head.fin && head_lost);
 
+  kp_t q_post;
+  always_comb begin
+    q_post = q_head;
+    if (q_head.fin) q_post.dropped = q_head.dropped || lost_frm_q;
+  end
   always_ff @(posedge clk_i) begin
-    if (post_fin || post_job) inflight_q[seq_q] <= q_head;
+    if (post_fin || post_job) inflight_q[seq_q] <= q_post;
   end
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -383,17 +391,18 @@ module sift_octave #(
       ccol_q <= '0;
       cwe_q  <= 1'b0;
       ceng_q <= '0;
-      seq_q  <= '0;
       lost_o <= '0;
+      lost_frm_q <= 1'b0;
     end else begin
       cwe_q <= 1'b0;
       unique case (cst_q)
         CIdle: begin
           if (post_fin) begin
-            seq_q <= seq_q + 1'b1;
+            lost_frm_q <= 1'b0;
           end else if (q_valid && !q_head.fin) begin
             if (head_lost) begin
               if (lost_o != '1) lost_o <= lost_o + 1'b1;
+              lost_frm_q <= 1'b1;
             end else if (head_complete && free_any && !inflight_full) begin
               cst_q  <= CCopy;
               ceng_q <= free_eng;
@@ -411,99 +420,102 @@ module sift_octave #(
           cst_q <= CIdle;
           if (head_lost) begin
             if (lost_o != '1) lost_o <= lost_o + 1'b1;
-          end else begin
-            seq_q <= seq_q + 1'b1;
+            lost_frm_q <= 1'b1;
           end
         end
       endcase
     end
   end
 
-  // ---- collector ----
-  kp_t cur;
-  assign cur = inflight_q[next_q];
-  logic pending;
-  assign pending = seq_q != next_q;
-  logic [NE-1:0] hit;
+  // ---- results into the reorder store ----
+  // One result a cycle, the lowest engine first; its entry is reserved, so
+  // it is taken the cycle it is offered.
+  logic res_any;
+  logic [EngW-1:0] res_eng;
   always_comb begin
-    for (int e = 0; e < NE; e++) hit[e] = e_res_valid[e] && e_res_tag[e] == next_q;
-  end
-  logic hit_any;
-  logic [EngW-1:0] hit_eng;
-  always_comb begin
-    hit_any = 1'b0;
-    hit_eng = '0;
-    for (int e = 0; e < NE; e++) begin
-      if (hit[e]) begin
-        hit_any = 1'b1;
-        hit_eng = EngW'(e);
+    res_any = 1'b0;
+    res_eng = '0;
+    for (int e = NE - 1; e >= 0; e--) begin
+      if (e_res_valid[e]) begin
+        res_any = 1'b1;
+        res_eng = EngW'(e);
       end
     end
   end
-
-  logic r_full, r_push, r_last;
-  logic [ResW-1:0] r_in;
-  logic [1799:0] record;
-  logic [KeyW-1:0] key;
-  assign key = KeyW'((KeyW'(cur.r) + KeyW'(EmitLag)) << K);
-  always_comb begin
-    record = '0;
-    record[1767:0] = e_res_desc[hit_eng];
-    record[1778:1768] = cur.x;
-    record[1789:1779] = cur.y;
-    record[1791:1790] = 2'(K);
-    record[1796:1792] = e_res_theta[hit_eng][7:3];
-    record[1797] = cur.pol;
-    record[1798] = 1'b0;  // the matcher completes it from the EOF (REQ-KPS-4)
-    record[1799] = e_res_second[hit_eng];
-  end
-  assign r_push = pending && !r_full && (cur.fin || hit_any);
-  assign r_last = cur.fin || e_res_last[hit_eng];
-  assign r_in = cur.fin ? {1'b1, cur.dropped, {(ResW - 2){1'b0}}}
-                        : {2'b00, key, cur.score, record};
   always_comb begin
     e_res_ready = '0;
-    if (pending && !r_full && !cur.fin && hit_any) e_res_ready[hit_eng] = 1'b1;
+    if (res_any) e_res_ready[res_eng] = 1'b1;
   end
 
-  always_ff @(posedge clk_i or negedge rst_ni) begin
-    if (!rst_ni) next_q <= '0;
-    else if (r_push && r_last) next_q <= next_q + 1'b1;
+  kp_t meta;  // the in-flight entry of the result taken
+  assign meta = inflight_q[e_res_tag[res_eng]];
+  localparam int unsigned DataW = KeyW + 12 + 1800;
+  logic [1799:0] record;
+  logic [KeyW-1:0] key;
+  assign key = KeyW'((KeyW'(meta.r) + KeyW'(EmitLag)) << K);
+  always_comb begin
+    record = '0;
+    record[1767:0] = e_res_desc[res_eng];
+    record[1778:1768] = meta.x;
+    record[1789:1779] = meta.y;
+    record[1791:1790] = 2'(K);
+    record[1796:1792] = e_res_theta[res_eng][7:3];
+    record[1797] = meta.pol;
+    record[1798] = 1'b0;  // the matcher completes it from the EOF (REQ-KPS-4)
+    record[1799] = e_res_second[res_eng];
   end
 
-  logic [$clog2(ResDepth+1)-1:0] r_count;
-  sift_fifo #(
-    .Width(ResW),
-    .Depth(ResDepth)
+  logic [SeqW-1:0] rd_seq;
+  logic pending, r_head, r_next;
+  kp_t cur;  // the in-flight entry being read
+  assign cur = inflight_q[rd_seq];
+
+  sift_reorder #(
+    .Slots(IfDepth),
+    .DataW(DataW)
   ) u_results (
     .clk_i,
     .rst_ni,
-    .push_i (r_push),
-    .wdata_i(r_in),
-    .full_o (r_full),
-    .pop_i  (res_pop_i),
-    .rdata_o(res_data_o),
-    .valid_o(res_valid_o),
-    .count_o(r_count)
+    .seq_o       (seq_q),
+    .full_o      (inflight_full),
+    .post_i      (post_fin || post_job),
+    .post_fin_i  (post_fin),
+    .wr_valid_i  (res_any),
+    .wr_seq_i    (e_res_tag[res_eng]),
+    .wr_half_i   (e_res_second[res_eng]),
+    .wr_last_i   (e_res_last[res_eng]),
+    .wr_data_i   ({key, meta.score, record}),
+    .rd_seq_o    (rd_seq),
+    .pending_o   (pending),
+    .rd_fin_i    (cur.fin),
+    .rd_dropped_i(cur.dropped),
+    .head_valid_o(r_head),
+    .head_next_o (r_next),
+    .pop_i       (res_pop_i),
+    .head_data_o (res_data_o)
   );
+  assign res_valid_o = r_head;
+
   logic unused_counts;
-  assign unused_counts = ^{cur.layer, cur.step1, cur.c, cur.frm};
+  assign unused_counts = ^{cur.layer, cur.step1, cur.c, cur.frm, cur.x, cur.y, cur.score, cur.pol,
+                           meta.fin, meta.dropped, meta.layer, meta.step1, meta.c, meta.frm};
   // G[k][0], G[k][4], G[k][5] have no window (no detection layer) and the
   // detector takes D[k][j] with the positions of G[k][j+1].
   logic unused_layers;
   assign unused_layers = ^{l_valid_i[0], l_gauss_i[0], l_gauss_i[5:4], l_row_i[0], l_col_i[0]};
 
   // ---- lower bound of later keys ----
-  // Oldest first: a record in the result FIFO (not yet at its head: bound
-  // 0, the merger waits a cycle), a keypoint in flight, one queued (0 while
-  // it is still in the queue's RAM), the detector's scan row.
+  // Oldest first: a record in the store's head (the merger reads its key)
+  // or ready to enter it (bound 0, the merger waits a cycle), a keypoint in
+  // flight, one queued (0 while it is still in the queue's RAM), the
+  // detector's scan row.
   logic [RowWk-1:0] lb_row;
   logic lb_inf, lb_zero;
   always_comb begin
     lb_inf  = 1'b0;
     lb_zero = 1'b0;
     lb_row  = '0;
-    if (r_count != '0) begin
+    if (r_head || r_next) begin
       lb_zero = 1'b1;
     end else if (pending) begin
       lb_inf = cur.fin;
