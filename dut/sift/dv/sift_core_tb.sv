@@ -10,7 +10,8 @@ module sift_core_tb #(
   parameter int unsigned NE1 = 8,
   parameter int unsigned NE2 = 4,
   parameter int unsigned NE3 = 2,
-  parameter int unsigned NR = 44
+  parameter int unsigned NR = 44,
+  parameter int unsigned ResDepth = 512
 ) (
   input  logic             clk_i,
   input  logic             rst_ni,
@@ -63,7 +64,7 @@ module sift_core_tb #(
   end
 
   sift_core #(
-    .W(W), .H(H), .NE0(NE0), .NE1(NE1), .NE2(NE2), .NE3(NE3), .NR(NR)
+    .W(W), .H(H), .NE0(NE0), .NE1(NE1), .NE2(NE2), .NE3(NE3), .NR(NR), .ResDepth(ResDepth)
   ) u_core (
     .clk_i, .rst_ni,
     .l_valid_i(l_valid), .l_gauss_i(l_gauss), .l_dog_i(l_dog), .l_row_i(l_row), .l_col_i(l_col),

@@ -111,6 +111,41 @@ async def early_sof(dut) -> None:  # noqa: ANN001
     sift_dv.check(got[cut:], sift_dv.frame_beats(1, 1, 2))
 
 
+@watchdog.test()
+async def lost_windows(dut) -> None:  # noqa: ANN001
+    """REQ-KP-7: an output held back beyond the reorder store's depth, with rings of
+    the least depth, loses windows: each frame is the model's records less some, in
+    order, and a frame short of the model's ends flagged KP_OVERFLOW."""
+    greys, meta = sift_dv.load_case()
+    n, h, w = greys.shape
+    watchdog.expect(4 * _clock_bound(n, w, h), f"{n} frames, short rings, output held")
+    await _start(dut)
+    got = await sift_dv.run(dut, ready_share=0.03, seed=9)
+    lost = int(dut.lost_o.value)
+    assert lost != 0, "no window was lost: the case does not test the loss"
+    eofs = [i for i, b in enumerate(got) if b.kind == sift_dv.EOF]
+    assert len(eofs) == n, f"{len(eofs)} EOFs for {n} frames"
+    start = short = 0
+    for f, end in enumerate(eofs):
+        want = [sift_dv.Beat(*b) for b in meta["beats"][f]]
+        frame = got[start : end + 1]
+        keys = [(b.data, b.score) for b in want[1:-1]]
+        at = 0
+        for b in frame[1:-1]:
+            assert (b.data, b.score) in keys[at:], f"frame {f}: a record not among the model's next"
+            at = keys.index((b.data, b.score), at) + 1
+        sift_dv.check(frame[:1], want[:1])
+        if len(frame) != len(want):
+            short += 1
+            assert frame[-1].data == want[-1].data | sift_dv.KP_OVERFLOW, (
+                f"frame {f} lost records without KP_OVERFLOW in its EOF"
+            )
+        else:
+            sift_dv.check(frame[-1:], want[-1:])
+        start = end + 1
+    assert short != 0, f"{lost} windows lost and no frame short of the model's"
+
+
 def _photo(name: str, w: int, h: int) -> np.ndarray:
     from siftqual.dut.dog.dv.dog_dv import grey_photo
 
@@ -124,21 +159,30 @@ ENGINES = (2, 1, 1, 1)
 
 def _run_case(
     name: str, frames: list[np.ndarray], testcase: str | list[str], flags: int = 0,
-    engines: tuple[int, ...] = ENGINES,
+    engines: tuple[int, ...] = ENGINES, extra: dict[str, int] | None = None,
 ) -> None:  # fmt: skip
     h, w = frames[0].shape
     path = sift_dv.write_case(name, frames, flags, 8, engines)
-    params = {"W": w, "H": h, **{f"NE{k}": n for k, n in enumerate(engines)}}
+    params = {"W": w, "H": h, **{f"NE{k}": n for k, n in enumerate(engines)}, **(extra or {})}
     build.run(TOP, SRCS, "test_sift_core", DV, params, testcase=testcase,
               extra_env={sift_dv.CASE_ENV: str(path)})  # fmt: skip
 
 
+def _photos_256x128() -> list[np.ndarray]:
+    return [_photo(p, 256, 128) for p in ("astronaut", "coffee")]
+
+
 def test_photographs() -> None:
     """REQ-KP-1..7, REQ-ORI-1..5, REQ-DESC-1..4, REQ-REC-1, REQ-KPS-4: photographs at
-    256x128 back to back, a reset in mid-frame and an early start: bit-exact."""
-    w, h = 256, 128
-    frames = [_photo(p, w, h) for p in ("astronaut", "coffee")]
-    _run_case("photos-256x128", frames, ["stream", "reset_mid_frame", "early_sof"], flags=0x11)
+    256x128 back to back: bit-exact."""
+    _run_case("photos-256x128", _photos_256x128(), "stream", flags=0x11)
+
+
+@pytest.mark.slow
+def test_photographs_cut() -> None:
+    """REQ-KPS-1, REQ-KP-7: the same build and frames, a reset in mid-frame and an
+    early start: the cut frame's records are the model's, the next frame is exact."""
+    _run_case("photos-256x128", _photos_256x128(), ["reset_mid_frame", "early_sof"], flags=0x11)
 
 
 @pytest.mark.slow
@@ -152,6 +196,20 @@ def test_dense_noise_and_back_pressure() -> None:
     frames = [noise, blocks, _photo("chelsea", w, h)]
     cases = ["stream", "stream_back_pressure", "idle_input"]
     _run_case("dense-128x64", frames, cases, engines=(1, 1, 1, 1))
+
+
+@pytest.mark.slow
+def test_lost_windows_flag_the_frame() -> None:
+    """REQ-KP-7: with NR = 38 (a keypoint may wait one row), a reorder store of two
+    keypoints and the output ready 3 % of the time, noise frames lose windows; the
+    frames say so with KP_OVERFLOW."""
+    # 256 columns: at 128 one engine's credit (112 cycles a row, 448 deep) holds no
+    # keypoint of octave 0 or 1 (1,215 cycles at least), and nothing would be lost.
+    w, h = 256, 128
+    rng = np.random.default_rng(23)
+    frames = [rng.integers(0, 256, (h, w), dtype=np.uint8) for _ in range(2)]
+    extra = {"NR": 38, "ResDepth": 4}
+    _run_case("lost-256x128", frames, "lost_windows", engines=(4, 2, 1, 1), extra=extra)
 
 
 @pytest.mark.slow
