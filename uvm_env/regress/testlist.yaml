@@ -51,6 +51,9 @@ sources:
   eth: siftqual:eth:udp_tx
   prim: siftqual:prim:all
   sift_core_tb: siftqual:sift:core_tb
+  sift_detect_tb: siftqual:sift:detect_tb
+  sift_engine: siftqual:sift:engine
+  sift_div_tb: siftqual:sift:div_tb
 
 tests:
 

@@ -39,16 +39,7 @@ pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 TOP = "sift_detect_tb"
-#: The pyramid and the detector share dog_ring: each file once.
-SRCS = list(
-    dict.fromkeys(
-        [
-            *manifest.sources("siftqual:dog:pyramid"),
-            *manifest.sources("siftqual:sift:detect"),
-            DV / "sift_detect_tb.sv",
-        ]
-    )
-)
+SRCS = manifest.sources("siftqual:sift:detect_tb")
 DETECT_SRCS = manifest.sources("siftqual:sift:detect")
 PKG = DV.parent / "rtl" / "sift_kp_pkg.sv"
 SMALL = {"W": 128, "H": 64}

@@ -23,7 +23,7 @@ pytestmark = pytest.mark.sim
 
 DV = Path(__file__).resolve().parent
 TOP = "sift_div_tb"
-SRCS = [*manifest.sources("siftqual:sift:prims"), DV / "sift_div_tb.sv"]
+SRCS = manifest.sources("siftqual:sift:div_tb")
 QW, RQW = 8, 6
 CASES = 400
 

@@ -249,7 +249,9 @@ class Bench:
 async def _run(dut: Any, p_ready: float, idle_every: int) -> Bench:
     import cocotb
 
-    jobs = json.loads(Path(os.environ[JOBS_ENV]).read_text())
+    # pytest writes the jobs once; a regression job (no such file) makes them here.
+    path = os.environ.get(JOBS_ENV)
+    jobs = json.loads(Path(path).read_text()) if path else make_jobs()
     await clock.start(
         dut, clock.PULSE, ("win_we_i", "win_col_i", "win_data_i", "job_valid_i", "res_ready_i")
     )

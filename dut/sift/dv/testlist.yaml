@@ -12,7 +12,7 @@ tests:
     module: test_sift_core
     toplevel: sift_core_tb
     sources: sift_core_tb
-    testcases: [stream, stream_back_pressure]
+    testcases: [stream, stream_back_pressure, idle_input, reset_mid_frame, early_sof]
     params: [{W: 256, H: 128, NE0: 2, NE1: 1, NE2: 1, NE3: 1}]
     variants: [base]
     profiles: [nightly]
@@ -27,3 +27,45 @@ tests:
     variants: [base]
     profiles: [nightly]
     timeout: 3600
+
+  # ---- the parts on their own benches: the corners a photograph stream rarely
+  # reaches (margin spots, bursts, the contrast threshold, idle input, resets, the
+  # detector's overflow; every window shape of the engine, ties, flat and
+  # saturating windows, back-pressure; the dividers' corners).
+  - name: sift_detect_small
+    module: test_sift_detect
+    toplevel: sift_detect_tb
+    sources: sift_detect_tb
+    testcases: [photos_back_to_back, contrast_at_threshold, idle_cuts_resets, overflow_burst]
+    params: [{W: 128, H: 64, FifoDepth: 16}]
+    variants: [base]
+    profiles: [nightly]
+    timeout: 1800
+
+  - name: sift_detect_deep
+    module: test_sift_detect
+    toplevel: sift_detect_tb
+    sources: sift_detect_tb
+    testcases: [deep_octaves]
+    params: [{W: 256, H: 256, FifoDepth: 16}]
+    variants: [base]
+    profiles: [nightly]
+    timeout: 1800
+
+  - name: sift_engine
+    module: test_sift_engine
+    toplevel: sift_engine
+    sources: sift_engine
+    testcases: [results_and_cycles, back_pressure]
+    variants: [base]
+    profiles: [nightly]
+    timeout: 1800
+
+  - name: sift_div
+    module: test_sift_div
+    toplevel: sift_div_tb
+    sources: sift_div_tb
+    testcases: [quotients]
+    variants: [base]
+    profiles: [nightly]
+    timeout: 600
