@@ -69,3 +69,16 @@ tests:
     variants: [base]
     profiles: [nightly]
     timeout: 600
+
+  # The merger alone: the (E, k) order against empty octaves' lower bounds, ties
+  # between heads, empty octaves and frames, dropped bits, back-pressure, flushes.
+  # Sources: the block's core by default (sift_core's files; the top picks sift_merge).
+  - name: sift_merge
+    module: test_sift_merge
+    toplevel: sift_merge
+    testcases: [equal_key_lower_bound, ties_empty_dropped, random_back_to_back,
+                random_back_pressure, flush_mid_frame]
+    params: [{H: 64}]
+    variants: [base]
+    profiles: [nightly]
+    timeout: 600
