@@ -418,7 +418,10 @@ async def deep_octaves(dut) -> None:  # noqa: ANN001
     dut._log.info("exit lag behind r << k, input lines, per octave: %s", lags(sch, out, 1))
 
 
-#: make test's share of the 128x64 testcases; the rest run nightly on the same build.
+#: The 128x64 testcases.  All run nightly, in make test-slow and in the block's
+#: regression entry sift_detect_small (the same build and testcases, dv/testlist.yaml):
+#: their build is most of their time, and make test reaches the detector through
+#: the keypoint core's photographs (test_sift_core.py).
 SMALL_TESTS = ("photos_back_to_back", "idle_cuts_resets", "overflow_burst")
 SMALL_NIGHTLY = ("contrast_at_threshold",)
 
@@ -431,6 +434,7 @@ def _small(tests: tuple[str, ...]) -> None:
     )  # fmt: skip
 
 
+@pytest.mark.slow
 def test_sift_detect_small() -> None:
     """REQ-KP-1..6 at 128x64: photographs, margin spots, idle input, early starts,
     resets, overflow."""

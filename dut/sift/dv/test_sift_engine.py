@@ -297,6 +297,8 @@ def test_package_is_generated() -> None:
     )
 
 
+@pytest.mark.slow  # also the block's nightly entry sift_engine; make test reaches the
+# engines through the keypoint core's photographs (test_sift_core.py)
 def test_sift_engine() -> None:
     """REQ-ORI-1..5, REQ-DESC-1..4: real and corner-case windows against the model."""
     path = REPO_ROOT / "build" / "sift_engine" / "jobs.json"
