@@ -47,6 +47,8 @@ class SiftFigure:
     latency: list[int]  #: per frame: last pixel to EOF
     cycles_per_record: float
     utilisation: list[float]  #: per octave
+    #: frame -> octave -> engine: busy cycles over the frame's cycles (EOF to EOF)
+    engine_utilisation: list[list[list[float]]]
     peak_share: list[float]  #: per octave, the model's credit rule
     dropped: list[int]  #: per octave, all frames
     bit_exact: bool
@@ -95,6 +97,7 @@ def measure(width: int, height: int) -> SiftFigure:
     period = float(np.diff(eofs).mean()) if len(eofs) > 1 else float(eofs[0] if eofs else 0)
     cycles = max(doc.get("cycles", 0), 1)
     util = [b / (n * cycles) for b, n in zip(doc.get("busy", [0] * 4), engines, strict=True)]
+    per_frame = _engine_utilisation(doc.get("eng_busy", []), eofs, firsts, engines)
     shares = np.zeros(4)
     dropped = [0, 0, 0, 0]
     for g in greys:
@@ -112,6 +115,7 @@ def measure(width: int, height: int) -> SiftFigure:
         latency=lat,
         cycles_per_record=period * len(records) / max(sum(records), 1),
         utilisation=util,
+        engine_utilisation=per_frame,
         peak_share=[float(x) for x in shares],
         dropped=dropped,
         bit_exact=difference is None and len(eofs) == len(greys),
@@ -119,6 +123,23 @@ def measure(width: int, height: int) -> SiftFigure:
         sim_seconds=secs,
         sim_cycles_per_second=cycles / secs if secs else 0.0,
     )
+
+
+def _engine_utilisation(
+    counts: list[list[list[int]]], eofs: list[int], firsts: list[int], engines: tuple[int, ...]
+) -> list[list[list[float]]]:
+    """Frame -> octave -> engine utilisation from the busy counts at each EOF: a
+    frame's span is from the previous EOF (the first frame's: its first pixel)."""
+    out = []
+    prev_busy = [[0] * n for n in engines]
+    for i, (c, e) in enumerate(zip(counts, eofs, strict=False)):
+        start = eofs[i - 1] if i else (firsts[0] if firsts else 0)
+        span = max(e - start, 1)
+        out.append(
+            [[(c[k][j] - prev_busy[k][j]) / span for j in range(n)] for k, n in enumerate(engines)]
+        )
+        prev_busy = [[c[k][j] for j in range(n)] for k, n in enumerate(engines)]
+    return out
 
 
 def _detections(grey: np.ndarray, width: int, height: int) -> Detections:
@@ -144,6 +165,11 @@ def format_table(f: SiftFigure, pyramid_cps: float | None) -> str:
         + ", ".join(f"{s:.2f}" for s in f.peak_share)
         + f"; dropped: {f.dropped}",
     ]
+    for name, frame in zip(PHOTOS, f.engine_utilisation, strict=False):
+        lines.append(
+            f"  {name:>10s} engines busy per octave: "
+            + "; ".join(" ".join(f"{u:.0%}" for u in octave) for octave in frame)
+        )
     if f.difference:
         lines.append(f"first difference: {f.difference}")
     if pyramid_cps:

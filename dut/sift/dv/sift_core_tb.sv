@@ -11,7 +11,11 @@ module sift_core_tb #(
   parameter int unsigned NE2 = 4,
   parameter int unsigned NE3 = 2,
   parameter int unsigned NR = 44,
-  parameter int unsigned ResDepth = 512
+  parameter int unsigned ResDepth = 512,
+  localparam int unsigned EMax = NE0 > NE1 ? (NE0 > NE2 ? (NE0 > NE3 ? NE0 : NE3)
+                                                       : (NE2 > NE3 ? NE2 : NE3))
+                                           : (NE1 > NE2 ? (NE1 > NE3 ? NE1 : NE3)
+                                                       : (NE2 > NE3 ? NE2 : NE3))
 ) (
   input  logic             clk_i,
   input  logic             rst_ni,
@@ -30,7 +34,10 @@ module sift_core_tb #(
   output logic [3:0][15:0] det_overflow_o,
   output logic [3:0][31:0] busy_o,
   output logic [15:0]      frames_o,
-  output logic             err_sof_o
+  output logic             err_sof_o,
+  // Each engine's busy cycles since reset (the bench's utilisation): a DV
+  // count, read out of the octaves, not a port of the core.
+  output logic [3:0][EMax-1:0][31:0] eng_busy_o
 );
   localparam int unsigned ColW = $clog2(W);
   localparam int unsigned RowW = $clog2(H);
@@ -75,4 +82,17 @@ module sift_core_tb #(
     .kp_valid_o, .kp_ready_i, .kp_kind_o, .kp_data_o, .kp_score_o,
     .dropped_o, .lost_o, .det_overflow_o, .busy_o, .frames_o
   );
+
+  logic [3:0][EMax-1:0] e_busy;
+  assign e_busy[0] = EMax'(u_core.g_oct[0].u_octave.e_busy);
+  assign e_busy[1] = EMax'(u_core.g_oct[1].u_octave.e_busy);
+  assign e_busy[2] = EMax'(u_core.g_oct[2].u_octave.e_busy);
+  assign e_busy[3] = EMax'(u_core.g_oct[3].u_octave.e_busy);
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) eng_busy_o <= '0;
+    else
+      for (int k = 0; k < 4; k++)
+        for (int e = 0; e < int'(EMax); e++)
+          eng_busy_o[k][e] <= eng_busy_o[k][e] + 32'(e_busy[k][e]);
+  end
 endmodule

@@ -213,6 +213,9 @@ async def run(
     kv, kk = dut.kp_valid_o._handle, dut.kp_kind_o._handle
     kd, ks = dut.kp_data_o._handle, dut.kp_score_o._handle
     ready = dut.kp_ready_i._handle
+    # Each engine's busy count at every EOF, for the bench's per-frame utilisation.
+    eng = dut.eng_busy_o._handle if os.environ.get(OUT_ENV) else None
+    at_eof: list[str] = []
     rng = random.Random(seed)
     got: list[Beat] = []
     eofs = p = 0
@@ -228,9 +231,11 @@ async def run(
             data = int(kd.get_signal_val_binstr(), 2)
             got.append(Beat(kind, data, ks.get_signal_val_long(), p))
             eofs += kind == EOF
+            if kind == EOF and eng is not None:
+                at_eof.append(eng.get_signal_val_binstr())
         driver.drive(p)
         p += 1
-    dump(dut, got, lanes, p)
+    dump(dut, got, lanes, p, at_eof)
     return got
 
 
@@ -275,9 +280,10 @@ def first_pixels(script_lanes: Lanes) -> list[int]:
     return [p for p, s in enumerate(script_lanes.sof) if s]
 
 
-def dump(dut: Any, got: list[Beat], lanes: Lanes, cycles: int) -> None:
-    """The RTL's beats, the frames' first-pixel periods, the run's cycles and each
-    octave's engine-busy cycles and counters, to the file OUT_ENV names."""
+def dump(dut: Any, got: list[Beat], lanes: Lanes, cycles: int, at_eof: list[str]) -> None:
+    """The RTL's beats, the frames' first-pixel periods, the run's cycles, each
+    octave's engine-busy cycles and counters, and each engine's busy cycles at
+    every EOF (``eng_busy``: frame -> octave -> engine), to the file OUT_ENV names."""
     path = os.environ.get(OUT_ENV)
     if not path:
         return
@@ -294,8 +300,16 @@ def dump(dut: Any, got: list[Beat], lanes: Lanes, cycles: int) -> None:
         "lost": words(dut.lost_o, 4, 32),
         "det_overflow": words(dut.det_overflow_o, 4, 16),
         "beats": [[b.kind, f"{b.data:x}", b.score, b.cycle] for b in got],
+        "eng_busy": [engine_counts(v, dut.eng_busy_o) for v in at_eof],
     }
     Path(path).write_text(json.dumps(doc))
+
+
+def engine_counts(binstr: str, sig: Any) -> list[list[int]]:
+    """``eng_busy_o``'s value as octave -> engine -> busy cycles."""
+    v = int(binstr, 2)
+    per = len(sig) // (4 * 32)
+    return [[(v >> (32 * (k * per + e))) & 0xFFFFFFFF for e in range(per)] for k in range(4)]
 
 
 def expected() -> list[Beat]:
