@@ -191,14 +191,19 @@ def reset_db() -> None:
         del cc.coverage_db[key]
 
 
-def _define() -> dict[str, Callable[..., None]]:
-    """Create every coverpoint and cross; one sampling function per group.
+def define(
+    groups: dict[str, tuple[tuple[str, ...], dict[str, tuple[str, ...]]]] = GROUPS,
+    crosses: dict[str, dict[str, tuple[str, str]]] = CROSSES,
+) -> dict[str, Callable[..., None]]:
+    """Create every coverpoint and cross of ``groups`` and ``crosses`` (these, or a
+    block's own in the same form: dut/sift/dv/sift_fcov.py); one sampling function per
+    group.
 
-    A group's sampler takes one label per coverpoint, in the order of GROUPS
+    A group's sampler takes one label per coverpoint, in the order of ``groups``
     (``None`` for a coverpoint not sampled this time).
     """
     samplers: dict[str, Callable[..., None]] = {}
-    for group, (_, points) in GROUPS.items():
+    for group, (_, points) in groups.items():
         _check_name(group)
         names = list(points)
 
@@ -213,7 +218,7 @@ def _define() -> dict[str, Callable[..., None]]:
             )
         # A cross wraps innermost: a wrapper runs before the function it wraps, and
         # the cross reads the hits its coverpoints made in this same call.
-        for cross, items in CROSSES.get(group, {}).items():
+        for cross, items in crosses.get(group, {}).items():
             _check_name(cross)
             assert all(it in names for it in items)
             sample = cc.CoverCross(
@@ -235,7 +240,7 @@ class FunctionalCoverage:
 
     def __init__(self) -> None:
         reset_db()
-        self._s = _define()
+        self._s = define()
 
     def _sample(self, group: str, **labels: str | None) -> None:
         order = list(GROUPS[group][1])
@@ -389,12 +394,15 @@ def group_entry(group: str, bins: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
-def groups_from_db() -> list[tuple[str, dict[str, Any]]]:
-    """Every siftqual covergroup of this process's coverage_db, in GROUPS order."""
+def groups_from_db(
+    groups: dict[str, tuple[tuple[str, ...], dict[str, tuple[str, ...]]]] = GROUPS,
+    crosses: dict[str, dict[str, tuple[str, str]]] = CROSSES,
+) -> list[tuple[str, dict[str, Any]]]:
+    """Every covergroup of ``groups`` in this process's coverage_db, in their order."""
     out = []
-    for group in GROUPS:
+    for group in groups:
         bins = []
-        for item in [*GROUPS[group][1], *CROSSES.get(group, {})]:
+        for item in [*groups[group][1], *crosses.get(group, {})]:
             obj = cc.coverage_db[f"{ROOT}.{group}.{item}"]
             for key, hits in obj.detailed_coverage.items():
                 label = "/".join(key) if isinstance(key, tuple) else str(key)

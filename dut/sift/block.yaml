@@ -2,6 +2,9 @@
 name: sift
 title: the keypoint core (sift_core)
 core: siftqual:sift:core
+# Its environment takes grey frames through the RTL pyramid (sift_core_tb), as its
+# block tests do: sift_core itself takes the pyramid's layer streams.
+env_core: siftqual:sift:core_tb
 model: siftqual.model.keypoint_stream
 requirements: [KP, ORI, DESC, REC]
 # NE0..NE3: orientation and descriptor engines per octave (REQ-KP-7); NR: window

@@ -22,6 +22,7 @@ The schema (every key but ``name``, ``title``, ``core`` optional)::
     name: dog                      # the one name of the block in every layer
     title: the Gaussian and DoG pyramid
     core: siftqual:dog:pyramid     # its core; its default target names the top
+    env_core: siftqual:dog:pyramid # the core its environment builds (default: core)
     model: siftqual.model.pyramid  # the model stage the RTL equals (a module)
     requirements: [DOG]            # SPEC requirement prefixes (REQ-DOG-n)
     parameters: {W: 2048, H: 1088} # build parameters of the top and their defaults
@@ -65,6 +66,7 @@ _KEYS = {
     "name",
     "title",
     "core",
+    "env_core",
     "model",
     "requirements",
     "parameters",
@@ -87,6 +89,9 @@ class Block:
     title: str
     root: Path  #: the block's folder (dut/<name>/)
     core: str  #: vendor:library:name of its core file
+    #: The core the block's environment builds: a testbench core when the block's
+    #: inputs are another block's outputs (the keypoint core behind the pyramid).
+    env_core: str | None = None
     model: str | None = None
     requirements: tuple[str, ...] = ()
     parameters: dict[str, int] = field(default_factory=dict)
@@ -171,6 +176,8 @@ def parse(path: Path) -> Block:
     for key in ("title", "core"):
         if not isinstance(doc.get(key), str):
             raise SiftqualError(f"{path}: {key} is required (a string)")
+    if not isinstance(doc.get("env_core", ""), str):
+        raise SiftqualError(f"{path}: env_core is a core's name (a string)")
     params = _mapping(doc.get("parameters"), "parameters", path)
     if not all(isinstance(v, int) for v in params.values()):
         raise SiftqualError(f"{path}: parameters: every default is an integer")
@@ -194,6 +201,7 @@ def parse(path: Path) -> Block:
         title=doc["title"],
         root=path.parent,
         core=doc["core"],
+        env_core=doc.get("env_core"),
         model=doc.get("model"),
         requirements=_tuple_of_str(doc.get("requirements"), "requirements", path),
         parameters=params,

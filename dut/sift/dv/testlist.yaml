@@ -82,3 +82,34 @@ tests:
     variants: [base]
     profiles: [nightly]
     timeout: 600
+
+  # ---- pyuvm tests of the keypoint core (uvm_env/env/sift_cocotb_tests.py, the
+  # environment on the shared skeleton): grey frames through the RTL pyramid into
+  # the core, every beat against siftqual.model.keypoint_stream by the scoreboard,
+  # the detector's and descriptor's functional coverage (dut/sift/dv/sift_fcov.py).
+  # The signal transport runs Python every clock: small frames on every commit.
+  - name: uvm_sift_smoke
+    module: siftqual.uvm_env.env.sift_cocotb_tests
+    test_dir: uvm_env/env
+    toplevel: sift_core_tb
+    sources: sift_core_tb
+    testcases: [SiftMainSequencesTest, SiftPatternTest]
+    params: [{W: 256, H: 128, NE0: 2, NE1: 1, NE2: 1, NE3: 1}]
+    variants: [base]
+    profiles: [smoke]
+    timeout: 900
+
+  - name: uvm_sift
+    module: siftqual.uvm_env.env.sift_cocotb_tests
+    test_dir: uvm_env/env
+    toplevel: sift_core_tb
+    sources: sift_core_tb
+    testcases:
+      [SiftSmokeTest, SiftPatternTest, SiftBackPressureTest, SiftIdleTest, SiftResetTest,
+       SiftEarlySofTest, SiftLongStreamTest]
+    params: [{W: 256, H: 128, NE0: 2, NE1: 1, NE2: 1, NE3: 1},
+             {W: 640, H: 480, NE0: 4, NE1: 2, NE2: 1, NE3: 1}]
+    seeds: [1, 2]
+    variants: [base]
+    profiles: [nightly]
+    timeout: 3600
