@@ -21,8 +21,11 @@ from siftqual.dut.dv.fcov import COVERAGE_DIR_ENV
 from siftqual.uvm_env.env.runner import Result, run_once
 from siftqual.uvm_env.env.sift_tests import SMALL
 
-#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
-pytestmark = pytest.mark.sim
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).  The
+#: nightly set's: make qualify's smoke regression runs the main sequences on the same
+#: build (entry uvm_sift_smoke, dut/sift/dv/testlist.yaml) on every commit, and the
+#: build (about three minutes) would otherwise be a fifth of make test.
+pytestmark = [pytest.mark.sim, pytest.mark.slow]
 
 #: The smoke entry's build: engines few enough that the credit rule drops (REQ-KP-7).
 PARAMS = SMALL

@@ -46,7 +46,13 @@ def _run(fault: str) -> Result:
 @pytest.mark.parametrize(
     ("fault", "expected"),
     [
-        ("flip_desc", [WHERE, f"first differing descriptor value q[{FAULT_VALUE}]: RTL"]),
+        # All four build sift_core_tb (about three minutes): the nightly set's.  make
+        # test checks the scoreboard's messages on constructed beats below.
+        pytest.param(
+            "flip_desc",
+            [WHERE, f"first differing descriptor value q[{FAULT_VALUE}]: RTL"],
+            marks=pytest.mark.slow,
+        ),
         pytest.param("move_kp", [WHERE, "x RTL"], marks=pytest.mark.slow),
         pytest.param("drop_kp", [WHERE, "missing"], marks=pytest.mark.slow),
         pytest.param(
