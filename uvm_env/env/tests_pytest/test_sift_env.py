@@ -21,11 +21,10 @@ from siftqual.dut.dv.fcov import COVERAGE_DIR_ENV
 from siftqual.uvm_env.env.runner import Result, run_once
 from siftqual.uvm_env.env.sift_tests import SMALL
 
-#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).  The
-#: nightly set's: make qualify's smoke regression runs the main sequences on the same
-#: build (entry uvm_sift_smoke, dut/sift/dv/testlist.yaml) on every commit, and the
-#: build (about three minutes) would otherwise be a fifth of make test.
-pytestmark = [pytest.mark.sim, pytest.mark.slow]
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).  The main
+#: sequences run in make test: the block has no testplan yet, so make qualify's smoke
+#: regression does not run its environment; the longer suites are the nightly set's.
+pytestmark = pytest.mark.sim
 
 #: The smoke entry's build: engines few enough that the credit rule drops (REQ-KP-7).
 PARAMS = SMALL

@@ -113,12 +113,11 @@ def test_scheduled_on_its_variants_with_their_parameters(variant: str, shape: di
     assert all(j.params == {"LimitMax": 64, "P": 1, **shape} for j in up)
     left_out = [e.name for e in runner.not_scheduled(entries, opt)]
     # The block smoke entries run on base only (their hardened twins are nightly), and
-    # so do the front end's, the pyramid's and the keypoint core's (they have no Tmr
-    # or Ecc parameter).
+    # so do the front end's and the pyramid's (they have no Tmr or Ecc parameter).
     unc = [] if shape["Ecc"] else ["top_uncorrectable"]
     # (in testlist order: the blocks' fragments come in block order)
     assert sorted(left_out) == sorted(
-        ["kp_filter", "engine", *unc, "uvm_frontend_smoke", "uvm_dog_smoke", "uvm_sift_smoke"]
+        ["kp_filter", "engine", *unc, "uvm_frontend_smoke", "uvm_dog_smoke"]
     )
 
 
@@ -146,7 +145,6 @@ def test_not_scheduled_on_base() -> None:
         "uvm_smoke",
         "uvm_frontend_smoke",
         "uvm_dog_smoke",
-        "uvm_sift_smoke",
     }
 
 
