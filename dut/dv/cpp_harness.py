@@ -101,8 +101,14 @@ def verilator_command(
         exe_name,
         "-j",
         str(os.cpu_count() or 2),
-        "-CFLAGS",
-        "-O2",
+        # -O2 for the model's per-cycle code and the runtime, not for its cold code
+        # (OPT_SLOW: the symbol table, the constructors, the settle region, run once):
+        # GCC's optimiser needs minutes to an hour on a large model's one-function
+        # symbol-table constructor, which -O0 compiles in seconds.
+        "-MAKEFLAGS",
+        "OPT_FAST=-O2",
+        "-MAKEFLAGS",
+        "OPT_GLOBAL=-O2",
         "-CFLAGS",
         f"-I{stimulus_dir()}",
         *(a for c in cflags for a in ("-CFLAGS", c)),
