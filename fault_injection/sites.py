@@ -273,7 +273,11 @@ def parse_rtlil(text: str, top: str, rules: Rules) -> list[Site]:
                 continue
             conns = {}
             module = Path(csrc).stem if csrc else top
-            if ctype == "$mem_v2":
+            if ctype == "$mem_v2" and cparams.get("WR_PORTS", "").strip() == "0":
+                # A ROM (a case table of a function, proc_rom): constants, no variable
+                # of the RTL holds it, so nothing to strike.
+                pass
+            elif ctype == "$mem_v2":
                 memid = cparams["MEMID"].strip('"').replace("\\\\", "", 1).lstrip("\\")
                 cls, structure = classify(memid, rules)
                 mems.append(
@@ -304,10 +308,13 @@ def parse_rtlil(text: str, top: str, rules: Rules) -> list[Site]:
         if total is None:
             raise SiftqualError(f"site enumeration: no wire declared for {var}")
         if e["bits"] != total:
-            # Part of the variable is not state (a constant bit, say): the
-            # injector flips any bit of the element, so the site must be whole.
+            # Part of the variable is not state (a constant bit, a wire element):
+            # the injector flips any bit of any element, so the site must be whole.
             raise SiftqualError(f"site enumeration: {var} has {e['bits']} of {total} bits in flops")
-        depth = max(e["index"]) + 1 if e["index"] else 1
+        # A packed array declared [N:1] names its elements from 1; the harness
+        # counts them from the lowest.
+        index = e["index"]
+        depth = max(index) - min(index) + 1 if index else 1
         if total % depth:
             raise SiftqualError(f"site enumeration: {var} is {total} bits in {depth} elements")
         cls, structure = classify(var, rules)

@@ -19,22 +19,59 @@ synthesis:
       {label: T3 pipe, lut_percent: 90.0, ff: 57548, bram_percent: 61.0,
        note: "Kintex-7 410T, the whole pipeline: receiver to matching"}
 # Ordered rules over the site path: [pattern, class, structure]; the first match
-# wins, the last one files any other flop as control (REQ-FI-1).
+# wins, the last one files any other flop as control (REQ-FI-1).  Paths are under
+# sift_core; g_oct[k].u_octave is octave k (fault_injection/README.md, "The
+# keypoint core").
 fault_sites:
-  - ["g_oct[[]*[]].u_octave.g_win[[]*[]].u_win.u_ring.g_slot[[]*[]].mem", memory, sift_window_rings]
-  - ["*.u_detect.*.g_slot[[]*[]].mem",        memory, sift_dog_lines]
-  - ["*.u_engine.*win*",                       memory, sift_engine_windows]
-  - ["*.u_queue.mem",                          memory, sift_admission_queue]
-  - ["*.u_results.mem",                        descriptor, sift_result_fifo]
-  - ["*.inflight_q*",                          descriptor, sift_in_flight]
-  - ["*.u_engine.*acc*",                       descriptor, sift_accumulators]
-  - ["*.u_engine.*hist*",                      descriptor, sift_accumulators]
-  - ["*.u_div*",                               descriptor, sift_dividers]
-  - ["*.res_desc*",                            descriptor, sift_results]
-  - ["*.credit_q*",                            control, sift_credit]
-  - ["*.u_merge.*",                            control, sift_merger]
-  - ["*",                                      control, sift_control]
+  # window rings of G[k][1..3] (dog_ring slots) and their read registers
+  - ["g_oct[[]*[]].u_octave.g_win[[]*[]].u_win.u_ring.*",            memory, sift_window_rings]
+  - ["g_oct[[]*[]].u_octave.g_win[[]*[]].u_win.*",                   control, sift_window_control]
+  # the detector's DoG line RAMs (dog_ring slots) and read registers
+  - ["g_oct[[]*[]].u_octave.u_detect.g_layer[[]*[]].u_lines.*",      memory, sift_dog_lines]
+  - ["*.u_detect.u_div_[xy].*",                                      descriptor, sift_dividers]
+  - ["*.u_detect.fifo_q",                                            descriptor, sift_detect_fifo]
+  - ["*.u_detect.s[1-4]_*",                                          descriptor, sift_detect_pipeline]
+  - ["*.u_detect.win_q",                                             descriptor, sift_detect_pipeline]
+  - ["*.u_detect.cur_q",                                             descriptor, sift_detect_pipeline]
+  - ["*.u_detect.kp_*_o",                                            descriptor, sift_detect_pipeline]
+  - ["*.u_detect.q[xy]_q",                                           descriptor, sift_detect_pipeline]
+  - ["*.u_detect.got_[xy]_q",                                        descriptor, sift_detect_pipeline]
+  - ["*.u_detect.overflow_o",                                        control, sift_counters]
+  - ["*.u_detect.*",                                                 control, sift_detect_control]
+  # the engines: window slots, histograms, accumulators, dividers, pipelines
+  - ["*.u_engine.mem_q",                                             memory, sift_engine_windows]
+  - ["*.u_engine.*state_q",                                          control, sift_engine_control]
+  - ["*.u_engine.u_ori.hs_q",                                        descriptor, sift_histograms]
+  - ["*.u_engine.u_ori.h_q",                                         descriptor, sift_histograms]
+  - ["*.u_engine.u_desc.[hs]_q",                                     descriptor, sift_accumulators]
+  - ["*.u_engine.u_norm.[hqs]*_q",                                   descriptor, sift_accumulators]
+  - ["*.u_engine.*u_div.*",                                          descriptor, sift_dividers]
+  - ["*.u_engine.u_ori.u_off[12].*",                                 descriptor, sift_dividers]
+  - ["*.u_engine.*cnt_q",                                            control, sift_engine_control]
+  - ["*.u_engine.*slot_q",                                           control, sift_engine_control]
+  - ["*.u_engine.[cf]*_q",                                           control, sift_engine_control]
+  - ["*.u_engine.*",                                                 descriptor, sift_engine_pipeline]
+  # admission queue, in-flight table, reorder store
+  - ["*.u_queue.mem",                                                memory, sift_admission_queue]
+  - ["*.u_queue.rdata_o",                                            descriptor, sift_admission_queue]
+  - ["*.u_queue.*",                                                  control, sift_admission_queue]
+  - ["*.inflight_q",                                                 descriptor, sift_in_flight]
+  - ["*.u_results.mem",                                              memory, sift_reorder_store]
+  - ["*.u_results.head_word_q",                                      descriptor, sift_reorder_store]
+  - ["*.u_results.*",                                                control, sift_reorder_control]
+  # the copier, the credit rule, the status counters, the merger
+  - ["*.u_octave.c[!r]*_q",                                          control, sift_copier]
+  - ["*.u_octave.cr*_q",                                             control, sift_credit]
+  - ["*.u_octave.[dlb][ruo]*_o",                                     control, sift_counters]
+  - ["u_merge.frames_o",                                             control, sift_counters]
+  - ["u_merge.out_data_q",                                           descriptor, sift_merger]
+  - ["u_merge.out_score_q",                                          descriptor, sift_merger]
+  - ["u_merge.*",                                                    control, sift_merger]
+  - ["*.u_octave.*_q",                                               control, sift_frame_state]
+  - ["flush_q",                                                      control, sift_frame_state]
+  - ["*",                                                            control, sift_control]
 plugins:
   bench: siftqual.bench.sift
+  campaign: siftqual.fault_injection.blocks.sift
   sim: siftqual.sim_sift
 testlist: dv/testlist.yaml

@@ -149,3 +149,23 @@ def read_dog_file(path: Path) -> dict[tuple[int, int, int], np.ndarray]:
         out[(j, k, layer)] = np.frombuffer(data, "<i2", n, i).astype(np.int16)
         i += 2 * n
     return out
+
+
+def read_beats(path: Path) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Every layer stream of a golden file, as fi_dog_tb.cpp delivered it: per stream s
+    (6k + i) its beats (u64: G 12 bits, D 13, row 11, column 11 from bit 0) and the
+    cycle of each.  The keypoint core's campaign drives them into sift_core."""
+    data = path.read_bytes()
+    if data[:8] != b"SQFIDG01":
+        raise SiftqualError(f"{path}: not a pyramid golden file")
+    hdr = struct.unpack_from(f"<{_HEADER}Q", data, 8)
+    n_acc, n_cp, n_err, n_sof, streams = hdr[4], hdr[5], hdr[6], hdr[7], hdr[8]
+    i = 8 + 8 * _HEADER + 16 * n_acc + 8 * CHECKPOINT_FIELDS * n_cp + 8 * (n_err + 2 * n_sof)
+    out = []
+    for _ in range(streams):
+        (n,) = struct.unpack_from("<Q", data, i)
+        beats = np.frombuffer(data, "<u8", n, i + 8)
+        when = np.frombuffer(data, "<u4", n, i + 8 + 8 * n)
+        out.append((beats, when))
+        i += 8 + 12 * n
+    return out

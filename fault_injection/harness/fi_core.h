@@ -119,6 +119,10 @@ struct Site {
   uint8_t* data = nullptr;      // element 0 of the variable
   std::vector<uint8_t*> alias;  // the same net under other names
   uint32_t ent = 0;             // bytes per element; 0: a packed array, elements are bit ranges
+  // An element that is itself an unpacked array (mem_q[2][NR][37] is 2 elements
+  // of NR*37 values): bits per value and bytes per value, as Verilator stores
+  // them one after another; 0 for an element of one value.
+  uint32_t sub_bits = 0, sub_bytes = 0;
   size_t bytes = 0;             // bytes of the whole variable
   bool counter = false;         // flag "c": a correction counter
   int ram = -1;                 // a RAM with traced ports: index into the RAMs
@@ -126,8 +130,9 @@ struct Site {
 
 // A RAM's ports, for the golden access trace.  A plain RAM (match_bank_ram,
 // gvsp_rx_ram, bayer_line_ram) is one site with its ports in its scope.  A
-// dog_ring's slots are one site each, written one at a time (wslot_i) and
-// read through one shared port: its reads are traced under one of them.
+// dog_ring's slots (the pyramid's, the keypoint core's window rings and line
+// RAMs) are one site each, written one at a time (wslot_i) and read through
+// one shared port: its reads are traced under one of them.
 struct Ram {
   const VerilatedVar *we = nullptr, *re = nullptr, *waddr = nullptr, *raddr = nullptr;
   const VerilatedVar* wslot = nullptr;  // a ring: the slot a write goes to
@@ -234,16 +239,26 @@ inline void load_sites(const char* path, VerilatedContext* ctx, const std::strin
     const bool unpacked = vp->udims() > 0;
     const uint32_t depth = unpacked ? static_cast<uint32_t>(vp->elements(1)) : 1u;
     const bool packed = !unpacked && s.depth > 1 && vp->entBits() == s.width * s.depth;
-    if (!packed && (vp->entBits() != s.width || depth != s.depth))
+    uint32_t inner = 1;  // values per element (inner unpacked dimensions)
+    for (int d = 2; d <= vp->udims(); ++d) inner *= static_cast<uint32_t>(vp->elements(d));
+    if (!packed && (vp->entBits() * inner != s.width || depth != s.depth))
       die("site %s is %u x %u in the model, %u x %u in the site table", s.path.c_str(),
-          vp->entBits(), depth, s.width, s.depth);
+          vp->entBits() * inner, depth, s.width, s.depth);
     s.data = static_cast<uint8_t*>(vp->datap());
-    s.ent = packed ? 0 : vp->entSize();
+    s.ent = packed ? 0 : vp->entSize() * inner;
+    if (inner > 1) {
+      s.sub_bits = static_cast<uint32_t>(vp->entBits());
+      s.sub_bytes = vp->entSize();
+    }
     s.bytes = vp->totalSize();
     const uint32_t idx = static_cast<uint32_t>(sites->size());
+    // With rings, a RAM site is a dog_ring slot where its path says so (a block
+    // may have plain RAMs beside its rings); a plain RAM is traced when its
+    // ports are in its scope.
+    const bool slot = rings && s.path.find(".g_slot[") != std::string::npos;
     if (unpacked && depth > 1)
-      s.ram = rings ? ring_slot(ctx, top, s.path, idx, rams, &ring_of)
-                    : plain_ram(ctx, top, s.path, idx, rams);
+      s.ram = slot ? ring_slot(ctx, top, s.path, idx, rams, &ring_of)
+                   : plain_ram(ctx, top, s.path, idx, rams);
     std::vector<std::string> names;
     if (s.path.find('.') == std::string::npos) names.push_back("TOP." + s.path);
     while (const char* a = strtok(nullptr, " \n")) {
@@ -267,7 +282,9 @@ inline void load_sites(const char* path, VerilatedContext* ctx, const std::strin
 // QData, and VlWide's 32-bit words lowest first), the elements of an
 // unpacked array back to back.
 inline void flip(const Site& s, uint32_t word, uint32_t bit) {
-  const size_t abs = s.ent ? size_t(word) * s.ent * 8 + bit : size_t(word) * s.width + bit;
+  size_t abs = s.ent ? size_t(word) * s.ent * 8 + bit : size_t(word) * s.width + bit;
+  if (s.sub_bits)  // value bit / sub_bits of the element, bit bit % sub_bits of it
+    abs = size_t(word) * s.ent * 8 + size_t(bit / s.sub_bits) * s.sub_bytes * 8 + bit % s.sub_bits;
   const size_t at = abs / 8;
   const uint8_t mask = static_cast<uint8_t>(1u << (abs % 8));
   s.data[at] ^= mask;

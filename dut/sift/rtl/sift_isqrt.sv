@@ -19,24 +19,33 @@ module sift_isqrt #(
   // every trial value.
   localparam int unsigned EW = InW + 1;
 
-  logic [EW-1:0]   rem_q  [OutW+1];
-  logic [OutW-1:0] root_q [OutW+1];
-
-  assign rem_q[0]  = EW'(n_i);
-  assign root_q[0] = '0;
+  // Stage k's result registers are rem_q[k+1], root_q[k+1]; stage 0 reads the
+  // operand.  The arrays hold registers only (no wire element), so each of their
+  // elements is a flop an upset can strike (fault_injection/sites.py).
+  logic [EW-1:0]   rem_q  [1:OutW];
+  logic [OutW-1:0] root_q [1:OutW];
 
   for (genvar k = 0; k < OutW; k++) begin : g_stage
     localparam int unsigned B = OutW - 1 - k;  // the root bit this stage decides
-    logic [EW-1:0] trial;
-    assign trial = (EW'(root_q[k]) << (B + 1)) + (EW'(1) << (2 * B));
+    logic [EW-1:0]   rem;
+    logic [OutW-1:0] root;
+    logic [EW-1:0]   trial;
+    if (k == 0) begin : g_first
+      assign rem  = EW'(n_i);
+      assign root = '0;
+    end else begin : g_next
+      assign rem  = rem_q[k];
+      assign root = root_q[k];
+    end
+    assign trial = (EW'(root) << (B + 1)) + (EW'(1) << (2 * B));
     // Datapath only: no reset, the engine tracks which stages are valid.
     always_ff @(posedge clk_i) begin
-      if (rem_q[k] >= trial) begin
-        rem_q[k+1]  <= rem_q[k] - trial;
-        root_q[k+1] <= root_q[k] | (OutW'(1) << B);
+      if (rem >= trial) begin
+        rem_q[k+1]  <= rem - trial;
+        root_q[k+1] <= root | (OutW'(1) << B);
       end else begin
-        rem_q[k+1]  <= rem_q[k];
-        root_q[k+1] <= root_q[k];
+        rem_q[k+1]  <= rem;
+        root_q[k+1] <= root;
       end
     end
   end
