@@ -79,6 +79,42 @@ class Raw(Protocol):
     registers: tuple[int, ...]
 
 
+@dataclasses.dataclass(frozen=True)
+class StatuslessRaw:
+    """The fields every harness result line starts with, for a block that keeps no
+    status register the engine compares (the pyramid, the keypoint core): a block's
+    result adds its own fields after these."""
+
+    fault_id: int
+    status: str  #: done | hang | crash:SIG | exit:CODE
+    cycles: int
+    out_eq: bool = False  #: every output equals the golden run's
+    state_eq: bool = False
+    early: bool = False  #: decided before the end (REQ-FI-5)
+
+    @property
+    def registers(self) -> tuple[int, ...]:
+        """The store's register field: none."""
+        return ()
+
+    @property
+    def regs_eq(self) -> bool:
+        return True
+
+    @staticmethod
+    def split(line: str, what: str, fields: int) -> tuple[int, str, int, list[str]]:
+        """A result line ``R id status cycles [...]``: id, status, cycles and, when the
+        status is done, its ``fields`` further fields (else none)."""
+        f = line.split()
+        if len(f) < 4 or f[0] != "R":
+            raise SiftqualError(f"unexpected {what} harness output: {line[:80]!r}")
+        if f[2] != "done":
+            return int(f[1]), f[2], int(f[3]), []
+        if len(f) != 4 + fields:
+            raise SiftqualError(f"malformed {what} harness result: {line[:80]!r}")
+        return int(f[1]), f[2], int(f[3]), f[4:]
+
+
 class CampaignPlugin:
     """A block's campaign plugin; the defaults are those most blocks share."""
 

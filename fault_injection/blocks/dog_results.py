@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from siftqual.fault_injection.plugin import StatuslessRaw
 from siftqual.fault_injection.simulator import ACCESS
 from siftqual.ground.errors import SiftqualError
 
@@ -99,42 +100,23 @@ class LayerDiff:
 
 
 @dataclass(frozen=True)
-class DogRaw:
-    """What fi_dog_tb.cpp reports of one injection (dog_judge.py judges)."""
+class DogRaw(StatuslessRaw):
+    """What fi_dog_tb.cpp reports of one injection (dog_judge.py judges); ``out_eq``:
+    every layer frame and err_sof_o pulse equals the golden run's."""
 
-    fault_id: int
-    status: str  #: done | hang | crash:SIG | exit:CODE
-    cycles: int
-    out_eq: bool = False  #: every layer frame and err_sof_o pulse equals the golden run's
-    state_eq: bool = False
-    early: bool = False  #: decided before the end (REQ-FI-5)
     marks: int = 0  #: input frames err_sof_o marked abandoned (bit j), beyond the golden's
     err_missing: int = 0  #: golden err_sof_o pulses the run lacks
     diffs: tuple[LayerDiff, ...] = ()
     #: DoG values of the complete frames whose D differs: (frame, k, i) -> D[k][i-1]
     dog: dict[tuple[int, int, int], np.ndarray] = field(default_factory=dict, compare=False)
 
-    @property
-    def registers(self) -> tuple[int, ...]:
-        """The store's register field: the pyramid has no status register."""
-        return ()
-
-    @property
-    def regs_eq(self) -> bool:
-        return True
-
     @classmethod
     def parse(cls, line: str) -> DogRaw:
-        f = line.split()
-        if len(f) < 4 or f[0] != "R":
-            raise SiftqualError(f"unexpected pyramid harness output: {line[:80]!r}")
-        fid, status, cycles = int(f[1]), f[2], int(f[3])
-        if status != "done":
+        fid, status, cycles, f = cls.split(line, "pyramid", 7)
+        if not f:
             return cls(fid, status, cycles)
-        if len(f) != 11:
-            raise SiftqualError(f"malformed pyramid harness result: {line[:80]!r}")
-        v = [int(x) for x in f[4:10]]
-        diffs = () if f[10] == "-" else tuple(LayerDiff.parse(x) for x in f[10].split(","))
+        v = [int(x) for x in f[:6]]
+        diffs = () if f[6] == "-" else tuple(LayerDiff.parse(x) for x in f[6].split(","))
         return cls(fid, status, cycles, v[0] == 1, v[1] == 1, v[2] == 1, v[3], v[4], diffs)
 
 

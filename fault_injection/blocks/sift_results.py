@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from siftqual.fault_injection.plugin import StatuslessRaw
 from siftqual.fault_injection.simulator import ACCESS
 from siftqual.ground.errors import SiftqualError
 
@@ -125,39 +126,20 @@ class SiftGolden:
 
 
 @dataclass(frozen=True)
-class SiftRaw:
-    """What fi_sift_tb.cpp reports of one injection (sift_judge.py judges)."""
+class SiftRaw(StatuslessRaw):
+    """What fi_sift_tb.cpp reports of one injection (sift_judge.py judges); ``out_eq``:
+    every beat and the final counters equal the golden run's."""
 
-    fault_id: int
-    status: str  #: done | hang | crash:SIG | exit:CODE
-    cycles: int
-    out_eq: bool = False  #: every beat and the final counters equal the golden run's
-    state_eq: bool = False
-    early: bool = False  #: decided before the end (REQ-FI-5)
     #: the run's beats and final counters, where out_eq is false
     beats: np.ndarray | None = field(default=None, compare=False)
     final: tuple[int, ...] = ()
 
-    @property
-    def registers(self) -> tuple[int, ...]:
-        """The store's register field: the counters are judged in the effect."""
-        return ()
-
-    @property
-    def regs_eq(self) -> bool:
-        return True
-
     @classmethod
     def parse(cls, line: str, work: Path | None = None) -> SiftRaw:
-        f = line.split()
-        if len(f) < 4 or f[0] != "R":
-            raise SiftqualError(f"unexpected keypoint-core harness output: {line[:80]!r}")
-        fid, status, cycles = int(f[1]), f[2], int(f[3])
-        if status != "done":
+        fid, status, cycles, f = cls.split(line, "keypoint-core", 4)
+        if not f:
             return cls(fid, status, cycles)
-        if len(f) != 8:
-            raise SiftqualError(f"malformed keypoint-core harness result: {line[:80]!r}")
-        out_eq, state_eq, early, has_file = (x == "1" for x in f[4:8])
+        out_eq, state_eq, early, has_file = (x == "1" for x in f)
         beats, final = None, ()
         if has_file:
             if work is None:
