@@ -7,8 +7,9 @@ the pan (octave 3 is 28x28: REQ-KP-1's margin 12 leaves it a few
 positions), with 2, 1, 1, 1 engines per octave (:data:`ENGINES`; the other
 parameters are the block's).  Few engines keep the harness quick to build
 and run and make the credit rule drop keypoints in every frame, so the
-golden EOFs already carry ``KP_OVERFLOW``: a fault shows itself to the
-consumer through the counters there.
+golden EOFs already carry ``KP_OVERFLOW``: no upset can flag a frame that
+is flagged already, and every record it changes, loses or adds is sdc
+(sift_judge.py).
 
 Stimulus: what sift_core sees is dog_pyramid's 24 layer streams, and the
 pyramid does not depend on the core, so the stimulus is the pyramid

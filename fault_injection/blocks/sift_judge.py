@@ -23,9 +23,8 @@ effect       what the run delivered                          outcome
              another orientation, descriptor or score), or
              an EOF's flags wrong, in a frame not flagged
 ``flagged``  every differing frame is flagged: its EOF       detected_uncorrectable
-             gained ``KP_OVERFLOW`` or a status counter
-             moved otherwise than the golden run's over
-             it; or only counters differ
+             gained ``KP_OVERFLOW``; or only counters
+             differ
 ``none``     every beat and counter as the golden run's      masked (final state
                                                              equal) or latent
 ===========  ==============================================  ======================
@@ -34,7 +33,13 @@ Why: ``KP_OVERFLOW`` and the counters are how the core reports that a
 frame's keypoints are incomplete (REQ-KP-7); a consumer that reads them
 knows the frame is bad, as the pyramid's ``err_sof_o`` (REQ-FI-9) and the
 front end's flags (REQ-FI-8) say so of theirs.  A record that changed, or
-one lost or gained in an unflagged frame, reaches the matcher as a good one.
+one lost or gained in a frame the upset did not flag, reaches the matcher as
+a good one: a frame that the golden run flags already (the credit rule
+dropped keypoints of it) tells the consumer nothing new, and counters that
+step otherwise than the golden run's look to it like any others, so neither
+makes a differing frame detected.  Counters alone differing (no beat) is a
+status register the consumer reads wrong: detected_uncorrectable, the core's
+report being wrong rather than its records.
 A record is named by (octave, x, y, second orientation): the same name with
 other data is ``changed``.
 """
@@ -162,10 +167,12 @@ def effect(raw: SiftRaw, golden_beats: np.ndarray, golden_final: Sequence[int]) 
     for j, (w, g) in enumerate(zip(want, got, strict=True)):
         n_lost, n_extra, n_changed, octs = _compare(w, g)
         assert w.eof is not None and g.eof is not None  # sound streams end every frame
-        gained = g.eof & ~w.eof
-        if gained == KP_OVERFLOW or moves_g[j] != moves_w[j]:
+        # Flagged by the upset only when its EOF gained KP_OVERFLOW: a frame the
+        # golden run flags already tells the consumer nothing new, and counters
+        # that step otherwise than the golden run's look to it like any others.
+        if g.eof & ~w.eof == KP_OVERFLOW:
             flagged |= 1 << j
-            counters = counters or moves_g[j] != moves_w[j]
+        counters = counters or moves_g[j] != moves_w[j]
         if n_lost or n_extra or n_changed or g.eof != w.eof:
             diff |= 1 << j
             golden += len(w.records)

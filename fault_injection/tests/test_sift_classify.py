@@ -111,15 +111,10 @@ def moved(n: int) -> tuple[int, ...]:
             "records",
             Outcome.SDC,
         ),
-        # A record lost and the credit counter moved in that frame: flagged.
+        # A record lost in a frame the golden run flags already, the drop counter
+        # moving over it: the consumer sees the flag it always sees, records.
         (
             raw(beats((0x100, RECS[1:], 32, moved(1)), (0x201, RECS[:2], 32, moved(1))), moved(1)),
-            "flagged",
-            Outcome.DETECTED_UNCORRECTABLE,
-        ),
-        # Frame 0 flagged, frame 1 silently wrong: records.
-        (
-            raw(beats((0x100, RECS[1:], 32, moved(1)), (0x201, RECS[:1], 32, moved(1))), moved(1)),
             "records",
             Outcome.SDC,
         ),
@@ -136,6 +131,21 @@ def test_effect_and_outcome(r: SiftRaw, name: str, outcome: Outcome) -> None:
     e = effect(r, GOLDEN, FINAL)
     assert (e.name, classify(e, r.state_eq)) == (name, outcome)
     assert (classify(e, r.state_eq) in FAILURES) == (name != "none")
+
+
+def test_a_frame_the_upset_flags_is_detected() -> None:
+    """Against a golden run whose frames are whole: a record lost in a frame whose EOF
+    gains KP_OVERFLOW is flagged, detected_uncorrectable; a second frame silently
+    wrong makes the run records, sdc (REQ-FI-4, REQ-KP-7)."""
+    clean = beats((0x100, RECS, 0, STATUS), (0x201, RECS[:2], 0, STATUS))
+    one = raw(beats((0x100, RECS[1:], 32, moved(1)), (0x201, RECS[:2], 0, moved(1))), moved(1))
+    e = effect(one, clean, FINAL)
+    assert (e.name, e.frames, e.flagged, classify(e, True)) == (
+        "flagged", 0b1, 0b1, Outcome.DETECTED_UNCORRECTABLE,
+    )  # fmt: skip
+    two = raw(beats((0x100, RECS[1:], 32, moved(1)), (0x201, RECS[:1], 0, moved(1))), moved(1))
+    e = effect(two, clean, FINAL)
+    assert (e.name, e.frames, e.flagged, classify(e, True)) == ("records", 0b11, 0b1, Outcome.SDC)
 
 
 def test_counts_of_lost_extra_changed() -> None:
