@@ -8,7 +8,10 @@ Verilator, and its keypoint stream is compared beat by beat with the model
 (``siftqual.model.keypoint_stream``).  A frame's cycles are the period of its
 EOF from the previous frame's; its latency the cycles from its last pixel to
 its EOF; an octave's utilisation the engine-cycles busy over its engines times
-the run's cycles.  The model's engine budget gives, per octave, the largest
+the run's cycles.  The RTL's largest occupancies of each frame's input
+period (detector candidate FIFO, admission queue, reorder store: DV counts of
+``sift_core_tb``) show how close the queues come to their depths.  The model's
+engine budget gives, per octave, the largest
 share of the credit depth ever spent (the burst held) and the keypoints
 dropped.  The pyramid's simulation speed (its section, same run) stands beside.
 """
@@ -49,6 +52,9 @@ class SiftFigure:
     utilisation: list[float]  #: per octave
     #: frame -> octave -> engine: busy cycles over the frame's cycles (EOF to EOF)
     engine_utilisation: list[list[list[float]]]
+    #: frame -> octave -> [detector FIFO, admission queue, reorder store]: largest
+    #: occupancy over the frame's input period (first pixel to the next frame's)
+    occupancy: list[list[list[int]]]
     peak_share: list[float]  #: per octave, the model's credit rule
     dropped: list[int]  #: per octave, all frames
     bit_exact: bool
@@ -116,6 +122,7 @@ def measure(width: int, height: int) -> SiftFigure:
         cycles_per_record=period * len(records) / max(sum(records), 1),
         utilisation=util,
         engine_utilisation=per_frame,
+        occupancy=doc.get("occ_peak", []),
         peak_share=[float(x) for x in shares],
         dropped=dropped,
         bit_exact=difference is None and len(eofs) == len(greys),
@@ -169,6 +176,11 @@ def format_table(f: SiftFigure, pyramid_cps: float | None) -> str:
         lines.append(
             f"  {name:>10s} engines busy per octave: "
             + "; ".join(" ".join(f"{u:.0%}" for u in octave) for octave in frame)
+        )
+    for name, frame in zip(PHOTOS, f.occupancy, strict=False):
+        lines.append(
+            f"  {name:>10s} peak occupancy per octave (detector FIFO/admission queue/"
+            "reorder store): " + ", ".join("/".join(map(str, octave)) for octave in frame)
         )
     if f.difference:
         lines.append(f"first difference: {f.difference}")

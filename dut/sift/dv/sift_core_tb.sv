@@ -37,7 +37,12 @@ module sift_core_tb #(
   output logic             err_sof_o,
   // Each engine's busy cycles since reset (the bench's utilisation): a DV
   // count, read out of the octaves, not a port of the core.
-  output logic [3:0][EMax-1:0][31:0] eng_busy_o
+  output logic [3:0][EMax-1:0][31:0] eng_busy_o,
+  // Each octave's largest occupancy since the current frame's first pixel
+  // (the bench's queue figures), DV like eng_busy_o: [0] the detector's
+  // candidate FIFO, [1] the admission queue, [2] the reorder store's
+  // sequence numbers posted and not yet read.
+  output logic [3:0][2:0][15:0] occ_peak_o
 );
   localparam int unsigned ColW = $clog2(W);
   localparam int unsigned RowW = $clog2(H);
@@ -84,15 +89,32 @@ module sift_core_tb #(
   );
 
   logic [3:0][EMax-1:0] e_busy;
-  assign e_busy[0] = EMax'(u_core.g_oct[0].u_octave.e_busy);
-  assign e_busy[1] = EMax'(u_core.g_oct[1].u_octave.e_busy);
-  assign e_busy[2] = EMax'(u_core.g_oct[2].u_octave.e_busy);
-  assign e_busy[3] = EMax'(u_core.g_oct[3].u_octave.e_busy);
+  for (genvar k = 0; k < 4; k++) begin : g_busy
+    assign e_busy[k] = EMax'(u_core.g_oct[k].u_octave.e_busy);
+  end
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) eng_busy_o <= '0;
     else
       for (int k = 0; k < 4; k++)
         for (int e = 0; e < int'(EMax); e++)
           eng_busy_o[k][e] <= eng_busy_o[k][e] + 32'(e_busy[k][e]);
+  end
+
+  // The reorder store's sequence numbers count modulo its ResDepth / 2 slots.
+  localparam logic [15:0] SeqMask = 16'(ResDepth / 2 - 1);
+  logic [3:0][2:0][15:0] occ;
+  for (genvar k = 0; k < 4; k++) begin : g_occ
+    assign occ[k] = {(16'(u_core.g_oct[k].u_octave.seq_q) - 16'(u_core.g_oct[k].u_octave.rd_seq))
+                       & SeqMask,
+                     16'(u_core.g_oct[k].u_octave.q_count),
+                     16'(u_core.g_oct[k].u_octave.u_detect.count_q)};
+  end
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) occ_peak_o <= '0;
+    else
+      for (int k = 0; k < 4; k++)
+        for (int q = 0; q < 3; q++)
+          if (sof) occ_peak_o[k][q] <= occ[k][q];
+          else if (occ[k][q] > occ_peak_o[k][q]) occ_peak_o[k][q] <= occ[k][q];
   end
 endmodule

@@ -213,9 +213,14 @@ async def run(
     kv, kk = dut.kp_valid_o._handle, dut.kp_kind_o._handle
     kd, ks = dut.kp_data_o._handle, dut.kp_score_o._handle
     ready = dut.kp_ready_i._handle
-    # Each engine's busy count at every EOF, for the bench's per-frame utilisation.
+    # Each engine's busy count at every EOF, for the bench's per-frame utilisation,
+    # and the occupancy peaks of each frame's input period: sampled before the next
+    # frame's first pixel resets them, and at the end.
     eng = dut.eng_busy_o._handle if os.environ.get(OUT_ENV) else None
+    occ = dut.occ_peak_o._handle if eng is not None else None
     at_eof: list[str] = []
+    peaks: list[str] = []
+    started = False  # a frame's first pixel has been driven
     rng = random.Random(seed)
     got: list[Beat] = []
     eofs = p = 0
@@ -233,9 +238,15 @@ async def run(
             eofs += kind == EOF
             if kind == EOF and eng is not None:
                 at_eof.append(eng.get_signal_val_binstr())
+        if occ is not None and p < len(lanes.sof) and lanes.sof[p]:
+            if started:
+                peaks.append(occ.get_signal_val_binstr())
+            started = True
         driver.drive(p)
         p += 1
-    dump(dut, got, lanes, p, at_eof)
+    if occ is not None:
+        peaks.append(occ.get_signal_val_binstr())
+    dump(dut, got, lanes, p, at_eof, peaks)
     return got
 
 
@@ -280,10 +291,14 @@ def first_pixels(script_lanes: Lanes) -> list[int]:
     return [p for p, s in enumerate(script_lanes.sof) if s]
 
 
-def dump(dut: Any, got: list[Beat], lanes: Lanes, cycles: int, at_eof: list[str]) -> None:
+def dump(
+    dut: Any, got: list[Beat], lanes: Lanes, cycles: int, at_eof: list[str], peaks: list[str]
+) -> None:
     """The RTL's beats, the frames' first-pixel periods, the run's cycles, each
-    octave's engine-busy cycles and counters, and each engine's busy cycles at
-    every EOF (``eng_busy``: frame -> octave -> engine), to the file OUT_ENV names."""
+    octave's engine-busy cycles and counters, each engine's busy cycles at every
+    EOF (``eng_busy``: frame -> octave -> engine) and each frame's occupancy peaks
+    (``occ_peak``: frame -> octave -> [detector FIFO, admission queue, reorder
+    store], over the frame's input period), to the file OUT_ENV names."""
     path = os.environ.get(OUT_ENV)
     if not path:
         return
@@ -301,6 +316,7 @@ def dump(dut: Any, got: list[Beat], lanes: Lanes, cycles: int, at_eof: list[str]
         "det_overflow": words(dut.det_overflow_o, 4, 16),
         "beats": [[b.kind, f"{b.data:x}", b.score, b.cycle] for b in got],
         "eng_busy": [engine_counts(v, dut.eng_busy_o) for v in at_eof],
+        "occ_peak": [occupancy_peaks(v) for v in peaks],
     }
     Path(path).write_text(json.dumps(doc))
 
@@ -310,6 +326,13 @@ def engine_counts(binstr: str, sig: Any) -> list[list[int]]:
     v = int(binstr, 2)
     per = len(sig) // (4 * 32)
     return [[(v >> (32 * (k * per + e))) & 0xFFFFFFFF for e in range(per)] for k in range(4)]
+
+
+def occupancy_peaks(binstr: str) -> list[list[int]]:
+    """``occ_peak_o``'s value as octave -> [detector FIFO, admission queue, reorder
+    store] (16 bits each, octave 0 and its FIFO lowest)."""
+    v = int(binstr, 2)
+    return [[(v >> (16 * (3 * k + q))) & 0xFFFF for q in range(3)] for k in range(4)]
 
 
 def expected() -> list[Beat]:

@@ -29,6 +29,7 @@ def _figure(**kw: object) -> sift.SiftFigure:
         width=64, height=32, engines=[2, 1, 1, 1], frames=1, records=[3],
         cycles_per_frame=2048.0, ratio_to_pixels=1.0, latency=[40], cycles_per_record=682.7,
         utilisation=[0.1, 0.0, 0.0, 0.0], engine_utilisation=[[[0.5, 0.25], [0.1], [0.0], [0.0]]],
+        occupancy=[[[3, 40, 120], [1, 2, 9], [0, 0, 0], [0, 1, 1]]],
         peak_share=[0.5, 0.0, 0.0, 0.0], dropped=[0, 0, 0, 0], bit_exact=True, difference=None,
         sim_seconds=1.0, sim_cycles_per_second=2048.0,
     )  # fmt: skip
@@ -40,6 +41,7 @@ def test_table_names_each_photograph_and_engine_and_a_difference():
     text = sift.format_table(_figure(), 5e5)
     assert f"{sift.PHOTOS[0]:>10s} engines busy per octave: 50% 25%; 10%; 0%; 0%" in text
     assert "500 kcycles/s" in text
+    assert "reorder store): 3/40/120, 1/2/9, 0/0/0, 0/1/1" in text
     assert "first difference" not in text
     bad = sift.format_table(_figure(bit_exact=False, difference="beat 3: column 4, model 5"), None)
     assert "NO" in bad and "first difference: beat 3: column 4, model 5" in bad
