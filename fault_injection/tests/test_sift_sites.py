@@ -3,8 +3,11 @@
 Every structure the campaign names has sites, each rule of dut/sift/block.yaml
 files real flops or RAMs (none dead, nothing left to the catch-all), and the
 netlist's shapes the injector must address whole are sites as they are: the
-ring slots, the engines' two-dimensional window slots, a pipeline whose stage
-0 is a wire, packed arrays declared from 1, and no ROM of a function table.
+ring slots, the engines' two-dimensional window slots, packed arrays declared
+from 1, no ROM of a function table, and no variable partly in flops.  The
+tests of the whole table run Yosys on sift_core (about 1.5 minutes cold on 2
+cores) and are in the slow tier with the campaign's runs; the netlist shapes
+are checked on hand-written RTLIL in every tier that runs sim tests.
 """
 
 from __future__ import annotations
@@ -134,6 +137,7 @@ def _shape(path: str) -> str:
     return re.sub(r"\[\d+\]", "[*]", path)
 
 
+@pytest.mark.slow  # Yosys on sift_core
 def test_every_structure_has_sites(table: SiteTable) -> None:
     """Each structure the campaign names is filed with its class and has sites; nothing
     is left to the catch-all (REQ-FI-1)."""
@@ -145,6 +149,7 @@ def test_every_structure_has_sites(table: SiteTable) -> None:
     assert table.parameters == SIFT.parameters("base", SIFT_WORKLOAD, {})
 
 
+@pytest.mark.slow  # Yosys on sift_core
 def test_every_rule_files_some_site(table: SiteTable) -> None:
     """No rule is dead: each rule but the catch-all is the first match of a site (REQ-FI-1)."""
     paths = [s.path for s in table.sites]
@@ -154,6 +159,7 @@ def test_every_rule_files_some_site(table: SiteTable) -> None:
     assert RULES[-1] == ("*", "control", "sift_control")
 
 
+@pytest.mark.slow  # Yosys on sift_core
 def test_rings_lines_store_engines(table: SiteTable) -> None:
     """The window rings (3 layers x NR slots per octave, a word per column), the
     detector's line RAMs (dog_ring slots), the reorder stores, the engines' window
