@@ -123,9 +123,9 @@ struct Site {
   // of NR*37 values): bits per value and bytes per value, as Verilator stores
   // them one after another; 0 for an element of one value.
   uint32_t sub_bits = 0, sub_bytes = 0;
-  size_t bytes = 0;             // bytes of the whole variable
-  bool counter = false;         // flag "c": a correction counter
-  int ram = -1;                 // a RAM with traced ports: index into the RAMs
+  size_t bytes = 0;      // bytes of the whole variable
+  bool counter = false;  // flag "c": a correction counter
+  int ram = -1;          // a RAM with traced ports: index into the RAMs
 };
 
 // A RAM's ports, for the golden access trace.  A plain RAM (match_bank_ram,

@@ -121,7 +121,8 @@ struct Bench : sq::fi::Bench<Vsift_core> {
     layer.resize(n);
     if (!sq::read_exact(f, layer.data(), 8 * n)) sq::fi::die("truncated keypoint-core stimulus");
     fclose(f);
-    if (!marks.empty() && (w != SQ_W || h != SQ_H)) sq::fi::die("stimulus of %ux%u for a %ux%u build", w, h, SQ_W, SQ_H);
+    if (!marks.empty() && (w != SQ_W || h != SQ_H))
+      sq::fi::die("stimulus of %ux%u for a %ux%u build", w, h, SQ_W, SQ_H);
     rowb = sq::clog2(h);
     colb = sq::clog2(w);
     drive(0);  // idle inputs through the reset: no beat, no SOF
@@ -209,9 +210,9 @@ struct Bench : sq::fi::Bench<Vsift_core> {
   int finish_golden(Golden& g, const char* path, const char*) {
     g.beats = beats;
     status(g.status);
-    const uint64_t hdr[8] = {g.cycles,           g.final_hash,      g.interval,
-                             g.snap_bytes,       g.accesses.size(), g.checkpoints.size(),
-                             g.beats.size(),     g.snaps.size()};
+    const uint64_t hdr[8] = {g.cycles,       g.final_hash,      g.interval,
+                             g.snap_bytes,   g.accesses.size(), g.checkpoints.size(),
+                             g.beats.size(), g.snaps.size()};
     {
       sq::fi::GoldenWriter out(path, "SQFISG01", hdr, 8);
       out.put(g.accesses);
@@ -256,7 +257,8 @@ struct Bench : sq::fi::Bench<Vsift_core> {
     if (!d && cp.hash_nr == state_hash(true))
       d = wa.verdict_snapshot(cycle, g.snaps.data() + k * g.snap_bytes);
     if (!d) return "";
-    if (!out_diff && beats.size() == cp.nbeats) return std::string(1, d) + " " + std::to_string(cycle);
+    if (!out_diff && beats.size() == cp.nbeats)
+      return std::string(1, d) + " " + std::to_string(cycle);
     // From here the run is the golden run's: its remaining beats and counters.
     beats.insert(beats.end(), g.beats.begin() + static_cast<ptrdiff_t>(cp.nbeats), g.beats.end());
     cycle = g.cycles;
@@ -273,7 +275,8 @@ struct Bench : sq::fi::Bench<Vsift_core> {
   // beats and counters go to WORK/kp-ID.bin for the judge.
   std::string judge(const Golden& g, const sq::fi::Fault& ft, bool state_eq, bool early,
                     const uint32_t* final_status) const {
-    bool out_eq = beats.size() == g.beats.size() && !memcmp(final_status, g.status, sizeof g.status);
+    bool out_eq =
+        beats.size() == g.beats.size() && !memcmp(final_status, g.status, sizeof g.status);
     for (size_t n = 0; out_eq && n < beats.size(); ++n) out_eq = beats[n] == g.beats[n];
     if (!out_eq) {
       const std::string path = std::string(work) + "/kp-" + std::to_string(ft.id) + ".bin";
@@ -285,8 +288,8 @@ struct Bench : sq::fi::Bench<Vsift_core> {
       fclose(f);
     }
     char head[96];
-    snprintf(head, sizeof head, "D %llu %d %d %d %d", static_cast<unsigned long long>(cycle), out_eq,
-             state_eq, early, !out_eq);
+    snprintf(head, sizeof head, "D %llu %d %d %d %d", static_cast<unsigned long long>(cycle),
+             out_eq, state_eq, early, !out_eq);
     return head;
   }
 };
