@@ -163,7 +163,8 @@ def test_every_rule_files_some_site(table: SiteTable) -> None:
 def test_rings_lines_store_engines(table: SiteTable) -> None:
     """The window rings (3 layers x NR slots per octave, a word per column), the
     detector's line RAMs (dog_ring slots), the reorder stores, the engines' window
-    slots and histograms, at the build's shape (REQ-FI-1, REQ-KP-7)."""
+    RAMs (a word a patch column), accumulator banks and histograms, at the
+    build's shape (REQ-FI-1, REQ-KP-7)."""
     p = table.parameters
     nr, w = p["NR"], p["W"]
     rams = Counter((_shape(s.path), s.module, s.width) for s in table.sites if s.kind == "mem")
@@ -178,7 +179,10 @@ def test_rings_lines_store_engines(table: SiteTable) -> None:
     assert len(store) == 4 and all(s.depth == 512 for s in store)  # sift_core's ResDepth
     engines = sum(p[f"NE{k}"] for k in range(4))
     win = [s for s in table.sites if s.path.endswith("u_engine.mem_q")]
-    assert len(win) == engines and all((s.width, s.depth) == (nr * 37 * 12, 2) for s in win)
+    assert len(win) == engines and all((s.width, s.depth) == (nr * 12, 2 * 37) for s in win)
+    # The descriptor's accumulators: four banks of two buffers of 34 bins each.
+    acc = [s for s in table.sites if ".u_desc.g_bank[" in s.path and s.path.endswith(".h_q")]
+    assert len(acc) == 4 * engines and all((s.width, s.depth) == (41, 68) for s in acc)
     hists = Counter(s.structure for s in table.sites if s.path.endswith(("u_ori.h_q", "hs_q")))
     assert hists == {"sift_histograms": 2 * engines}
     # The reorder stores are most of the state: four of 512 records of 1,824 bits.

@@ -7,15 +7,29 @@ so the tables live in one place.  ``python -m siftqual.dut.sift.dv.gen_sift_pkg`
 rewrites the package; test_sift_engine.py checks the committed file equals
 :func:`render`.
 
-ROM order: per window, the samples of the orientation disc first (raster
-order), then the rest of the descriptor disc (raster order).  The orientation
-pass reads entries 0..NOri-1, a descriptor pass 0..NDesc-1; the sums are
-exact integers, so the order does not change a result.
+The walk: the engine makes its samples' offsets with counters, no offset
+ROM.  A pass walks its disc (radius Ro for the orientation, R for the
+descriptor) column by column, dx ascending and dy from -h(|dx|) to h(|dx|)
+with h the column heights of ``disc_h``, behind two warm-up columns of one
+sample each (dx = -r - 2, -r - 1, weight 0: they add nothing to any sum).  The
+engine holds three window columns in registers and reads one new column a
+clock, so the walk must move one column at a time; the warm-ups load the two
+columns left of the first.  The weights come from a table by window and
+rho^2 = dy^2 + dx^2, the sector angle phi from a second atan2q of (dy, dx).
+:func:`walk` is the order; :func:`check_walk` proves it visits exactly the
+model's samples.  The sums are exact integers, so the order does not change
+a result.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from siftqual.model.descriptor import LayerWindow
 
 PKG = Path(__file__).resolve().parents[1] / "rtl" / "sift_pkg.sv"
 
@@ -24,7 +38,7 @@ PATCH = 37
 CENTRE = 18
 #: Pipeline depths of the engine (sift_engine.sv, sift_isqrt.sv, sift_atan2q.sv).
 ISQRT_LAT = 13
-ATAN_LAT = 3
+ATAN_LAT = 12
 #: Number of parallel dividers of the normalisation and their quotient bits.
 N_DIV = 8
 DESC_QW = 13
@@ -50,33 +64,84 @@ def windows() -> list[tuple[int, int]]:
     return [(layer, t) for layer in (1, 2, 3) for t in SCALE_STEPS]
 
 
-def rom() -> tuple[list[int], list[int], list[int], list[int]]:
-    """ROM words, and per window its base, orientation and descriptor sample counts."""
-    import numpy as np
+#: Warm-up columns ahead of each pass (sift_engine.sv, "Window columns").
+WARMUP = 2
+#: Stride of the weight table per window: rho^2 <= 17^2 + 19^2 (a warm-up's) < 320.
+WTS_STRIDE = 320
 
+
+def disc_h(radius: int, adx: int) -> int:
+    """Height of the disc's column |dx| = adx: the largest dy with dy^2 + dx^2 <= r^2."""
+    if adx > radius:
+        return 0
+    h = 0
+    while (h + 1) ** 2 + adx * adx <= radius * radius:
+        h += 1
+    return h
+
+
+def walk(radius: int) -> list[tuple[int, int]]:
+    """(dy, dx) of one pass in the engine's order, the two warm-ups first."""
+    out = []
+    for dx in range(-radius - WARMUP, radius + 1):
+        h = disc_h(radius, abs(dx))
+        out += [(dy, dx) for dy in range(-h, h + 1)]
+    return out
+
+
+def check_walk(w: LayerWindow, radius: int, keep: np.ndarray) -> None:
+    """The walk of ``radius`` visits the kept samples of ``w`` once each, column-major."""
+    got = walk(radius)[WARMUP:]
+    idx = np.nonzero(keep)[0]
+    pairs = zip(w.dy[idx].tolist(), w.dx[idx].tolist(), strict=True)
+    want = sorted(pairs, key=lambda p: (p[1], p[0]))
+    assert got == want, f"the walk of radius {radius} is not the model's disc"
+
+
+def radii() -> tuple[list[int], list[int]]:
+    """Per window, the orientation pass's and the descriptor pass's radius."""
+    from siftqual.model.constants import DESC_GEOMETRY, ORI_RADIUS
+
+    return [ORI_RADIUS[k] for k in windows()], [DESC_GEOMETRY[k][0] for k in windows()]
+
+
+def counts() -> tuple[list[int], list[int]]:
+    """Per window, the clocks of its orientation pass and of a descriptor pass."""
+    ro, rd = radii()
+    return [len(walk(r)) for r in ro], [len(walk(r)) for r in rd]
+
+
+def tables() -> tuple[list[int], list[int]]:
+    """The weight table ``{wo, wd}`` by ``w * WTS_STRIDE + rho^2``, and ``{r1^2, r0^2}``.
+
+    Checks on the way that the walks are the model's discs and that each
+    window's weights and ring depend on rho^2 alone.
+    """
     from siftqual.model.constants import DESC_GEOMETRY
     from siftqual.model.descriptor import layer_window
 
-    words: list[int] = []
-    base, n_ori, n_desc = [], [], []
-    for key in windows():
-        assert key in DESC_GEOMETRY
+    ro, rd = radii()
+    wts = [0] * (len(windows()) * WTS_STRIDE)
+    rings = []
+    for n, key in enumerate(windows()):
         w = layer_window(*key)
-        order = np.concatenate([np.nonzero(w.in_ori)[0], np.nonzero(~w.in_ori)[0]])
-        base.append(len(words))
-        n_ori.append(int(w.in_ori.sum()))
-        n_desc.append(int(w.dy.shape[0]))
-        for i in order:
-            dy, dx = int(w.dy[i]) & 63, int(w.dx[i]) & 63
-            word = (dy << 32) | (dx << 26) | (int(w.ring[i]) << 24)
-            word |= (int(w.wd[i]) << 16) | (int(w.wo[i]) << 8) | int(w.phi[i])
-            words.append(word)
-    return words, base, n_ori, n_desc
+        check_walk(w, ro[n], w.in_ori)
+        check_walk(w, rd[n], np.ones_like(w.in_ori))
+        _, r0, r1 = DESC_GEOMETRY[key]
+        want_ring = np.where(w.rho2 <= r0 * r0, 0, np.where(w.rho2 <= r1 * r1, 1, 2))
+        assert (w.ring == want_ring).all(), "ring is not a function of rho^2"
+        rings.append(((r1 * r1) << 9) | (r0 * r0))
+        for rho2, wo, wd in zip(w.rho2.tolist(), w.wo.tolist(), w.wd.tolist(), strict=True):
+            word = (int(wo) << 8) | int(wd)
+            a = n * WTS_STRIDE + int(rho2)
+            assert wts[a] in (0, word), "a weight is not a function of rho^2"
+            wts[a] = word
+    return wts, rings
 
 
 def engine_cycles(layer: int, step: int, has2: bool) -> int:
     """The engine's cycles per job (the formula sift_pkg::engine_cycles states)."""
-    _, _, n_ori, n_desc = rom()
+    n_ori, n_desc = counts()
     w = 3 * (layer - 1) + step
     return ORI_FIXED + n_ori[w] + (1 + int(has2)) * (n_desc[w] + DESC_FIXED)
 
@@ -101,8 +166,10 @@ def render() -> str:
     """The text of sift_pkg.sv."""
     from siftqual.model.constants import ATAN_T
 
-    words, base, n_ori, n_desc = rom()
-    aw = max(1, (len(words) - 1).bit_length())
+    n_ori, n_desc = counts()
+    ro, rd = radii()
+    wts, rings = tables()
+    aw = (len(wts) - 1).bit_length()
     out = [
         "// GENERATED by dut/sift/dv/gen_sift_pkg.py from siftqual/model: do not edit.",
         "// Rewrite with: python -m siftqual.dut.sift.dv.gen_sift_pkg",
@@ -131,18 +198,44 @@ def render() -> str:
         "  };",
         "",
         "  // Window index w = 3 * (layer - 1) + step (step 0, 1, 2 for t = -1, 0, +1).",
-        "  // ROM word: dy [37:32], dx [31:26] (two's complement), ring [25:24]",
-        "  // (0 disc, 1 inner ring, 2 outer ring), wd [23:16], wo [15:8] (0 outside",
-        "  // the orientation disc), phi = atan2q(dy, dx) [7:0].",
-        f"  // {len(words)} words.",
-        f"  localparam int unsigned RomAW = {aw};",
-        "  localparam int unsigned RomW = 38;",
+        "  // The walk (gen_sift_pkg.walk): each pass's radius, its clocks (with",
+        "  // its two warm-up columns) and the column heights of every radius.",
         "",
     ]
-    out += _case("win_base", f"logic [{aw - 1}:0]", "w", base, aw)
+    out += _case("win_r_ori", "logic [4:0]", "w", ro, 5)
+    out += _case("win_r_desc", "logic [4:0]", "w", rd, 5)
     out += _case("win_n_ori", "logic [9:0]", "w", n_ori, 10)
     out += _case("win_n_desc", "logic [9:0]", "w", n_desc, 10)
     out += [
+        "  // Largest dy with dy^2 + dx^2 <= r^2 in the column |dx| = a (0 beyond r).",
+        "  function automatic logic [4:0] disc_h(input logic [4:0] r, input logic [4:0] a);",
+        "    unique case ({r, a})",
+    ]
+    for r in sorted(set(ro) | set(rd)):
+        out += [f"      {{5'd{r}, 5'd{a}}}: disc_h = 5'd{disc_h(r, a)};" for a in range(r + 1)]
+    out += [
+        "      default: disc_h = '0;",
+        "    endcase",
+        "  endfunction",
+        "",
+        "  // The descriptor's rings by rho^2 (REQ-DESC-1): {r1^2 [17:9], r0^2 [8:0]}.",
+    ]
+    out += _case("win_rings", "logic [17:0]", "w", rings, 18)
+    out += [
+        "  // The weights by window and rho^2 (REQ-ORI-3, REQ-DESC-3): address",
+        f"  // {WTS_STRIDE} w + rho^2, word {{wo [15:8], wd [7:0]}} (wo 0 outside the",
+        "  // orientation disc).  Read registered: one block RAM.",
+        f"  localparam int unsigned WtsStride = {WTS_STRIDE};",
+        f"  localparam int unsigned WtsAW = {aw};",
+        "  function automatic logic [15:0] win_wts(input logic [WtsAW-1:0] a);",
+        "    unique case (a)",
+    ]
+    out += [f"      {aw}'d{i}: win_wts = 16'h{v:04x};" for i, v in enumerate(wts) if v]
+    out += [
+        "      default: win_wts = '0;",
+        "    endcase",
+        "  endfunction",
+        "",
         "  // Fixed cycles of a job: the orientation pass's pipeline and",
         "  // post-processing, and each descriptor pass's pipeline and hand-over.",
         f"  localparam int unsigned OriFixed = {ORI_FIXED};",
@@ -168,16 +261,6 @@ def render() -> str:
         "                                                 input int unsigned step,",
         "                                                 input logic has2);",
         "    engine_latency = engine_cycles(layer, step, has2) + NormCycles;",
-        "  endfunction",
-        "",
-        "  // The offset ROM (REQ-DESC-1), read registered: one block RAM.",
-        "  function automatic logic [RomW-1:0] win_rom(input logic [RomAW-1:0] a);",
-        "    unique case (a)",
-    ]
-    out += [f"      {aw}'d{i}: win_rom = 38'h{v:010x};" for i, v in enumerate(words)]
-    out += [
-        "      default: win_rom = '0;",
-        "    endcase",
         "  endfunction",
         "",
         "endpackage",

@@ -6,7 +6,7 @@ vector, the axes and diagonals of every octant (each octant boundary), for
 every threshold operands whose t = (mn << 16) // mx is T[n] - 1 and T[n]
 (found by search over the 13-bit range) in all eight octants, the largest
 magnitudes and random vectors; a new vector every clock, theta AtanLat clocks
-later.  Its lint is sift_engine's (test_sift_engine.py): alone, the
+later.  At 6 bits (the engine's phi of its disc offsets) every operand pair.  Its lint is sift_engine's (test_sift_engine.py): alone, the
 package's other tables would all be unused.
 """
 
@@ -22,6 +22,7 @@ import pytest
 from cocotb.triggers import FallingEdge
 
 from siftqual.dut.dv import build, clock, watchdog
+from siftqual.dut.sift.dv import gen_sift_pkg
 from siftqual.ground import sources as manifest
 
 #: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
@@ -30,9 +31,9 @@ pytestmark = pytest.mark.sim
 DV = Path(__file__).resolve().parent
 TOP = "sift_atan2q"
 SRCS = [p for p in manifest.sources("siftqual:sift:engine") if p.stem in ("sift_pkg", TOP)]
-W = 13
-LATENCY = 3
+LATENCY = gen_sift_pkg.ATAN_LAT
 TABLE_ENV = "SIFT_ATAN_T"
+WIDTH_ENV = "SIFT_ATAN_W"
 RANDOM = 3000
 
 
@@ -59,9 +60,13 @@ def _octants(mn: int, mx: int) -> list[tuple[int, int]]:
     return out
 
 
-def vectors(table: list[int]) -> list[tuple[int, int]]:
-    lim = (1 << (W - 1)) - 1
-    out = [(0, 0), (-(1 << (W - 1)), 0), (0, -(1 << (W - 1))), (-(1 << (W - 1)),) * 2]
+def vectors(table: list[int], w: int) -> list[tuple[int, int]]:
+    """Operands of ``w`` signed bits: all of them when few, else the corners and random."""
+    lim = (1 << (w - 1)) - 1
+    if w <= 6:  # the engine's disc offsets (phi of REQ-DESC-2): every pair
+        return [(y, x) for y in range(-lim - 1, lim + 1) for x in range(-lim - 1, lim + 1)]
+    low = -(1 << (w - 1))
+    out = [(0, 0), (low, 0), (0, low), (low, low)]
     for m in (1, 2, 7, 4080, lim):
         out += _octants(0, m) + _octants(m, m)
     rng = random.Random(3)
@@ -85,7 +90,7 @@ def vectors(table: list[int]) -> list[tuple[int, int]]:
 async def angles(dut: Any) -> None:
     """REQ-ORI-2: theta_o = atan2q(y_i, x_i) of LATENCY clocks before, every clock."""
     table = json.loads(os.environ[TABLE_ENV])
-    vecs = vectors(table)
+    vecs = vectors(table, int(os.environ[WIDTH_ENV]))
     watchdog.expect(watchdog.bound(len(vecs) + LATENCY), f"{len(vecs)} vectors")
     clock.start_clock(dut)
     for t in range(len(vecs) + LATENCY):
@@ -99,14 +104,16 @@ async def angles(dut: Any) -> None:
         dut.x_i.value = x
 
 
-def test_sift_atan2q() -> None:
-    """REQ-ORI-2: boundaries, every threshold step, zero and random vectors."""
+@pytest.mark.parametrize("w", [13, 6])
+def test_sift_atan2q(w: int) -> None:
+    """REQ-ORI-2: boundaries, every threshold step, zero and random vectors (13 bits, the
+    gradient's); every operand pair (6 bits, the disc offsets' phi)."""
     from siftqual.model.constants import ATAN_T
     from siftqual.model.gradient import atan2q as model_atan2q
 
     table = [int(v) for v in ATAN_T]
-    vecs = vectors(table)  # the Python reference is the model's on these vectors
+    vecs = vectors(table, w)  # the Python reference is the model's on these vectors
     ys, xs = zip(*vecs, strict=True)
     assert list(model_atan2q(list(ys), list(xs))) == [atan2q(y, x, table) for y, x in vecs]
-    env = {TABLE_ENV: json.dumps(table)}
-    build.run(TOP, SRCS, "test_sift_atan2q", DV, parameters={"W": W}, extra_env=env, n_tests=1)
+    env = {TABLE_ENV: json.dumps(table), WIDTH_ENV: str(w)}
+    build.run(TOP, SRCS, "test_sift_atan2q", DV, parameters={"W": w}, extra_env=env, n_tests=1)

@@ -4,23 +4,32 @@
 // 136 x 13-bit descriptor for each.
 //
 // Window storage: two slots (ping-pong: the loader fills one while the
-// engine reads the other), each NR banks x 37 columns x 12 bits.  A load beat
-// writes one patch column of every bank to the same bank (no rotation on the
-// write side); the job's base names the bank of patch row 0, so patch row p
-// is read from bank (base + p) mod NR.
+// engine reads the other) in one RAM of 2 x 37 words, a word one patch column
+// of all NR banks (NR x 12 bits): a load beat is one word, written as it comes
+// (no rotation on the write side); the job's base names the bank of patch row
+// 0, so patch row p is the word's bank (base + p) mod NR.
+//
+// Window columns: a pass walks its disc column by column (the ROM's order),
+// so a sample's four neighbours lie in three columns, x - 1, x and x + 1.
+// The engine reads one word a clock, column x + 1, and keeps the two before
+// it in registers, shifted when the walk enters a new column; two warm-up
+// words of weight 0 ahead of each pass load the first column's left
+// neighbours.  One read port, no column multiplexers: the RAM is a plain
+// simple dual-port memory.
 //
 // A job, with fixed clocks whatever the data (sift_pkg::engine_cycles):
-//  1. the orientation pass over the ROM's first NOri entries (the disc Ro),
-//     one gradient sample a clock, into sift_ori; its post-processing gives
-//     theta_k, has2, theta_2;
-//  2. a descriptor pass over all NDesc entries (the disc R) with theta_k into
-//     sift_desc; its accumulators go to sift_norm, which normalises while
+//  1. the orientation pass over the window's orientation section of the ROM
+//     (NOri words: the disc Ro), one gradient sample a clock, into sift_ori;
+//     its post-processing gives theta_k, has2, theta_2;
+//  2. a descriptor pass over its descriptor section (NDesc words: the disc
+//     R) with theta_k into sift_desc; sift_norm reads the finished pass's
+//     accumulator buffer and normalises while
 //  3. (has2) a second descriptor pass runs with theta_2, reusing the window;
 //  4. the slot is freed and the next job starts while sift_norm finishes the
 //     last descriptor.
 //
-// The sample pipeline: 0 ROM read (registered), 1 row banks and columns,
-// 2 window reads (row y twice, rows y - 1 and y + 1 once), 3 gx, gy,
+// The sample pipeline: 0 ROM read (registered), 1 row banks, column x + 1's
+// read, 2 the three columns and four row selects, 3 gx, gy,
 // 4 gx^2 + gy^2 (and atan2q starts), 5..17 isqrt (13 stages), 18 m, theta and
 // the ROM word's weights meet at sift_ori or sift_desc.
 module sift_engine #(
@@ -96,11 +105,17 @@ module sift_engine #(
   assign load_slot_o  = wr_slot_q;
 
   // Window memory: datapath only, no reset (a job reads only what was loaded).
-  logic [GW-1:0] mem_q[2][NR][PatchN];
+  localparam int unsigned WinWords = 2 * PatchN;
+  localparam int unsigned WinAW = $clog2(WinWords);
+  localparam int unsigned ColW = NR * GW;
+
+  function automatic logic [WinAW-1:0] win_addr(input logic slot, input logic [5:0] col);
+    return WinAW'(col) + (slot ? WinAW'(PatchN) : WinAW'(0));
+  endfunction
+
+  logic [ColW-1:0] mem_q[WinWords];
   always_ff @(posedge clk_i) begin
-    if (win_we_i && (win_col_i < 6'(PatchN))) begin
-      for (int b = 0; b < int'(NR); b++) mem_q[wr_slot_q][b][win_col_i] <= win_data_i[b];
-    end
+    if (win_we_i && (win_col_i < 6'(PatchN))) mem_q[win_addr(wr_slot_q, win_col_i)] <= win_data_i;
   end
 
   // ---------------------------------------------------------------------------
@@ -123,7 +138,7 @@ module sift_engine #(
   logic [7:0]       theta2_q;
 
   logic [9:0] n_ori, n_desc;
-  assign n_ori  = win_n_ori(cur_win_q);
+  assign n_ori  = win_n_ori(cur_win_q);  // with the pass's warm-up words
   assign n_desc = win_n_desc(cur_win_q);
 
   logic issue, issue_last;
@@ -135,8 +150,9 @@ module sift_engine #(
   logic ori_has2;
   logic desc_clear, desc_done;
   logic norm_ready;
-  logic [135:0][AccW-1:0] desc_h;
   logic [AccW-1:0] desc_s;
+  logic [1:0][5:0] desc_rd_ent;
+  logic [1:0][3:0][AccW-1:0] desc_rd_h;
 
   assign ori_clear = (state_q == Idle) && full_q[rd_slot_q];
 
@@ -212,17 +228,66 @@ module sift_engine #(
 
   // ---------------------------------------------------------------------------
   // Sample pipeline.
-  // Stage 0 -> 1: the ROM word.
-  logic [RomW-1:0] rom_q;
-  always_ff @(posedge clk_i) begin
-    rom_q <= win_rom(RomAW'(win_base(cur_win_q)) + RomAW'(cnt_q));
+  // Stage 0 -> 1: the walk (gen_sift_pkg.walk), the next offset from the
+  // last: down the column to its height, then the next column from its top.
+  // A pass starts two columns left of its disc (the warm-ups, height 0).
+  logic [4:0] rad;
+  assign rad = (state_q == OriRun) ? win_r_ori(cur_win_q) : win_r_desc(cur_win_q);
+
+  logic signed [5:0] gdx_q, gdy_q;  // the next sample's offset
+  logic [4:0] gh_q;  // and its column's height
+  logic signed [5:0] cdx, cdy, ndx;
+  logic [4:0] ch, nadx, nh;
+  assign cdx  = (cnt_q == '0) ? -signed'(6'(rad)) - 6'sd2 : gdx_q;
+  assign cdy  = (cnt_q == '0) ? 6'sd0 : gdy_q;
+  assign ch   = (cnt_q == '0) ? 5'd0 : gh_q;
+  assign ndx  = cdx + 6'sd1;
+  assign nadx = ndx[5] ? 5'(-ndx) : 5'(ndx);
+  assign nh   = disc_h(rad, nadx);  // 0 beyond the disc
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      gdx_q <= '0;
+      gdy_q <= '0;
+      gh_q  <= '0;
+    end else if (issue) begin
+      if (cdy == signed'(6'(ch))) begin
+        gdx_q <= ndx;
+        gdy_q <= -signed'(6'(nh));
+        gh_q  <= nh;
+      end else begin
+        gdy_q <= cdy + 6'sd1;
+      end
+    end
   end
 
+  logic signed [5:0] dy1_q, dx1_q;
+  logic z1_q;  // a warm-up: weight 0
+  always_ff @(posedge clk_i) begin
+    dy1_q <= cdy;
+    dx1_q <= cdx;
+    z1_q  <= cdx < -signed'(6'(rad));
+  end
   logic signed [5:0] dy1, dx1;
-  assign dy1 = signed'(rom_q[37:32]);
-  assign dx1 = signed'(rom_q[31:26]);
+  assign dy1 = dy1_q;
+  assign dx1 = dx1_q;
 
-  // Stage 1 -> 2: banks of rows y - 1, y, y + 1 and the three columns.
+  // Stage 1 -> 2: the weights and ring by rho^2 (a registered table read).
+  logic [8:0]  rho2;
+  logic [17:0] rings;
+  assign rho2  = 9'(dx1 * dx1) + 9'(dy1 * dy1);
+  assign rings = win_rings(cur_win_q);
+  logic [15:0] wts2_q;
+  logic [1:0]  ring2_q;
+  logic        z2_q;
+  always_ff @(posedge clk_i) begin
+    wts2_q  <= win_wts(WtsAW'(WtsStride * int'(cur_win_q)) + WtsAW'(rho2));
+    ring2_q <= (rho2 <= rings[8:0]) ? 2'd0 : (rho2 <= rings[17:9]) ? 2'd1 : 2'd2;
+    z2_q    <= z1_q;
+  end
+
+  // Stage 1 -> 2: banks of rows y - 1, y, y + 1, column x + 1's read, and
+  // whether the walk entered a new column.
   // (base + p) mod NR with base < NR and p < 37 <= NR: one conditional subtraction.
   function automatic logic [BankW-1:0] bank_of(input logic [BankW-1:0] base, input int p);
     int s;
@@ -232,23 +297,34 @@ module sift_engine #(
   endfunction
 
   logic [BankW-1:0] bm2_q, b02_q, bp2_q;
-  logic [5:0] xm2_q, x02_q, xp2_q;
+  logic signed [5:0] dx_prev_q;
+  logic new_col2_q;
+  logic [ColW-1:0] wcp2_q;  // column x + 1
   always_ff @(posedge clk_i) begin
-    bm2_q <= bank_of(cur_base_q, int'(PatchC) + int'(dy1) - 1);
-    b02_q <= bank_of(cur_base_q, int'(PatchC) + int'(dy1));
-    bp2_q <= bank_of(cur_base_q, int'(PatchC) + int'(dy1) + 1);
-    xm2_q <= 6'(int'(PatchC) + int'(dx1) - 1);
-    x02_q <= 6'(int'(PatchC) + int'(dx1));
-    xp2_q <= 6'(int'(PatchC) + int'(dx1) + 1);
+    bm2_q      <= bank_of(cur_base_q, int'(PatchC) + int'(dy1) - 1);
+    b02_q      <= bank_of(cur_base_q, int'(PatchC) + int'(dy1));
+    bp2_q      <= bank_of(cur_base_q, int'(PatchC) + int'(dy1) + 1);
+    dx_prev_q  <= dx1;
+    new_col2_q <= dx1 != dx_prev_q;
+    wcp2_q     <= mem_q[win_addr(cur_slot_q, 6'(int'(PatchC) + int'(dx1) + 1))];
   end
 
-  // Stage 2 -> 3: the four window values.
+  // Stage 2 -> 3: the columns x - 1 and x (shifted in on a new column) and
+  // the four window values.
+  logic [ColW-1:0] wcm_q, wc0_q, wcp_q;  // columns x - 1, x, x + 1 of the last sample
+  logic [ColW-1:0] wcm2, wc02;
+  assign wcm2 = new_col2_q ? wc0_q : wcm_q;
+  assign wc02 = new_col2_q ? wcp_q : wc0_q;
+
   logic [GW-1:0] lxm3_q, lxp3_q, lym3_q, lyp3_q;
   always_ff @(posedge clk_i) begin
-    lxm3_q <= mem_q[cur_slot_q][b02_q][xm2_q];
-    lxp3_q <= mem_q[cur_slot_q][b02_q][xp2_q];
-    lym3_q <= mem_q[cur_slot_q][bm2_q][x02_q];
-    lyp3_q <= mem_q[cur_slot_q][bp2_q][x02_q];
+    wcm_q  <= wcm2;
+    wc0_q  <= wc02;
+    wcp_q  <= wcp2_q;
+    lxm3_q <= wcm2[b02_q*GW +: GW];
+    lxp3_q <= wcp2_q[b02_q*GW +: GW];
+    lym3_q <= wc02[bm2_q*GW +: GW];
+    lyp3_q <= wc02[bp2_q*GW +: GW];
   end
 
   // Stage 3 -> 4: the gradient (REQ-ORI-1).
@@ -293,15 +369,32 @@ module sift_engine #(
   logic [7:0] theta_g;
   assign theta_g = th_dly_q[ThDly-1];
 
-  // The ROM word's weights from stage 1 to GLat; valid and last from 0.
-  localparam int unsigned WDly = GLat - 1;
-  logic [25:0] w_dly_q[WDly];
+  // The sector angle phi = atan2q(dy, dx) (REQ-DESC-2), from stage 1 to 4.
+  logic [7:0] phi_a;
+  sift_atan2q #(
+    .W(6)
+  ) u_phi (
+    .clk_i,
+    .y_i(dy1),
+    .x_i(dx1),
+    .theta_o(phi_a)
+  );
+
+  // The weights and ring from stage 2, phi from stage 1 + AtanLat, to GLat.
+  localparam int unsigned WDly = GLat - 2;
+  localparam int unsigned PDly = GLat - 1 - AtanLat;
+  logic [17:0] w_dly_q[WDly];  // {ring, wd, wo}
+  logic [7:0]  p_dly_q[PDly];
   always_ff @(posedge clk_i) begin
-    w_dly_q[0] <= rom_q[25:0];
+    w_dly_q[0] <= z2_q ? '0 : {ring2_q, wts2_q[7:0], wts2_q[15:8]};
     for (int k = 1; k < int'(WDly); k++) w_dly_q[k] <= w_dly_q[k-1];
+    p_dly_q[0] <= phi_a;
+    for (int k = 1; k < int'(PDly); k++) p_dly_q[k] <= p_dly_q[k-1];
   end
-  logic [25:0] w_g;
-  assign w_g = w_dly_q[WDly-1];
+  logic [17:0] w_g;
+  logic [7:0]  phi_g;
+  assign w_g   = w_dly_q[WDly-1];
+  assign phi_g = p_dly_q[PDly-1];
 
   logic [GLat-1:0] v_dly_q, l_dly_q;
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -343,7 +436,7 @@ module sift_engine #(
     .valid_i  (v_g && ori_pass),
     .m_i      (m_g),
     .theta_i  (theta_g),
-    .wo_i     (w_g[15:8]),
+    .wo_i     (w_g[7:0]),
     .start_i  (ori_start),
     .done_o   (ori_done),
     .theta_k_o(ori_theta_k),
@@ -363,12 +456,13 @@ module sift_engine #(
     .last_i   (l_g),
     .m_i      (m_g),
     .theta_i  (theta_g),
-    .ring_i   (w_g[25:24]),
-    .wd_i     (w_g[23:16]),
-    .phi_i    (w_g[7:0]),
+    .ring_i   (w_g[17:16]),
+    .wd_i     (w_g[15:8]),
+    .phi_i    (phi_g),
     .done_o   (desc_done),
-    .h_o      (desc_h),
-    .s_o      (desc_s)
+    .s_o      (desc_s),
+    .rd_ent_i (desc_rd_ent),
+    .rd_h_o   (desc_rd_h)
   );
 
   // ---------------------------------------------------------------------------
@@ -378,15 +472,15 @@ module sift_engine #(
 
   sift_norm #(
     .AccW(AccW),
-    .NDiv(NDiv),
     .MetaW(MetaW)
   ) u_norm (
     .clk_i,
     .rst_ni,
     .ready_o    (norm_ready),
     .start_i    (desc_clear),
-    .h_i        (desc_h),
     .s_i        (desc_s),
+    .rd_ent_o   (desc_rd_ent),
+    .rd_h_i     (desc_rd_h),
     .meta_i     (meta),
     .res_valid_o,
     .res_ready_i,
@@ -401,8 +495,6 @@ module sift_engine #(
 
   assign busy_o = (|full_q) || (state_q != Idle) || !norm_ready;
 
-  logic unused;
-  assign unused = ^{rom_q[RomW-1:26]};
 
   initial begin
     if (NR < PatchN) $fatal(1, "sift_engine: NR must be at least 37 (the patch rows)");

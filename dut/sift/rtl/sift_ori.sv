@@ -7,7 +7,8 @@
 // Post-processing, started by start_i once the last sample is in, always
 // PostCycles clocks whatever the data:
 //  * 1 clock: Hs, the circular 1 4 6 4 1 smoothing, into a ring of 32
-//    registers;
+//    registers (the weights as shifts and adds: a product by a constant
+//    would take a DSP per bin on the Kintex-7);
 //  * 32 clocks: the ring rotates one bin a clock, so bin n sits at position 0
 //    with its neighbours at 31 and 1 (no 32:1 multiplexers); b* is the first
 //    strict maximum, with its neighbours l and u;
@@ -87,7 +88,7 @@ module sift_ori #(
   always_comb begin
     for (int b = 0; b < 32; b++) begin
       hs_d[b] = HsW'(h_q[(b + 30) % 32]) + (HsW'(h_q[(b + 31) % 32]) << 2)
-              + HsW'(h_q[b]) * HsW'(6) + (HsW'(h_q[(b + 1) % 32]) << 2)
+              + (HsW'(h_q[b]) << 2) + (HsW'(h_q[b]) << 1) + (HsW'(h_q[(b + 1) % 32]) << 2)
               + HsW'(h_q[(b + 2) % 32]);
     end
   end
@@ -157,7 +158,7 @@ module sift_ori #(
 
   // 8 Hs[b2] >= 5 Hs[b*].
   logic second_ok;
-  assign second_ok = ((HsW + 3)'(best2_q) << 3) >= (HsW + 3)'(best_q) * (HsW + 3)'(5);
+  assign second_ok = ((HsW + 3)'(best2_q) << 3) >= ((HsW + 3)'(best_q) << 2) + (HsW + 3)'(best_q);
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
