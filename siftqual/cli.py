@@ -156,6 +156,10 @@ def cmd_synth(args: argparse.Namespace) -> int:
         runs, shape, jobs=args.jobs, cache=not args.no_cache, lut_mapper=mapper, top=args.top
     )
     print(format_table(results))
+    for r in results:  # a block synthesized in parts (siftqual/synth_parts.py)
+        for part in r.parts:
+            what = ", ".join(f"{k} {part[k]:,}" for k in ("lut", "ff", "bram", "dsp"))
+            print(f"  {r.target}: {part['instances']} x {part['top']} ({what} each)")
     if "base" not in variants:
         print("(add --variant base for the overhead ratios)")
     if args.json:

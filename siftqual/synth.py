@@ -51,6 +51,8 @@ from siftqual.ground.paths import REPO_ROOT
 from siftqual.ground.toolchain import run_yosys
 from siftqual.ground.variants import VARIANTS
 from siftqual.ground.variants import parameters as variant_parameters
+from siftqual.synth_parts import DUMP, compose, read_instances
+from siftqual.synth_parts import script as parts_script
 
 #: Resources every target reports, in the order tables show them.
 RESOURCES = ("lut", "ff", "bram", "dsp")
@@ -242,6 +244,9 @@ class SynthResult:
     seconds: float = 0.0
     cache_key: str = ""  #: script, RTL and Yosys version this result was made from
     lut_mapper: str = "abc9"  #: :data:`LUT_MAPPERS`: the one this run used
+    #: Synthesized in parts (siftqual/synth_parts.py): per distinct part its
+    #: top, parameters, instances and resources; the totals above include them.
+    parts: list[dict] = field(default_factory=list)
 
     @property
     def bram18(self) -> int:
@@ -410,6 +415,14 @@ def _tag(params: dict[str, int]) -> str:
     return "-".join(f"{k}{v}" for k, v in params.items()) or "default"
 
 
+def block_parts(top: str) -> tuple[str, ...]:
+    """The modules ``top``'s block synthesizes apart (``synthesis: parts:``), or none."""
+    try:
+        return tuple(blocks.by_top(top).synthesis.get("parts", ()))
+    except SiftqualError:  # a module below a block's top
+        return ()
+
+
 def _work_dir(target: str, top: str, params: dict[str, int], lut_mapper: str = "abc9") -> Path:
     suffix = "" if lut_mapper == "abc9" else f"-{lut_mapper}"
     return REPO_ROOT / "build" / "synth" / f"{target}-{top}-{_tag(params)}{suffix}"
@@ -477,6 +490,8 @@ def synthesize(
     if work is None:
         work = _work_dir(target, top, params, lut_mapper)
     gparams = " ".join(f"-G {k}={v}" for k, v in params.items())
+    parts = block_parts(top)
+    bb_options, bb_commands = parts_script(top, parts, {p: top_parameters(p) for p in parts})
     synth = f"{flow.command} -top {top}"
     tail = (
         f"{synth} -run map_ffram:map_luts\n{flow.area_luts}{synth} -run check:\n"
@@ -484,7 +499,8 @@ def synthesize(
         else f"{synth} -run map_ffram:\n"
     )
     script = (
-        f"read_slang --threads 1 {gparams} --top {top} {{sources}}\n"
+        f"read_slang --threads 1{bb_options} {gparams} --top {top} {{sources}}\n"
+        f"{bb_commands}"
         f"{synth} -run :{flow.ram_label}\n"
         "tee -q -o pre_ram.json stat -width -json\n"
         f"{synth} -run {flow.ram_label}:map_ffram\n"
@@ -508,7 +524,21 @@ def synthesize(
     t0 = time.perf_counter()
     run_yosys(script, work, top_sources(top))
     seconds = time.perf_counter() - t0
-    cells = _cells(work / "stat.json")
+    cells = {c: n for c, n in _cells(work / "stat.json").items() if c not in parts}
+    fabric_ff = _ff_bits(work / "post_ram.json") - _ff_bits(work / "pre_ram.json")
+    part_rows: list[dict] = []
+    if parts:
+        subs = []
+        for (part, items), n in sorted(read_instances(work / DUMP, parts).items()):
+            own = top_parameters(part)  # the netlist lists its localparams too
+            items = tuple((k, v) for k, v in items if k in own)
+            sub = synthesize(target, dict(items), part, cache=cache, lut_mapper=lut_mapper)
+            subs.append((sub.cells, n))
+            fabric_ff += n * sub.ram_fabric_ff
+            seconds += sub.seconds
+            row = {"top": part, "parameters": dict(items), "instances": n, "seconds": sub.seconds}
+            part_rows.append(row | {k: getattr(sub, k) for k in RESOURCES})
+        cells = compose(cells, subs)
 
     def total(pat: re.Pattern) -> int:
         return sum(n for c, n in cells.items() if pat.match(c))
@@ -532,7 +562,7 @@ def synthesize(
         dsp=dsp,
         carry=total(flow.carry),
         regfile=total(flow.regfile),
-        ram_fabric_ff=_ff_bits(work / "post_ram.json") - _ff_bits(work / "pre_ram.json"),
+        ram_fabric_ff=fabric_ff,
         percent={
             k: 100.0 * v / cap[k] for k, v in zip(RESOURCES, (lut, ff, bram, dsp), strict=True)
         },
@@ -545,6 +575,7 @@ def synthesize(
         seconds=seconds,
         cache_key=key,
         lut_mapper=lut_mapper,
+        parts=part_rows,
     )
     (work / "resources.json").write_text(json.dumps(res.to_dict(), indent=2) + "\n")
     return res

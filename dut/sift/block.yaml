@@ -12,6 +12,9 @@ requirements: [KP, ORI, DESC, REC]
 parameters: {W: 2048, H: 1088, NE0: 12, NE1: 8, NE2: 4, NE3: 2, NR: 44}
 scoreboard: [keypoints]
 synthesis:
+  # Mapped apart and counted per instance (siftqual/synth_parts.py): the core with
+  # its 26 engines and 4 detectors as black boxes, each distinct one once.
+  parts: [sift_engine, sift_detect]
   # Table 3 gives no detector row; its whole pipeline (receiver to matching) is the
   # nearest figure.
   paper:
@@ -40,14 +43,17 @@ fault_sites:
   - ["*.u_detect.*",                                                 control, sift_detect_control]
   # the engines: window slots, histograms, accumulators, dividers, pipelines
   - ["*.u_engine.mem_q",                                             memory, sift_engine_windows]
+  - ["*.u_engine.wc[mp0]*_q",                                        memory, sift_engine_windows]
   - ["*.u_engine.*state_q",                                          control, sift_engine_control]
   - ["*.u_engine.u_ori.hs_q",                                        descriptor, sift_histograms]
   - ["*.u_engine.u_ori.h_q",                                         descriptor, sift_histograms]
-  - ["*.u_engine.u_desc.[hs]_q",                                     descriptor, sift_accumulators]
-  - ["*.u_engine.u_norm.[hqs]*_q",                                   descriptor, sift_accumulators]
+  - ["*.u_engine.u_desc.g_bank[[]*[]].*",                             descriptor, sift_accumulators]
+  - ["*.u_engine.u_desc.[sw]*_q",                                    descriptor, sift_accumulators]
+  - ["*.u_engine.u_norm.[cqs][lp_]*_q",                              descriptor, sift_accumulators]
   - ["*.u_engine.*u_div.*",                                          descriptor, sift_dividers]
   - ["*.u_engine.u_ori.u_off[12].*",                                 descriptor, sift_dividers]
   - ["*.u_engine.*cnt_q",                                            control, sift_engine_control]
+  - ["*.u_engine.u_norm.pos_q",                                      control, sift_engine_control]
   - ["*.u_engine.*slot_q",                                           control, sift_engine_control]
   - ["*.u_engine.[cf]*_q",                                           control, sift_engine_control]
   - ["*.u_engine.*",                                                 descriptor, sift_engine_pipeline]
