@@ -285,6 +285,21 @@ def _split_top_level(body: str) -> list[str]:
     return [i.strip() for i in items if i.strip()]
 
 
+def declared_parameters(top: str) -> list[str]:
+    """Every parameter and localparam name declared in ``top``'s module.
+
+    An elaborated instance carries its localparams too; a black box must lose
+    them all (siftqual/synth_parts.py).
+    """
+    for src in top_sources(top):
+        text = _strip_comments(src.read_text())
+        m = re.search(rf"\bmodule\s+{re.escape(top)}\b(.*?)\bendmodule\b", text, re.DOTALL)
+        if m is not None:
+            found = re.findall(r"\b(?:parameter|localparam)\b[^=;]*?(\w+)\s*=", m.group(1))
+            return sorted(set(found))
+    return []
+
+
 def top_parameters(top: str, sources: Iterable[Path] | None = None) -> list[str]:
     """The overridable parameters in ``top``'s header (not its localparams).
 
@@ -491,7 +506,7 @@ def synthesize(
         work = _work_dir(target, top, params, lut_mapper)
     gparams = " ".join(f"-G {k}={v}" for k, v in params.items())
     parts = block_parts(top)
-    bb_options, bb_commands = parts_script(top, parts, {p: top_parameters(p) for p in parts})
+    bb_options, bb_commands = parts_script(top, parts, {p: declared_parameters(p) for p in parts})
     synth = f"{flow.command} -top {top}"
     tail = (
         f"{synth} -run map_ffram:map_luts\n{flow.area_luts}{synth} -run check:\n"

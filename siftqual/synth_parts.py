@@ -29,11 +29,12 @@ _CELL = re.compile(r"^\s*cell \\(\S+) ")
 _PARAM = re.compile(r"^\s*parameter \\(\S+) (\S+)")
 
 
-def script(top: str, parts: Iterable[str], header: dict[str, list[str]]) -> tuple[str, str]:
+def script(top: str, parts: Iterable[str], names: dict[str, list[str]]) -> tuple[str, str]:
     """``read_slang`` options and the commands to run right after it.
 
-    ``header`` gives each part's overridable parameters: Yosys refuses a
-    black box used with parameters, so they are written out and then unset.
+    ``names`` gives each part's declared parameters and localparams (an
+    elaborated instance carries both): Yosys refuses a black box used with
+    parameters, so they are written out and then unset.
     """
     parts = list(parts)
     if not parts:
@@ -42,7 +43,7 @@ def script(top: str, parts: Iterable[str], header: dict[str, list[str]]) -> tupl
     sel = " ".join(f"{top}/t:{p}" for p in parts)
     lines = [f"tee -q -o {DUMP} dump {sel}"]
     for p in parts:
-        unset = " ".join(f"-unset {n}" for n in header[p])
+        unset = " ".join(f"-unset {n}" for n in names[p])
         if unset:
             lines.append(f"setparam {unset} {top}/t:{p}")
     return options, "".join(f"{ln}\n" for ln in lines)

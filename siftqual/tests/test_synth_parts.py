@@ -13,16 +13,16 @@ from pathlib import Path
 import pytest
 
 from siftqual.ground.toolchain import run_yosys
-from siftqual.synth import FLOWS, _cells, block_parts
+from siftqual.synth import FLOWS, _cells, block_parts, declared_parameters
 from siftqual.synth_parts import DUMP, compose, read_instances, script
 
 #: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
 pytestmark = pytest.mark.sim
 
 _DESIGN = """
-module leaf #(parameter int unsigned N = 4) (
+module leaf #(parameter int unsigned N = 4, localparam int unsigned M = N + 1) (
   input logic clk, input logic [N-1:0] a, output logic [N-1:0] q);
-  always_ff @(posedge clk) q <= q + a;
+  always_ff @(posedge clk) q <= q + a + N'(M);
 endmodule
 module two (input logic clk, input logic [5:0] a, output logic [5:0] q1, q2, q3);
   logic [3:0] n1, n2;
@@ -40,7 +40,7 @@ endmodule
 def test_black_boxes_are_read_back_with_their_parameters(tmp_path: Path) -> None:
     src = tmp_path / "two.sv"
     src.write_text(_DESIGN)
-    options, commands = script("two", ["leaf"], {"leaf": ["N"]})
+    options, commands = script("two", ["leaf"], {"leaf": ["M", "N"]})
     work = tmp_path / "work"
     run_yosys(
         f"read_slang --threads 1{options} --top two {{sources}}\n{commands}"
@@ -49,7 +49,7 @@ def test_black_boxes_are_read_back_with_their_parameters(tmp_path: Path) -> None
         [src],
     )
     inst = read_instances(work / DUMP, ["leaf"])
-    assert inst == {("leaf", (("N", 4),)): 2, ("leaf", (("N", 6),)): 1}
+    assert inst == {("leaf", (("M", 5), ("N", 4))): 2, ("leaf", (("M", 7), ("N", 6))): 1}
     glue = _cells(work / "stat.json")
     assert glue["leaf"] == 3 and glue["FDRE"] == 8  # q1, q2: their top two bits are 0
 
@@ -66,4 +66,6 @@ def test_compose_counts_each_part_per_instance() -> None:
 
 def test_the_keypoint_core_is_synthesized_in_parts() -> None:
     assert block_parts("sift_core") == ("sift_engine", "sift_detect")
+    # Every name an instance may carry, localparams too (unset on the black boxes).
+    assert {"NR", "TagW", "BankW", "MW"} <= set(declared_parameters("sift_engine"))
     assert block_parts("match_top") == () and block_parts("sift_engine") == ()
