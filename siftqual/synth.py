@@ -286,16 +286,18 @@ def _split_top_level(body: str) -> list[str]:
 
 
 def declared_parameters(top: str) -> list[str]:
-    """Every parameter and localparam name declared in ``top``'s module.
+    """Every parameter, localparam and genvar name declared in ``top``'s module.
 
-    An elaborated instance carries its localparams too; a black box must lose
-    them all (siftqual/synth_parts.py).
+    An elaborated instance carries its localparams and generate indices too;
+    a black box must lose them all (siftqual/synth_parts.py).
     """
     for src in top_sources(top):
         text = _strip_comments(src.read_text())
         m = re.search(rf"\bmodule\s+{re.escape(top)}\b(.*?)\bendmodule\b", text, re.DOTALL)
         if m is not None:
-            found = re.findall(r"\b(?:parameter|localparam)\b[^=;]*?(\w+)\s*=", m.group(1))
+            body = m.group(1)
+            found = re.findall(r"\b(?:parameter|localparam)\b[^=;]*?(\w+)\s*=", body)
+            found += re.findall(r"\bgenvar\s+(\w+)", body)  # a generate loop's index too
             return sorted(set(found))
     return []
 

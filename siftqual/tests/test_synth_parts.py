@@ -68,4 +68,5 @@ def test_the_keypoint_core_is_synthesized_in_parts() -> None:
     assert block_parts("sift_core") == ("sift_engine", "sift_detect")
     # Every name an instance may carry, localparams too (unset on the black boxes).
     assert {"NR", "TagW", "BankW", "MW"} <= set(declared_parameters("sift_engine"))
+    assert {"W", "K", "N", "j"} <= set(declared_parameters("sift_detect"))  # j: a genvar
     assert block_parts("match_top") == () and block_parts("sift_engine") == ()
