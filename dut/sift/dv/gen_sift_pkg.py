@@ -1,9 +1,9 @@
 """Writes dut/sift/rtl/sift_pkg.sv, the engine's tables, from the model.
 
-The offset ROM of the nine windows (REQ-DESC-1), their weights (REQ-ORI-3,
-REQ-DESC-3), the sector angles phi (REQ-DESC-2) and the atan2q thresholds
-(REQ-ORI-2) all come from ``siftqual.model`` (``layer_window``, ``ATAN_T``),
-so the tables live in one place.  ``python -m siftqual.dut.sift.dv.gen_sift_pkg``
+The nine windows' radii and column heights (REQ-DESC-1, REQ-ORI-3), their
+weights and rings by rho^2 (REQ-ORI-3, REQ-DESC-1, REQ-DESC-3) and the atan2q
+thresholds (REQ-ORI-2) all come from ``siftqual.model`` (``layer_window``,
+``ATAN_T``), so the tables live in one place.  ``python -m siftqual.dut.sift.dv.gen_sift_pkg``
 rewrites the package; test_sift_engine.py checks the committed file equals
 :func:`render`.
 
