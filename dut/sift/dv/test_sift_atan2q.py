@@ -6,8 +6,9 @@ vector, the axes and diagonals of every octant (each octant boundary), for
 every threshold operands whose t = (mn << 16) // mx is T[n] - 1 and T[n]
 (found by search over the 13-bit range) in all eight octants, the largest
 magnitudes and random vectors; a new vector every clock, theta AtanLat clocks
-later.  At 6 bits (the engine's phi of its disc offsets) every operand pair.  Its lint is sift_engine's (test_sift_engine.py): alone, the
-package's other tables would all be unused.
+later.  At 6 bits (the engine's phi of its disc offsets) every operand pair.
+Its lint is sift_engine's (test_sift_engine.py): alone, the package's other
+tables would all be unused.
 """
 
 from __future__ import annotations
