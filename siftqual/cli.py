@@ -99,9 +99,11 @@ def cmd_sim(args: argparse.Namespace) -> int:
         if not chosen.accepts(args.keypoints):
             raise SiftqualError(f"{args.keypoints}: --block {args.block} takes {chosen.INPUT}")
         return chosen.run(args)
-    for plugin in plugins.values():
-        if plugin.accepts(args.keypoints):
-            return plugin.run(args)
+    # Of the plugins that take the input, the one of the widest scope (its
+    # PRECEDENCE: the whole pipeline's over the front end's) runs.
+    takers = [p for p in plugins.values() if p.accepts(args.keypoints)]
+    if takers:
+        return max(takers, key=lambda p: getattr(p, "PRECEDENCE", 0)).run(args)
     takes = "; ".join(f"{n}: {p.INPUT}" for n, p in plugins.items())
     raise SiftqualError(f"{args.keypoints}: no block simulates this input ({takes})")
 
@@ -228,14 +230,14 @@ def build_parser() -> argparse.ArgumentParser:
     m.set_defaults(func=cmd_model)
 
     s = sub.add_parser(
-        "sim", help="run the RTL: the front end on a capture, the matcher on keypoints.jsonl"
+        "sim", help="run the RTL: the whole pipeline on a capture, the matcher on keypoints.jsonl"
     )
     s.add_argument(
         "keypoints",
         type=Path,
         metavar="CAPTURE|KEYPOINTS",
-        help="a GVSP capture (.pcap: receiver, demosaic, grey) or the keypoints.jsonl of "
-        "`siftqual model` (matching core)",
+        help="a GVSP capture (.pcap: the whole pipeline; --block frontend: receiver, "
+        "demosaic, grey) or the keypoints.jsonl of `siftqual model` (matching core)",
     )
     s.add_argument(
         "--size", default="auto", help="capture only: sensor WxH; 'auto' from the first leader"
@@ -251,8 +253,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--dump-stages",
         action="store_true",
-        help="capture only: also run the RTL pyramid on the grey frames and write its layers "
-        "as .npy in the layout of `siftqual model --dump-stages`",
+        help="capture only: also write each frame's RGB and grey (--block frontend: the "
+        "RTL pyramid's layers as .npy) in the layout of `siftqual model --dump-stages`",
     )
     s.add_argument("--frames", type=Path, help="frames.jsonl (default: beside KEYPOINTS)")
     s.add_argument(

@@ -19,8 +19,15 @@ def generated(blocks: tuple[rdl.Block, ...] | None = None) -> dict[Path, str]:
     """Every generated file (path under the repository -> text), SPEC.md included."""
     blocks = blocks if blocks is not None else rdl.load()
     match = rdl.block(blocks, rdl.MATCH_BLOCK)
+    # The pipeline top decodes every other window in RTL (siftqual_top_regs.sv).
+    windows = {
+        REPO_ROOT / f"dut/top/rtl/{b.name}_reg_pkg.sv": rdl_sv.package(b, f"{b.name}_reg_pkg")
+        for b in blocks
+        if b.rtl and b.regs and b.name != rdl.MATCH_BLOCK
+    }
     return {
         REPO_ROOT / "dut/match/rtl/match_reg_pkg.sv": rdl_sv.package(match),
+        **windows,
         REPO_ROOT / "siftqual/ground/regmap.py": rdl_py.module(blocks),
         REPO_ROOT / "dut/regs/siftqual_regs.md": rdl_md.address_map(blocks),
         rdl.SPEC: rdl_md.spec(rdl.SPEC.read_text(), blocks),

@@ -75,6 +75,8 @@ _TAIL = '''
 REG = {r.name: r.offset for r in REGISTERS.values() if r.block == "match"}
 #: The matching core's RW registers, address order.
 CONFIG_REGS = tuple(r.name for r in REGISTERS.values() if r.block == "match" and r.access == "RW")
+#: The RW registers of every window in RTL (the pipeline top's port), address order.
+PIPELINE_CONFIG_REGS = tuple(r.name for r in REGISTERS.values() if r.rtl and r.access == "RW")
 
 
 def saturate(name: str, value: int, params: dict[str, int] | None = None) -> tuple[int, bool]:
@@ -99,21 +101,28 @@ def _int(v: object) -> int:
     return int.from_bytes(v, "big") if isinstance(v, bytes) else int(v)  # type: ignore
 
 
+def _word(reg: Register, cfg: object) -> int:
+    """The word that programs ``cfg``'s values into RW register ``reg``."""
+    word = 0
+    for f in reg.fields:
+        assert f.model_name is not None
+        v = _int(getattr(cfg, f.model_name)) >> f.model_lsb
+        word |= (v if reg.write_sat else v & ((1 << f.width) - 1)) << f.lsb
+    return word
+
+
 def config_writes(cfg: object) -> list[tuple[int, int]]:
     """Register writes that program ``cfg`` (any object with the configuration
     attributes, e.g. the model's PipelineConfig), matching core's registers in
     address order.  A saturating register gets the value unclamped (the core
     saturates it), the others the value's bits in their fields."""
-    out = []
-    for name in CONFIG_REGS:
-        reg = REGISTERS[name]
-        word = 0
-        for f in reg.fields:
-            assert f.model_name is not None
-            v = _int(getattr(cfg, f.model_name)) >> f.model_lsb
-            word |= (v if reg.write_sat else v & ((1 << f.width) - 1)) << f.lsb
-        out.append((reg.offset, word))
-    return out
+    return [(REGISTERS[n].offset, _word(REGISTERS[n], cfg)) for n in CONFIG_REGS]
+
+
+def pipeline_config_writes(cfg: object) -> list[tuple[int, int]]:
+    """:func:`config_writes` of every RW register the pipeline top decodes, by its
+    byte address in the pipeline map."""
+    return [(REGISTERS[n].addr, _word(REGISTERS[n], cfg)) for n in PIPELINE_CONFIG_REGS]
 
 
 def config_values(regs: dict[int, int]) -> dict[str, int]:
@@ -202,8 +211,13 @@ def module(blocks: tuple[Block, ...]) -> str:
     )
     model_map(
         ("rx_counters", "run_counters"),
-        "Counters of the blocks before the core (the model's REQ-STAT-1 names; no RTL yet).",
+        "Counters of the blocks before the core (the model's REQ-STAT-1 names).",
         "FRONTEND_COUNTER_REGS",
+    )
+    model_map(
+        ("summary",),
+        "The pipeline summary's fields under the model's names (REQ-TOP-4).",
+        "SUMMARY_REGS",
     )
     lines.append("#: REQ-SYS-3 ranges of the configuration values, by model name.")
     lines.append("RANGES = {")

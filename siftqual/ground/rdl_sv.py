@@ -1,14 +1,19 @@
-"""SystemVerilog exporter of the register description: match_reg_pkg.sv.
+"""SystemVerilog exporter of the register description: one package per window.
 
-The package holds what match_regs.sv would otherwise write by hand: the
-addresses, reset values and ranges, ``cfg_t``, one packed struct per
-fault-site group of stored fields, the ``hw2reg_t`` events the block feeds
-in, and the decode, saturating write, counter update and read mux as
-functions.  match_regs.sv keeps the flops (``prim_tmr_reg``, REQ-HARD-1) and
-the wiring of its ports to ``hw2reg_t``.
+A package (``match_reg_pkg.sv``, ``rx_reg_pkg.sv``, ...) holds what a
+register module would otherwise write by hand: the addresses, reset values
+and ranges, ``cfg_t``, one packed struct per fault-site group of stored
+fields, the ``hw2reg_t`` events the block feeds in, and the decode,
+saturating write, counter update and read mux as functions.  The register
+modules (match_regs.sv, siftqual_top_regs.sv) keep the flops
+(``prim_tmr_reg``, REQ-HARD-1) and the wiring of their events to
+``hw2reg_t``.  A window without configuration has no ``cfg_t`` and no write
+functions; one without stored status no group structs.
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 from siftqual.ground.rdl import WINDOW, Block, Field, Register, cfg_layout
 
@@ -88,8 +93,10 @@ def package(b: Block, pkg: str = "match_reg_pkg") -> str:
     for r in b.regs:
         addr = f"{aw}'h{r.offset:02X}"
         lines.append(f"  localparam logic [RegAddrW-1:0] Addr{camel(r.name)} = {addr};")
-    ident = next(r for r in b.regs if r.name == "ID")
-    lines += ["", f"  localparam logic [31:0] IdValue = 32'h{ident.reset:08X};", ""]
+    ident = next((r for r in b.regs if r.name == "ID"), None)
+    lines.append("")
+    if ident is not None:
+        lines += [f"  localparam logic [31:0] IdValue = 32'h{ident.reset:08X};", ""]
     lines.append("  // REQ-SYS-3 ranges of the saturating registers (the whole write, unsigned).")
     for r in b.regs:
         if r.write_sat:
@@ -100,11 +107,12 @@ def package(b: Block, pkg: str = "match_reg_pkg") -> str:
             lines.append(f"  localparam logic [31:0] {camel(r.name)}Max = 32'd{f.sat[1]};{bound}")
     lines.append("")
     layout = cfg_layout(b)
-    lines += _struct(
-        "cfg_t",
-        [(n, w) for n, w, _ in layout],
-        "Configuration values (REQ-SYS-3), saturated; address order.",
-    )
+    if layout:
+        lines += _struct(
+            "cfg_t",
+            [(n, w) for n, w, _ in layout],
+            "Configuration values (REQ-SYS-3), saturated; address order.",
+        )
     groups = _stored(b)
     for g, fs in groups.items():
         lines += _struct(
@@ -150,6 +158,13 @@ def _functions(
         ]
         value = terms[0] if len(terms) == 1 else "{" + ", ".join(terms) + "}"
         reset.append(f"    c.{n} = {value};")
+    out = [] if not layout else _config_functions(b, layout, reset, cfg_ref)
+    out += _status_functions(b, groups, cfg_ref, bool(layout))
+    return out
+
+
+def _config_functions(b: Block, layout: list, reset: list[str], cfg_ref: Any) -> list[str]:
+    """cfg_reset, cfg_write and cfg_clamp of a window with configuration values."""
     out = [
         "  // Reset values; a build parameter lowers the bounded ones (FEATURE_LIMIT).",
         "  function automatic cfg_t cfg_reset(int unsigned LimitMax);",
@@ -209,8 +224,14 @@ def _functions(
         out.append("      end")
     out += ["      default: ;", "    endcase", "    return c;", "  endfunction", ""]
     clamp += ["      default: ;", "    endcase", "    return c;", "  endfunction", ""]
-    out += clamp
-    out += [
+    return out + clamp
+
+
+def _status_functions(
+    b: Block, groups: dict[str, list[tuple[Register, Field]]], cfg_ref: Any, has_cfg: bool
+) -> list[str]:
+    """sat_add, each group's update and the read mux."""
+    out = [
         "  function automatic logic [31:0] sat_add(logic [31:0] a, logic [31:0] b);",
         "    logic [32:0] s;",
         "    s = {1'b0, a} + {1'b0, b};",
@@ -232,11 +253,12 @@ def _functions(
                 else f"    n.{s} = q.{s} | hw.{s}_set;"
             )
         out += ["    return n;", "  endfunction", ""]
-    args = ", ".join([f"{g}_t {g}" for g in groups])
+    args = ", ".join([*(["cfg_t c"] if has_cfg else []), *(f"{g}_t {g}" for g in groups)])
+    args = f"{args}, hw2reg_t hw" if args else "hw2reg_t hw"
     out += [
         "  // Read mux: the value of the register at addr; unmapped addresses read 0.",
-        "  function automatic logic [31:0] reg_read(logic [RegAddrW-1:0] addr, cfg_t c,",
-        f"                                          {args}, hw2reg_t hw);",
+        "  function automatic logic [31:0] reg_read(logic [RegAddrW-1:0] addr,",
+        f"                                          {args});",
         "    logic [31:0] v;",
         "    v = '0;",
         "    unique case (addr)",

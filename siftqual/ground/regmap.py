@@ -380,7 +380,7 @@ REGISTERS = {
         0x00,
         0x100,
         "RW",
-        False,
+        True,
         True,
         (Field("value", 0, 16, 20202, True, model_name="rx_udp_port", sat=(0, 65535)),),
     ),
@@ -390,7 +390,7 @@ REGISTERS = {
         0x04,
         0x104,
         "RW",
-        False,
+        True,
         True,
         (Field("value", 0, 14, 8964, True, model_name="rx_max_payload", sat=(1, 16383)),),
     ),
@@ -400,7 +400,7 @@ REGISTERS = {
         0x40,
         0x140,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_packets"),),
     ),
@@ -410,7 +410,7 @@ REGISTERS = {
         0x44,
         0x144,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_accepted"),),
     ),
@@ -420,7 +420,7 @@ REGISTERS = {
         0x48,
         0x148,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_not_udp_ipv4"),),
     ),
@@ -430,7 +430,7 @@ REGISTERS = {
         0x4C,
         0x14C,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_bad_length"),),
     ),
@@ -440,7 +440,7 @@ REGISTERS = {
         0x50,
         0x150,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_wrong_port"),),
     ),
@@ -450,7 +450,7 @@ REGISTERS = {
         0x54,
         0x154,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_bad_ip_checksum"),),
     ),
@@ -460,7 +460,7 @@ REGISTERS = {
         0x58,
         0x158,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_bad_udp_checksum"),),
     ),
@@ -470,7 +470,7 @@ REGISTERS = {
         0x5C,
         0x15C,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_not_gvsp"),),
     ),
@@ -480,7 +480,7 @@ REGISTERS = {
         0x60,
         0x160,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_bad_leader"),),
     ),
@@ -490,7 +490,7 @@ REGISTERS = {
         0x64,
         0x164,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_no_leader"),),
     ),
@@ -500,7 +500,7 @@ REGISTERS = {
         0x68,
         0x168,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_packet_id_gap"),),
     ),
@@ -510,7 +510,7 @@ REGISTERS = {
         0x6C,
         0x16C,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_packet_id_dup"),),
     ),
@@ -520,7 +520,7 @@ REGISTERS = {
         0x70,
         0x170,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_oversize"),),
     ),
@@ -530,7 +530,7 @@ REGISTERS = {
         0x74,
         0x174,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_missing_trailer"),),
     ),
@@ -540,7 +540,7 @@ REGISTERS = {
         0x78,
         0x178,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_truncated"),),
     ),
@@ -550,7 +550,7 @@ REGISTERS = {
         0x7C,
         0x17C,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_frames"),),
     ),
@@ -560,7 +560,7 @@ REGISTERS = {
         0x80,
         0x180,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_frames_flagged"),),
     ),
@@ -570,7 +570,7 @@ REGISTERS = {
         0x84,
         0x184,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="rx_mac_error"),),
     ),
@@ -580,7 +580,7 @@ REGISTERS = {
         0x00,
         0x400,
         "RW",
-        False,
+        True,
         True,
         (Field("value", 0, 13, 8, True, model_name="contrast_threshold", sat=(0, 8191)),),
     ),
@@ -590,7 +590,7 @@ REGISTERS = {
         0x40,
         0x440,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="kp_detected_o0"),),
     ),
@@ -600,7 +600,7 @@ REGISTERS = {
         0x44,
         0x444,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="kp_detected_o1"),),
     ),
@@ -610,7 +610,7 @@ REGISTERS = {
         0x48,
         0x448,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="kp_detected_o2"),),
     ),
@@ -620,19 +620,196 @@ REGISTERS = {
         0x4C,
         0x44C,
         "RO",
-        False,
+        True,
         False,
         (Field("value", 0, 32, 0, False, model_name="kp_detected_o3"),),
+    ),
+    "KP_DROPPED_O0": Register(
+        "KP_DROPPED_O0",
+        "detector",
+        0x50,
+        0x450,
+        "RO",
+        True,
+        False,
+        (Field("value", 0, 32, 0, False, model_name="kp_dropped_o0"),),
+    ),
+    "KP_DROPPED_O1": Register(
+        "KP_DROPPED_O1",
+        "detector",
+        0x54,
+        0x454,
+        "RO",
+        True,
+        False,
+        (Field("value", 0, 32, 0, False, model_name="kp_dropped_o1"),),
+    ),
+    "KP_DROPPED_O2": Register(
+        "KP_DROPPED_O2",
+        "detector",
+        0x58,
+        0x458,
+        "RO",
+        True,
+        False,
+        (Field("value", 0, 32, 0, False, model_name="kp_dropped_o2"),),
+    ),
+    "KP_DROPPED_O3": Register(
+        "KP_DROPPED_O3",
+        "detector",
+        0x5C,
+        0x45C,
+        "RO",
+        True,
+        False,
+        (Field("value", 0, 32, 0, False, model_name="kp_dropped_o3"),),
+    ),
+    "KP_LOST_O0": Register(
+        "KP_LOST_O0",
+        "detector",
+        0x60,
+        0x460,
+        "RO",
+        True,
+        False,
+        (Field("value", 0, 32, 0, False, model_name="kp_lost_o0"),),
+    ),
+    "KP_LOST_O1": Register(
+        "KP_LOST_O1",
+        "detector",
+        0x64,
+        0x464,
+        "RO",
+        True,
+        False,
+        (Field("value", 0, 32, 0, False, model_name="kp_lost_o1"),),
+    ),
+    "KP_LOST_O2": Register(
+        "KP_LOST_O2",
+        "detector",
+        0x68,
+        0x468,
+        "RO",
+        True,
+        False,
+        (Field("value", 0, 32, 0, False, model_name="kp_lost_o2"),),
+    ),
+    "KP_LOST_O3": Register(
+        "KP_LOST_O3",
+        "detector",
+        0x6C,
+        0x46C,
+        "RO",
+        True,
+        False,
+        (Field("value", 0, 32, 0, False, model_name="kp_lost_o3"),),
+    ),
+    "DET_OVERFLOW_O01": Register(
+        "DET_OVERFLOW_O01",
+        "detector",
+        0x70,
+        0x470,
+        "RO",
+        True,
+        False,
+        (
+            Field("o0", 0, 16, 0, False, model_name="det_overflow_o0"),
+            Field("o1", 16, 16, 0, False, model_name="det_overflow_o1"),
+        ),
+    ),
+    "DET_OVERFLOW_O23": Register(
+        "DET_OVERFLOW_O23",
+        "detector",
+        0x74,
+        0x474,
+        "RO",
+        True,
+        False,
+        (
+            Field("o2", 0, 16, 0, False, model_name="det_overflow_o2"),
+            Field("o3", 16, 16, 0, False, model_name="det_overflow_o3"),
+        ),
+    ),
+    "KP_FRAMES": Register(
+        "KP_FRAMES",
+        "detector",
+        0x78,
+        0x478,
+        "RO",
+        True,
+        False,
+        (Field("value", 0, 16, 0, False, model_name="kp_frames"),),
+    ),
+    "PIPE_STATUS": Register(
+        "PIPE_STATUS",
+        "pipeline",
+        0x00,
+        0x600,
+        "RO",
+        True,
+        False,
+        (
+            Field("rx_busy", 0, 1, 0, False),
+            Field("rx_block_open", 1, 1, 0, False),
+            Field("kp_frame_open", 2, 1, 0, False),
+        ),
+    ),
+    "PIPE_ERRORS": Register(
+        "PIPE_ERRORS",
+        "pipeline",
+        0x04,
+        0x604,
+        "RO",
+        True,
+        False,
+        (
+            Field("rx_flagged", 0, 1, 0, False, model_name="err_rx_flagged"),
+            Field("kp_overflow", 1, 1, 0, False, model_name="err_kp_overflow"),
+            Field("kp_lost", 2, 1, 0, False, model_name="err_kp_lost"),
+            Field("det_overflow", 3, 1, 0, False, model_name="err_det_overflow"),
+            Field("abandoned", 4, 1, 0, False, model_name="err_abandoned"),
+        ),
+    ),
+    "PIPE_LAST_FLAGS": Register(
+        "PIPE_LAST_FLAGS",
+        "pipeline",
+        0x08,
+        0x608,
+        "RO",
+        True,
+        False,
+        (Field("value", 0, 16, 0, False, model_name="last_frame_flags"),),
+    ),
+    "PIPE_FRAMES_FLAGGED": Register(
+        "PIPE_FRAMES_FLAGGED",
+        "pipeline",
+        0x0C,
+        0x60C,
+        "RO",
+        True,
+        False,
+        (Field("value", 0, 32, 0, False, model_name="frames_flagged"),),
+    ),
+    "PIPE_FRAMES_IN": Register(
+        "PIPE_FRAMES_IN",
+        "pipeline",
+        0x10,
+        0x610,
+        "RO",
+        True,
+        False,
+        (Field("value", 0, 32, 0, False, model_name="frames_in"),),
     ),
 }
 #: Blocks of the pipeline map: name -> (base, size, in RTL).
 BLOCKS = {
     "match": (0x000, 0x80, True),
-    "rx": (0x100, 0x88, False),
+    "rx": (0x100, 0x88, True),
     "bayer": (0x200, 0x100, False),
     "dog": (0x300, 0x100, False),
-    "detector": (0x400, 0x50, False),
+    "detector": (0x400, 0x7C, True),
     "descriptor": (0x500, 0x100, False),
+    "pipeline": (0x600, 0x14, True),
 }
 #: Status counters under the model's names (MatchCore.counters), register order.
 COUNTER_REGS = {
@@ -655,7 +832,7 @@ HARDENED_REGS = {
     "ecc_uncorrectable": "ECC_UNCORRECTABLE",
     "tmr_mismatch": "TMR_MISMATCH",
 }
-#: Counters of the blocks before the core (the model's REQ-STAT-1 names; no RTL yet).
+#: Counters of the blocks before the core (the model's REQ-STAT-1 names).
 FRONTEND_COUNTER_REGS = {
     "rx_packets": "RX_PACKETS",
     "rx_accepted": "RX_ACCEPTED",
@@ -679,6 +856,30 @@ FRONTEND_COUNTER_REGS = {
     "kp_detected_o1": "KP_DETECTED_O1",
     "kp_detected_o2": "KP_DETECTED_O2",
     "kp_detected_o3": "KP_DETECTED_O3",
+    "kp_dropped_o0": "KP_DROPPED_O0",
+    "kp_dropped_o1": "KP_DROPPED_O1",
+    "kp_dropped_o2": "KP_DROPPED_O2",
+    "kp_dropped_o3": "KP_DROPPED_O3",
+    "kp_lost_o0": "KP_LOST_O0",
+    "kp_lost_o1": "KP_LOST_O1",
+    "kp_lost_o2": "KP_LOST_O2",
+    "kp_lost_o3": "KP_LOST_O3",
+    "det_overflow_o0": "DET_OVERFLOW_O01",
+    "det_overflow_o1": "DET_OVERFLOW_O01",
+    "det_overflow_o2": "DET_OVERFLOW_O23",
+    "det_overflow_o3": "DET_OVERFLOW_O23",
+    "kp_frames": "KP_FRAMES",
+}
+#: The pipeline summary's fields under the model's names (REQ-TOP-4).
+SUMMARY_REGS = {
+    "err_rx_flagged": "PIPE_ERRORS",
+    "err_kp_overflow": "PIPE_ERRORS",
+    "err_kp_lost": "PIPE_ERRORS",
+    "err_det_overflow": "PIPE_ERRORS",
+    "err_abandoned": "PIPE_ERRORS",
+    "last_frame_flags": "PIPE_LAST_FLAGS",
+    "frames_flagged": "PIPE_FRAMES_FLAGGED",
+    "frames_in": "PIPE_FRAMES_IN",
 }
 #: REQ-SYS-3 ranges of the configuration values, by model name.
 RANGES = {
@@ -732,6 +933,8 @@ CFG_FIELDS = (
 REG = {r.name: r.offset for r in REGISTERS.values() if r.block == "match"}
 #: The matching core's RW registers, address order.
 CONFIG_REGS = tuple(r.name for r in REGISTERS.values() if r.block == "match" and r.access == "RW")
+#: The RW registers of every window in RTL (the pipeline top's port), address order.
+PIPELINE_CONFIG_REGS = tuple(r.name for r in REGISTERS.values() if r.rtl and r.access == "RW")
 
 
 def saturate(name: str, value: int, params: dict[str, int] | None = None) -> tuple[int, bool]:
@@ -756,21 +959,28 @@ def _int(v: object) -> int:
     return int.from_bytes(v, "big") if isinstance(v, bytes) else int(v)  # type: ignore
 
 
+def _word(reg: Register, cfg: object) -> int:
+    """The word that programs ``cfg``'s values into RW register ``reg``."""
+    word = 0
+    for f in reg.fields:
+        assert f.model_name is not None
+        v = _int(getattr(cfg, f.model_name)) >> f.model_lsb
+        word |= (v if reg.write_sat else v & ((1 << f.width) - 1)) << f.lsb
+    return word
+
+
 def config_writes(cfg: object) -> list[tuple[int, int]]:
     """Register writes that program ``cfg`` (any object with the configuration
     attributes, e.g. the model's PipelineConfig), matching core's registers in
     address order.  A saturating register gets the value unclamped (the core
     saturates it), the others the value's bits in their fields."""
-    out = []
-    for name in CONFIG_REGS:
-        reg = REGISTERS[name]
-        word = 0
-        for f in reg.fields:
-            assert f.model_name is not None
-            v = _int(getattr(cfg, f.model_name)) >> f.model_lsb
-            word |= (v if reg.write_sat else v & ((1 << f.width) - 1)) << f.lsb
-        out.append((reg.offset, word))
-    return out
+    return [(REGISTERS[n].offset, _word(REGISTERS[n], cfg)) for n in CONFIG_REGS]
+
+
+def pipeline_config_writes(cfg: object) -> list[tuple[int, int]]:
+    """:func:`config_writes` of every RW register the pipeline top decodes, by its
+    byte address in the pipeline map."""
+    return [(REGISTERS[n].addr, _word(REGISTERS[n], cfg)) for n in PIPELINE_CONFIG_REGS]
 
 
 def config_values(regs: dict[int, int]) -> dict[str, int]:

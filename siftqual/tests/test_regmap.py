@@ -41,7 +41,15 @@ def test_matching_core_addresses_never_move() -> None:
     assert regmap.REG["TX_MAX_PAYLOAD"] == 0x34 and regmap.REG["KP_IN"] == 0x40
     assert list(regmap.REG.values()) == sorted(regmap.REG.values())
     assert regmap.REGISTERS["ID"].reset == 0x53510001
-    assert all(r.rtl == (r.block == "match") for r in regmap.REGISTERS.values())
+    # Every window with registers is decoded in RTL: the matching core's by
+    # match_regs, the others by the pipeline top (siftqual_top_regs).
+    assert all(r.rtl for r in regmap.REGISTERS.values())
+    assert {b for b, (_, _, rtl) in regmap.BLOCKS.items() if rtl} == {
+        "match",
+        "rx",
+        "detector",
+        "pipeline",
+    }
 
 
 def test_model_resets_and_ranges_are_the_rdls() -> None:

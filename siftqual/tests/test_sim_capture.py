@@ -1,4 +1,4 @@
-"""`siftqual sim CAPTURE.pcap --dump-stages`: the RTL equals `siftqual model --dump-stages`.
+"""`siftqual sim --block frontend CAPTURE.pcap --dump-stages` equals `siftqual model`.
 
 The commands a user runs, end to end: a capture from `siftqual camera`
 (real photographs, a lost packet in one frame), the RTL front end and the
@@ -34,7 +34,7 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, int]:
     images = ["skimage:astronaut", "skimage:coffee", "skimage:chelsea"]
     faults = ["--fault", "packet_id_gap@1", "--fault", "missing_trailer@2"]
     assert main(["camera", *images, "-o", pcap, "--size", SIZE, "--payload", "900", *faults]) == 0
-    rc = main(["sim", pcap, "-o", str(d / "rtl"), "--dump-stages"])
+    rc = main(["sim", "--block", "frontend", pcap, "-o", str(d / "rtl"), "--dump-stages"])
     assert main(["model", pcap, "-o", str(d / "model"), "--dump-stages"]) == 0
     return d / "rtl", d / "model", rc
 
@@ -106,7 +106,12 @@ def test_a_differing_layer_exits_1_naming_it(
 
     monkeypatch.setattr(dog_run, "build_pyramid", off_by_one)
     pcap = next(runs[0].parent.glob("*.pcap"))
-    assert main(["sim", str(pcap), "-o", str(tmp_path / "rtl"), "--dump-stages"]) == 1
+    assert (
+        main(
+            ["sim", "--block", "frontend", str(pcap), "-o", str(tmp_path / "rtl"), "--dump-stages"]
+        )
+        == 1
+    )
     err = capsys.readouterr().err.strip().splitlines()[-1]
     assert "frame 0 D[2][3] row 5 col 7" in err and "(1 values differ)" in err
 

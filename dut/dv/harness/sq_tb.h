@@ -187,21 +187,25 @@ inline StimulusError load_dog_stimulus(const char* path, uint32_t* seed, std::ve
 struct EthOp {
   uint8_t code = 0;
   uint8_t mac_error = 0;
+  uint16_t addr = 0;  // a register write's address (the pipeline top's op 5)
   uint32_t arg = 0;
   std::vector<uint8_t> bytes;
 };
 
+// The fields of one EthOp of codes 1..4 after its code byte.
+inline bool read_eth_op(FILE* f, EthOp& op) {
+  if (op.code == 1) {
+    const bool ok = read_exact(f, &op.mac_error, 1) && read_exact(f, &op.arg, 4);
+    op.bytes.resize(op.arg);
+    return ok && (op.arg == 0 || read_exact(f, op.bytes.data(), op.arg));
+  }
+  if (op.code == 2 || op.code == 4) return read_exact(f, &op.arg, 4);
+  return op.code == 3;
+}
+
 inline StimulusError load_eth_stimulus(const char* path, uint32_t* port, uint32_t* max_payload,
                                        std::vector<EthOp>* ops, uint8_t* bad_code) {
-  return load_ops(path, "SQETH001", {port, max_payload}, ops, bad_code, [](FILE* f, EthOp& op) {
-    if (op.code == 1) {
-      const bool ok = read_exact(f, &op.mac_error, 1) && read_exact(f, &op.arg, 4);
-      op.bytes.resize(op.arg);
-      return ok && (op.arg == 0 || read_exact(f, op.bytes.data(), op.arg));
-    }
-    if (op.code == 2 || op.code == 4) return read_exact(f, &op.arg, 4);
-    return op.code == 3;
-  });
+  return load_ops(path, "SQETH001", {port, max_payload}, ops, bad_code, read_eth_op);
 }
 
 // ---- Replay -----------------------------------------------------------------

@@ -267,8 +267,8 @@ package match_reg_pkg;
   endfunction
 
   // Read mux: the value of the register at addr; unmapped addresses read 0.
-  function automatic logic [31:0] reg_read(logic [RegAddrW-1:0] addr, cfg_t c,
-                                          ctrl_t ctrl, corr_t corr, hw2reg_t hw);
+  function automatic logic [31:0] reg_read(logic [RegAddrW-1:0] addr,
+                                          cfg_t c, ctrl_t ctrl, corr_t corr, hw2reg_t hw);
     logic [31:0] v;
     v = '0;
     unique case (addr)

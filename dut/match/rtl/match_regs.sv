@@ -45,6 +45,7 @@ module match_regs
   input  logic [7:0]      reg_addr_i,
   input  logic [31:0]     reg_wdata_i,
   output logic [31:0]     reg_rdata_o,
+  input  logic            cfg_clamp_i,  // a write to another block's register saturated
   // Frame configuration
   input  logic            sample_i,
   output cfg_t            cfg_o,
@@ -115,7 +116,7 @@ module match_regs
       hw.tx_bytes_incr   = 32'(pkt_bytes_i);
     end
     hw.kp_stream_errors_incr  = 32'(stream_err_i);
-    hw.cfg_clamped_incr       = 32'(reg_we_i & clamp);
+    hw.cfg_clamped_incr       = 32'(reg_we_i & clamp) + 32'(cfg_clamp_i);
     hw.status_frame_open      = frame_open_i;
     hw.status_prev_valid      = prev_valid_i;
     hw.status_transmitting    = transmitting_i;

@@ -57,7 +57,12 @@ module match_top
   input  logic               reg_we_i,
   input  logic [7:0]         reg_addr_i,
   input  logic [31:0]        reg_wdata_i,
-  output logic [31:0]        reg_rdata_o
+  output logic [31:0]        reg_rdata_o,
+  // Other blocks' registers (a pipeline top's, REQ-TOP-3): a write there
+  // saturated (counted in CFG_CLAMPED), a TMR copy there disagrees (counted
+  // in TMR_MISMATCH); 0 in a core of its own
+  input  logic               cfg_clamp_i,
+  input  logic               tmr_err_i
 );
 
   localparam int unsigned Rows = LimitMax / P;
@@ -91,6 +96,7 @@ module match_top
     .reg_addr_i,
     .reg_wdata_i,
     .reg_rdata_o,
+    .cfg_clamp_i,
     .sample_i         (sof),
     .cfg_o            (cfg),
     .frame_done_i     (frame_done),
@@ -433,7 +439,7 @@ module match_top
   assign scrub_sweep = way_sweep[0];
   assign top_tmr_err = ctrl_mm;
   assign tmr_err_any = filter_tmr_err | engine_tmr_err | fifo_tmr_err | tx_tmr_err |
-                       top_tmr_err | (|way_tmr_err);
+                       top_tmr_err | (|way_tmr_err) | tmr_err_i;
 
   logic unused_top;
   assign unused_top = ^{unused_d1, unused_d2, unused_j1, unused_fifo, unused_empty, tx_busy,

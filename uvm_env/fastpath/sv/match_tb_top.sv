@@ -79,7 +79,9 @@ module match_tb_top #(
     .reg_we_i    (reg_we),
     .reg_addr_i  (reg_addr),
     .reg_wdata_i (reg_wdata),
-    .reg_rdata_o (reg_rdata)
+    .reg_rdata_o (reg_rdata),
+    .cfg_clamp_i (1'b0),
+    .tmr_err_i   (1'b0)
   );
 
   // ---- transactors ----------------------------------------------------------
