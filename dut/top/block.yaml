@@ -12,5 +12,6 @@ requirements: [TOP]
 parameters: {W: 2048, H: 1088, NumBufs: 2, NE0: 12, NE1: 8, NE2: 4, NE3: 2, NR: 44,
              LimitMax: 512, P: 1}
 scoreboard: [frames, keypoints, tx_packets, registers]
+testplan: dv/testplan.yaml
 plugins:
   sim: siftqual.sim_top

@@ -72,8 +72,9 @@ def test_model_counter_names_are_the_rdls() -> None:
     assert tuple(regmap.COUNTER_REGS) == CORE_COUNTERS
     assert tuple(regmap.HARDENED_REGS) == HARDENED_COUNTERS
     want = [f.name for f in dataclasses.fields(RxCounters)]
-    want += [f"kp_detected_o{k}" for k in range(N_OCTAVES)]
-    assert list(regmap.FRONTEND_COUNTER_REGS) == want
+    for name in ("kp_detected", "kp_dropped", "kp_lost", "det_overflow"):
+        want += [f"{name}_o{k}" for k in range(N_OCTAVES)]
+    assert list(regmap.FRONTEND_COUNTER_REGS) == [*want, "kp_frames"]
 
 
 @pytest.mark.parametrize("limit_max", [64, 4096])

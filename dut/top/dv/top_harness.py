@@ -94,6 +94,8 @@ class Result:
     packets: list[bytes] = field(default_factory=list)
     packet_cycles: list[int] = field(default_factory=list)
     registers: dict[int, int] = field(default_factory=dict)  #: byte address -> value
+    #: The cycles RESET ops ended; what the lists hold is from after the last one.
+    resets: list[int] = field(default_factory=list)
     tready_low_cycles: int = 0
     total_cycles: int = 0
     timed_out: bool = False
@@ -139,6 +141,9 @@ def parse_result(data: bytes) -> Result:
         elif tag == b"R":
             addr, value = rec.unpack("HI")
             res.registers[addr] = value
+        elif tag == b"Z":  # the pipeline starts again: keep what it does after reset
+            res.resets.append(rec.u64())
+            res.frames, res.beats, res.packets, res.packet_cycles = [], [], [], []
         elif tag == b"Q":
             res.tready_low_cycles = rec.u64()
         else:

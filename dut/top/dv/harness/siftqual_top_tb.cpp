@@ -21,6 +21,7 @@
 //       1800-bit data most significant byte first);
 //   'P' u64 cycle u32 len, len bytes (an output Ethernet frame, its last byte's cycle);
 //   'R' u16 addr u32 value (the register dump at the end: windows 0, 1, 4, 6);
+//   'Z' u64 cycle (a RESET op ended: what follows is the pipeline's after reset);
 //   'Q' u64 cycles s_tready_o was low while a byte waited;
 //   'T' u64 total cycles; 'X' u64 reason (0 done, 1 cycle limit).
 
@@ -137,6 +138,8 @@ int main(int argc, char** argv) {
     } else if (rp.clock(top.get())) {  // cut by reset: neither frame is delivered
       cap.open = false;
       frame.clear();
+      fputc('Z', out);
+      sq::put64(out, cycle);
     }
     quiet = top->busy_o ? 0 : quiet + 1;
     return rp.pc >= rp.ops.size() && quiet >= kQuiet;

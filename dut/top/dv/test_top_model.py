@@ -1,0 +1,82 @@
+"""The pipeline top's description and its predictor, without RTL (the fast tier).
+
+The block description, the RTL's parameter defaults and the register map
+agree (one fact in one place), and the predictor the RTL is checked
+against (``top_compare``) is the model run of ``siftqual model``: its
+keypoint stream, packets and summary on a capture with GVSP errors.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+from siftqual.camera.camera import GvspCamera
+from siftqual.camera.capture import builtin_image
+from siftqual.camera.faults import apply_faults
+from siftqual.camera.fit import fit_image
+from siftqual.camera.mosaic import mosaic_rggb
+from siftqual.dut.top.dv import top_compare as compare
+from siftqual.dut.top.dv import top_harness as harness
+from siftqual.ground import blocks, regmap
+from siftqual.model.config import PipelineConfig
+from siftqual.model.run import run_packets
+
+W, H = 128, 64
+#: Model only: engines enough that no frame of these photographs drops a keypoint.
+PARAMS = harness.build_parameters({"W": W, "H": H, "NE0": 32, "NE1": 16, "NE2": 8, "NE3": 4})
+
+
+def capture(faults: list[str] = ()) -> list[bytes]:
+    cam = GvspCamera(PipelineConfig(width=W, height=H), payload_size=900)
+    rng = np.random.default_rng(4)
+    out: list[bytes] = []
+    for n, p in enumerate(("astronaut", "coffee")):
+        blk = cam.block(mosaic_rggb(fit_image(builtin_image(p), W, H)))
+        out += apply_faults(list(faults) if n == 1 else [], blk, rng)
+    return out
+
+
+def test_block_parameters_are_the_rtls_defaults() -> None:
+    """REQ-TOP-1: block.yaml's parameters are siftqual_top's, with the same defaults."""
+    b = blocks.block("top")
+    text = (b.root / "rtl" / "siftqual_top.sv").read_text()
+    found = dict(re.findall(r"parameter\s+(?:int unsigned|bit)\s+(\w+)\s*=\s*(?:1'b)?(\d+)", text))
+    assert {k: int(v) for k, v in found.items() if k not in ("Tmr", "Ecc")} == b.parameters
+    assert set(harness.PARAMETERS) | {"W", "H"} == set(found)
+
+
+def test_config_writes_cover_every_window() -> None:
+    """REQ-TOP-3, REQ-SYS-3: one write per configuration register of every window the
+    top decodes, at its pipeline address, saturating values unclamped."""
+    cfg = PipelineConfig(width=W, height=H, contrast_threshold=9000, rx_udp_port=4000)
+    writes = dict(regmap.pipeline_config_writes(cfg))
+    rw = [r for r in regmap.REGISTERS.values() if r.access == "RW"]
+    assert sorted(writes) == sorted(r.addr for r in rw)
+    assert {a >> 8 for a in writes} == {0, 1, 4}
+    assert writes[regmap.REGISTERS["CONTRAST_THRESHOLD"].addr] == 9000
+    assert writes[regmap.REGISTERS["RX_UDP_PORT"].addr] == 4000
+
+
+def test_predictor_is_the_model_run(tmp_path: Path) -> None:
+    """REQ-TOP-2: the predicted packets and counters are what `siftqual model` writes."""
+    packets = capture()
+    cfg = PipelineConfig(width=W, height=H)
+    exp = compare.predict(packets, cfg, PARAMS)
+    run = run_packets(packets, tmp_path, compare.model_config(cfg, PARAMS))
+    assert len(exp.packets) == run.tx_packets and exp.frame_rows == run.frames
+    for k in ("kp_in", "kp_stored", "matches_out", "rx_frames"):
+        assert exp.registers[k] == run.status[k], k
+    kinds = [b.kind.name for b in exp.beats]
+    assert kinds.count("SOF") == kinds.count("EOF") == 2 and "KP" in kinds
+
+
+def test_summary_of_a_flagged_frame() -> None:
+    """REQ-TOP-4: a lost packet flags its frame; the summary's sticky bit, the last
+    frame's flags and the flagged-frame count say so, and nothing else is set."""
+    exp = compare.predict(capture(["packet_id_gap"]), PipelineConfig(width=W, height=H), PARAMS)
+    r = exp.registers
+    assert r["err_rx_flagged"] == 1 and r["frames_flagged"] == 1 and r["frames_in"] == 2
+    assert r["last_frame_flags"] & 1 and r["err_kp_lost"] == r["err_abandoned"] == 0
