@@ -44,10 +44,11 @@ N_DIV = 8
 DESC_QW = 13
 #: Fixed cycles of a job (engine_README.md, "Timing").  The orientation pass:
 #: 18 clocks of the sample pipeline after its last issue, 2 of sift_ori's
-#: accumulation, 1 Hs, 32 + 32 scans, 1 division start, 8 of sift_div_round
-#: (QW 8), 1 theta_k, 1 hand-over, and the 1 idle clock between jobs: 95.
+#: accumulation, 1 start, 37 of Hs, 32 + 32 scans, 1 division start, 8 of
+#: sift_div_round (QW 8), 1 theta_k, 1 hand-over, and the 1 idle clock between
+#: jobs: 132.
 #: A descriptor pass: 18 of the pipeline, 4 of sift_desc's stages: 22.
-ORI_FIXED = 95
+ORI_FIXED = 132
 DESC_FIXED = 22
 #: Normalisation, from the hand-over to res_valid_o: load and clip, 136 / N_DIV
 #: clocks of S', one start, 136 / N_DIV rounds of one division (DESC_QW + 1

@@ -1,18 +1,21 @@
 // Orientation histogram and peaks of one keypoint (REQ-ORI-3..5).
 //
-// Accumulation: one gradient sample a clock, H[theta >> 3] += wo * m, in 32
-// registers (a register per bin: no read-modify-write hazard between
-// consecutive samples of one bin).  clear_i empties the histogram for a pass.
+// Accumulation: one gradient sample a clock, H[theta >> 3] += wo * m, in a
+// 32-word RAM with an asynchronous read (LUT RAM, a register file on
+// NG-Ultra): the read and the write of a sample fall in one clock, so
+// consecutive samples of one bin need no forwarding.  A valid bit per bin
+// empties the histogram in one clock (clear_i) for a pass.
 //
 // Post-processing, started by start_i once the last sample is in, always
 // PostCycles clocks whatever the data:
-//  * 1 clock: Hs, the circular 1 4 6 4 1 smoothing, into a ring of 32
-//    registers (the weights as shifts and adds: a product by a constant
-//    would take a DSP per bin on the Kintex-7);
-//  * 32 clocks: the ring rotates one bin a clock, so bin n sits at position 0
-//    with its neighbours at 31 and 1 (no 32:1 multiplexers); b* is the first
-//    strict maximum, with its neighbours l and u;
-//  * 32 clocks: the same rotation finds b2, the first strict maximum of the
+//  * 37 clocks: Hs, the circular 1 4 6 4 1 smoothing, one bin a clock: the
+//    accumulation's read port reads H[30], H[31], H[0], ..., H[1] into a
+//    window of five, whose sum (the weights as shifts and adds) is written
+//    to Hs[n], a second 32-word RAM; one adder instead of 32;
+//  * 32 clocks: Hs[n-1], Hs[n], Hs[n+1] read at once (three read ports of
+//    the LUT RAM) for n = 0..31; b* is the first strict maximum, with its
+//    neighbours l and u;
+//  * 32 clocks: the same reads find b2, the first strict maximum of the
 //    peaks (Hs[b] > Hs[b-1], Hs[b] >= Hs[b+1]) outside b*-1..b*+1;
 //  * the two parabola offsets of REQ-ORI-4 on two sift_div_round side by
 //    side (den = 0 divides 0 by 1: off = 0), and the 5/8 test of REQ-ORI-5.
@@ -41,7 +44,8 @@ module sift_ori #(
   logic [MW+7:0] p_q;
   logic [4:0]    bin_q;
   logic          pv_q;
-  logic [HW-1:0] h_q [32];
+  logic [HW-1:0] h_q [32];  // datapath only, no reset: hv_q says which bins hold a value
+  logic [31:0]   hv_q;
 
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
@@ -56,50 +60,79 @@ module sift_ori #(
     bin_q <= theta_i[7:3];
   end
 
+  // The one read port: the bin a sample adds to, or the smoothing's bin.
+  logic [4:0]    rd_bin;
+  logic [HW-1:0] h_rd;
+  assign h_rd = hv_q[rd_bin] ? h_q[rd_bin] : '0;
+
+  always_ff @(posedge clk_i) begin
+    if (!clear_i && pv_q) begin
+      h_q[bin_q] <= h_rd + HW'(p_q);
+    end
+  end
+
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) begin
-      for (int b = 0; b < 32; b++) h_q[b] <= '0;
+      hv_q <= '0;
     end else if (clear_i) begin
-      for (int b = 0; b < 32; b++) h_q[b] <= '0;
+      hv_q <= '0;
     end else if (pv_q) begin
-      h_q[bin_q] <= h_q[bin_q] + HW'(p_q);
+      hv_q[bin_q] <= 1'b1;
     end
   end
 
   // Post-processing.
   typedef enum logic [2:0] {
     Idle,
+    Smooth,
     Scan1,
     Scan2,
     Div,
     Wait
   } state_e;
   state_e state_q;
-  logic [5:0] n_q;  // scan position: the bin at ring position 0
+  logic [5:0] n_q;  // the step of Smooth, the bin a scan looks at
 
-  logic [HsW-1:0] hs_q [32];
+  logic [HsW-1:0] hs_q [32];  // written bin by bin in Smooth, every word before it is read
+  logic [HsW-1:0] hs_l, hs_c, hs_u;  // Hs[n-1], Hs[n], Hs[n+1] of the scans
   logic [HsW-1:0] best_q, l_q, u_q, best2_q, l2_q, u2_q;
   logic [4:0] bstar_q, b2_q;
   logic found_q, has2_q;
   logic [7:0] theta_k_q, theta2_q;
   logic           done_q;
 
-  logic [HsW-1:0] hs_d [32];
-  always_comb begin
-    for (int b = 0; b < 32; b++) begin
-      hs_d[b] = HsW'(h_q[(b + 30) % 32]) + (HsW'(h_q[(b + 31) % 32]) << 2)
-              + (HsW'(h_q[b]) << 2) + (HsW'(h_q[b]) << 1) + (HsW'(h_q[(b + 1) % 32]) << 2)
-              + HsW'(h_q[(b + 2) % 32]);
+  // Smoothing: step s reads bin s - 2 (mod 32) for s = 0..35; the window
+  // then holds bins s-7..s-3, so step s = n + 5 pushes Hs[n], n = 0..31.
+  localparam int unsigned SmoothSteps = 37;
+  logic [HW-1:0]  win_q [5];  // win_q[4] the newest
+  logic [HsW-1:0] hs_new;
+  logic           push;
+  assign rd_bin = state_q == Smooth ? n_q[4:0] - 5'd2 : bin_q;
+  assign push   = state_q == Smooth && n_q >= 6'd5;
+  logic [4:0] wr_bin;  // the bin step n_q pushes: n_q - 5
+  assign wr_bin = n_q[4:0] - 5'd5;
+  assign hs_new = HsW'(win_q[0]) + (HsW'(win_q[1]) << 2) + (HsW'(win_q[2]) << 2)
+                + (HsW'(win_q[2]) << 1) + (HsW'(win_q[3]) << 2) + HsW'(win_q[4]);
+
+  always_ff @(posedge clk_i) begin
+    if (state_q == Smooth) begin
+      for (int i = 0; i < 4; i++) win_q[i] <= win_q[i+1];
+      win_q[4] <= h_rd;
     end
+    if (push) hs_q[wr_bin] <= hs_new;
   end
+
+  assign hs_l = hs_q[n_q[4:0] - 5'd1];
+  assign hs_c = hs_q[n_q[4:0]];
+  assign hs_u = hs_q[n_q[4:0] + 5'd1];
 
   // Scan 2's candidate: a peak outside b*-1..b*+1.
   logic [4:0] n5;
   logic near, peak, take2;
   assign n5    = n_q[4:0];
   assign near  = (n5 == bstar_q) || (n5 == bstar_q - 5'd1) || (n5 == bstar_q + 5'd1);
-  assign peak  = (hs_q[0] > hs_q[31]) && (hs_q[0] >= hs_q[1]);
-  assign take2 = peak && !near && (!found_q || hs_q[0] > best2_q);
+  assign peak  = (hs_c > hs_l) && (hs_c >= hs_u);
+  assign take2 = peak && !near && (!found_q || hs_c > best2_q);
 
   // The offsets: a = 4 (l - u), b = l - 2h + u, on DivW signed bits.
   logic signed [DivW-1:0] a1, b1, a2, b2;
@@ -177,26 +210,28 @@ module sift_ori #(
       theta_k_q <= '0;
       theta2_q  <= '0;
       done_q    <= 1'b0;
-      for (int b = 0; b < 32; b++) hs_q[b] <= '0;
     end else begin
       done_q <= 1'b0;
-      if (state_q == Scan1 || state_q == Scan2) begin
-        for (int b = 0; b < 32; b++) hs_q[b] <= hs_q[(b+1)%32];
-      end
       unique case (state_q)
         Idle: begin
           if (start_i) begin
-            for (int b = 0; b < 32; b++) hs_q[b] <= hs_d[b];
             n_q     <= '0;
             found_q <= 1'b0;
+            state_q <= Smooth;
+          end
+        end
+        Smooth: begin
+          n_q <= n_q + 6'd1;
+          if (n_q == 6'(SmoothSteps - 1)) begin
+            n_q     <= '0;
             state_q <= Scan1;
           end
         end
         Scan1: begin
-          if (n_q == '0 || hs_q[0] > best_q) begin
-            best_q  <= hs_q[0];
-            l_q     <= hs_q[31];
-            u_q     <= hs_q[1];
+          if (n_q == '0 || hs_c > best_q) begin
+            best_q  <= hs_c;
+            l_q     <= hs_l;
+            u_q     <= hs_u;
             bstar_q <= n5;
           end
           n_q <= n_q + 6'd1;
@@ -207,9 +242,9 @@ module sift_ori #(
         end
         Scan2: begin
           if (take2) begin
-            best2_q <= hs_q[0];
-            l2_q    <= hs_q[31];
-            u2_q    <= hs_q[1];
+            best2_q <= hs_c;
+            l2_q    <= hs_l;
+            u2_q    <= hs_u;
             b2_q    <= n5;
             found_q <= 1'b1;
           end

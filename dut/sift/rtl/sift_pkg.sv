@@ -889,7 +889,7 @@ package sift_pkg;
 
   // Fixed cycles of a job: the orientation pass's pipeline and
   // post-processing, and each descriptor pass's pipeline and hand-over.
-  localparam int unsigned OriFixed = 95;
+  localparam int unsigned OriFixed = 132;
   localparam int unsigned DescFixed = 22;
   // A result's normalisation, from the last pass's end to res_valid_o.
   localparam int unsigned NormCycles = 257;
