@@ -99,7 +99,7 @@ module sift_ori #(
   logic [4:0] bstar_q, b2_q;
   logic found_q, has2_q;
   logic [7:0] theta_k_q, theta2_q;
-  logic           done_q;
+  logic done_q;
 
   // Smoothing: step s reads bin s - 2 (mod 32) for s = 0..35; the window
   // then holds bins s-7..s-3, so step s = n + 5 pushes Hs[n], n = 0..31.
