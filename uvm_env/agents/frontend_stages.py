@@ -9,6 +9,10 @@ pixels of one frame into one :class:`~siftqual.dut.frontend.dv.frontend_harness.
 (as the C++ harness does) and queues it for the stage monitor: the monitors
 move transactions, never pixels.
 
+:class:`RgbStage` takes its pin names (:data:`RGB_PINS`, frontend_top's ``m_*``)
+so that the pipeline top, whose RGB stream has other names (``rgb_*``,
+``grey_o``, ``frame_count_o``, ...), is collected by the same code.
+
 Both are sampled by the transport once per clock at the falling edge, when the
 outputs (registers) have settled.  They read through the GPI handles as ints
 (as dut/bayer/dv does): the public ``.value`` builds a LogicArray from a binary
@@ -22,7 +26,7 @@ in delivery (:meth:`_Stage.cut`): it is dropped and counted in ``cut_frames``.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
@@ -34,6 +38,15 @@ from siftqual.dut.frontend.dv.frontend_harness import Frame
 MAX_VIOLATIONS = 20
 _META = ("frame_count", "block_id", "flags")
 _CHANNELS = ("r", "g", "b", "grey")
+#: The demosaic's output pins of frontend_top, by role (RgbStage's default).
+RGB_PINS: Mapping[str, str] = {
+    "valid": "m_valid_o",
+    **{c: f"m_{c}_o" for c in _CHANNELS},
+    "sof": "m_sof_o",
+    "eol": "m_eol_o",
+    "eof": "m_eof_o",
+    **{n: f"m_{n}_o" for n in _META},
+}
 
 
 def _raw(handle: Any) -> Callable[[], int]:
@@ -141,21 +154,29 @@ class BayerStage(_Stage):
 
 
 class RgbStage(_Stage):
-    """The demosaic's frames (``m_*``): (W*H, 4) R G B grey each."""
+    """The demosaic's frames (``pins``, by default frontend_top's ``m_*``): (W*H, 4)
+    R G B grey each."""
 
     name = "rgb"
     bytes_per_px = 4
 
-    def __init__(self, dut: Any, width: int, height: int) -> None:
+    def __init__(
+        self, dut: Any, width: int, height: int, pins: Mapping[str, str] = RGB_PINS
+    ) -> None:
         super().__init__(dut, width, height)
-        self.valid = _raw(dut.m_valid_o)
-        self.r, self.g, self.b, self.y = (_raw(getattr(dut, f"m_{c}_o")) for c in _CHANNELS)
-        self.sof, self.eol, self.eof = _raw(dut.m_sof_o), _raw(dut.m_eol_o), _raw(dut.m_eof_o)
-        self.meta = [_raw(getattr(dut, f"m_{n}_o")) for n in _META]
+
+        def pin(role: str) -> Callable[[], int]:
+            return _raw(getattr(dut, pins[role]))
+
+        self.eol_name = pins["eol"]
+        self.valid = pin("valid")
+        self.r, self.g, self.b, self.y = (pin(c) for c in _CHANNELS)
+        self.sof, self.eol, self.eof = pin("sof"), pin("eol"), pin("eof")
+        self.meta = [pin(n) for n in _META]
 
     def _take(self, cycle: int) -> None:
         n = len(self.px) >> 2
         self.px += bytes((self.r(), self.g(), self.b(), self.y()))
         eol = self.eol()
         if eol != (n % self.w == self.w - 1):
-            self._violation(cycle, f"m_eol_o {eol} at pixel {n} (row length {self.w})")
+            self._violation(cycle, f"{self.eol_name} {eol} at pixel {n} (row length {self.w})")

@@ -10,6 +10,11 @@ beat.  The beat is published one clock later, once the edge is past with
 (:meth:`KpSink.cut`, its ``on_reset``), and a beat shown then is never taken.
 A reset also starts a new epoch.  The monitor awaits :meth:`KpSink.next`:
 whole beats, never pins; the 1800-bit word is read only for a beat taken.
+
+The pins are sift_core_tb's by default; a DUT that only shows the stream
+inside it (the pipeline top's ``kp_fire_o``: a beat the matching core takes,
+valid and ready at once) names its ``valid`` pin and no ``ready``: the sink
+then only observes, and every beat shown is taken at the next edge.
 """
 
 from __future__ import annotations
@@ -31,14 +36,18 @@ class KpSink:
     low), ``eofs`` (EOF beats per epoch), ``quiet`` (clocks since a beat was last
     shown), ``epoch`` (resets seen)."""
 
-    def __init__(self, dut: Any) -> None:
+    def __init__(
+        self, dut: Any, valid: str = "kp_valid_o", ready: str | None = "kp_ready_i"
+    ) -> None:
         self.dut = dut
-        self._valid = dut.kp_valid_o._handle.get_signal_val_long
+        self._valid = getattr(dut, valid)._handle.get_signal_val_long
         self._kind = dut.kp_kind_o._handle.get_signal_val_long
         self._data = dut.kp_data_o._handle.get_signal_val_binstr
         self._score = dut.kp_score_o._handle.get_signal_val_long
-        self._ready = dut.kp_ready_i._handle
-        self._ready.set_signal_val_int(0, 1)
+        # No ready pin: an observer of a stream another block takes (never stalls it).
+        self._ready = getattr(dut, ready)._handle if ready is not None else None
+        if self._ready is not None:
+            self._ready.set_signal_val_int(0, 1)
         self._rdy = 1
         self._stall = 0
         self._rng = random.Random(0)
@@ -52,6 +61,8 @@ class KpSink:
         """Hold ``kp_ready_i`` low in ``percent`` % of clocks (a seeded draw per clock)."""
         if not 0 <= percent <= 95:  # 100 would never take a beat
             raise ValueError(f"stall {percent} % is not in 0..95")
+        if percent and self._ready is None:
+            raise ValueError("this sink only observes the stream: it has no ready to stall")
         self._stall, self._rng = int(percent), random.Random(seed)
 
     def sample(self, cycle: int) -> None:
@@ -63,7 +74,7 @@ class KpSink:
         if self._stall:
             rdy = int(self._rng.random() * 100 >= self._stall)
             if rdy != self._rdy:
-                self._ready.set_signal_val_int(0, rdy)
+                self._ready.set_signal_val_int(0, rdy)  # type: ignore[union-attr]
                 self._rdy = rdy
         if not self._valid():
             self.quiet += 1

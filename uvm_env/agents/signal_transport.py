@@ -116,10 +116,19 @@ class SignalKpSource:
 
 
 class SignalEthSink:
-    """AXI4-Stream 8-bit sink with seeded random ``tready`` stalls; frames end at tlast."""
+    """AXI4-Stream 8-bit sink with seeded random ``tready`` stalls; frames end at tlast.
 
-    def __init__(self, dut: Any) -> None:
+    The pins are ``<prefix>data_o``, ``<prefix>valid_o``, ``<prefix>last_o`` and
+    ``<prefix>ready_i``: match_top's ``eth_t*`` by default, the pipeline top's
+    ``m_t*`` with ``prefix="m_t"``.  ``delivered`` counts the frames completed."""
+
+    def __init__(self, dut: Any, prefix: str = "eth_t") -> None:
         self.dut = dut
+        self.prefix = prefix
+        self._tdata = getattr(dut, f"{prefix}data_o")
+        self._tvalid = getattr(dut, f"{prefix}valid_o")
+        self._tlast = getattr(dut, f"{prefix}last_o")
+        self._tready = getattr(dut, f"{prefix}ready_i")
         self._rng = random.Random(1)
         self._stall = 0
         self._frames: Queue[bytes] = Queue()
@@ -127,7 +136,9 @@ class SignalEthSink:
         self._held: tuple[int, int] | None = None
         self.quiet = 0  #: cycles since tvalid was last high
         self.stall_cycles = 0  #: cycles with tvalid high and tready low
-        dut.eth_tready_i.value = 1
+        self.delivered = 0  #: complete frames
+        self._tready.value = 1
+        self._ready = 1  # what tready is driven to (written only when it changes)
         cocotb.start_soon(self._loop())
 
     def set_stall(self, percent: int, seed: int) -> None:
@@ -144,23 +155,25 @@ class SignalEthSink:
         return self._frames.qsize()
 
     async def _loop(self) -> None:
-        dut = self.dut
+        dut, p = self.dut, self.prefix
         while True:
             await FallingEdge(dut.clk_i)
-            ready = self._stall == 0 or self._rng.random() * 100 >= self._stall
-            dut.eth_tready_i.value = int(ready)
+            ready = int(self._stall == 0 or self._rng.random() * 100 >= self._stall)
+            if ready != self._ready:
+                self._tready.value = ready
+                self._ready = ready
             if not int(dut.rst_ni.value):
                 self._cur, self._held = bytearray(), None  # REQ-KPS-3: a reset cuts the frame
                 continue
-            if not int(dut.eth_tvalid_o.value):
+            if not int(self._tvalid.value):
                 if self._held is not None:
-                    raise AssertionError("eth_tvalid_o fell before tready (AXI4-Stream)")
+                    raise AssertionError(f"{p}valid_o fell before tready (AXI4-Stream)")
                 self.quiet += 1
                 continue
             self.quiet = 0
-            beat = (int(dut.eth_tdata_o.value), int(dut.eth_tlast_o.value))
+            beat = (int(self._tdata.value), int(self._tlast.value))
             if self._held is not None and beat != self._held:
-                raise AssertionError("eth_tdata_o/tlast changed while stalled (AXI4-Stream)")
+                raise AssertionError(f"{p}data_o/tlast changed while stalled (AXI4-Stream)")
             if not ready:
                 self._held = beat
                 self.stall_cycles += 1
@@ -169,6 +182,7 @@ class SignalEthSink:
             self._cur.append(beat[0])
             if beat[1]:
                 self._frames.put_nowait(bytes(self._cur))
+                self.delivered += 1
                 self._cur = bytearray()
 
 

@@ -44,7 +44,7 @@ def config_from_registers(base: PipelineConfig, regs: dict[int, int]) -> Pipelin
     return base.replace(**ch)
 
 
-class _RegInput(uvm_subscriber):
+class RegInput(uvm_subscriber):
     """The predictor's second input (a subscriber has one export)."""
 
     def write(self, item: RegItem) -> None:
@@ -57,7 +57,7 @@ class MatchPredictor(uvm_subscriber):
     def build_phase(self) -> None:
         self.ap = uvm_analysis_port("ap", self)
         self.frames_ap = uvm_analysis_port("frames_ap", self)
-        self.reg_in = _RegInput("reg_in", self)
+        self.reg_in = RegInput("reg_in", self)
         self.reg_export = self.reg_in.analysis_export
         cfg: PipelineConfig = ConfigDB().get(self, "", "cfg")
         self.base = cfg

@@ -54,6 +54,8 @@ sources:
   sift_detect_tb: siftqual:sift:detect_tb
   sift_engine: siftqual:sift:engine
   sift_div_tb: siftqual:sift:div_tb
+  # the pipeline top with its observation ports (the pyuvm environment's top)
+  top_dv: siftqual:top:dv
 
 tests:
 
