@@ -21,6 +21,19 @@
 waivers:
   # ---- line and branch holes ---------------------------------------------------------
   - what:
+      - "code:match_top:toggle:*:cfg_clamp_i"
+      - "code:match_top:toggle:*:tmr_err_i"
+      - "code:match_regs:toggle:*:cfg_clamp_i"
+    rationale: >-
+      The inputs by which the pipeline top (dut/top, REQ-TOP-3) reports a saturating
+      write and a TMR disagreement in its own register windows to the matching core's
+      CFG_CLAMPED and TMR_MISMATCH; a matching core of its own, as its regression and
+      campaigns build it, ties them to 0.  dut/top/dv/test_siftqual_top.py
+      (test_register_configuration_and_saturation) drives cfg_clamp_i through the top
+      and checks CFG_CLAMPED against the model; tmr_err_i rises only in a hardened top
+      under an upset.
+    approved_by: verification lead
+  - what:
       - "code:match_tx:toggle:*:rec_flag"
     rationale: >-
       rec_flag is the mask OR-ed into a record's first byte as it leaves (REQ-KPS-4):
@@ -33,7 +46,7 @@ waivers:
       - "code:match_engine:line:dut/match/rtl/match_engine.sv:260:case"
       - "code:match_tx:line:dut/match/rtl/match_tx.sv:291:case"
       - "code:eth_udp_tx:line:dut/eth/rtl/eth_udp_tx.sv:199:case"
-      - "code:match_top:line:dut/match/rtl/match_top.sv:353:case"
+      - "code:match_top:line:dut/match/rtl/match_top.sv:359:case"
     rationale: >-
       The `default` arm of a `unique case` over an FSM state register.  Every state
       transition produces a named state, so only an upset can reach the arm (it

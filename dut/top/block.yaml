@@ -12,6 +12,16 @@ requirements: [TOP]
 parameters: {W: 2048, H: 1088, NumBufs: 2, NE0: 12, NE1: 8, NE2: 4, NE3: 2, NR: 44,
              LimitMax: 512, P: 1}
 scoreboard: [frames, keypoints, tx_packets, registers]
+synthesis:
+  # Mapped apart and counted per instance (siftqual/synth_parts.py), as the
+  # keypoint core is: its 26 engines and 4 detectors as black boxes.
+  parts: [sift_engine, sift_detect]
+  paper:
+    pipeline_kintex7_410t:
+      {label: T3 pipe, lut_percent: 90.0, ff: 57548, bram_percent: 61.0,
+       note: "Kintex-7 410T, the whole pipeline: receiver to matching"}
 testplan: dv/testplan.yaml
+testlist: dv/testlist.yaml
 plugins:
   sim: siftqual.sim_top
+  bench: siftqual.bench.top

@@ -12,6 +12,7 @@ in every octave), so that the regression builds it in about two minutes.
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -92,6 +93,35 @@ def test_photographs_equal_the_model(exe: Path, tmp_path: Path) -> None:
     kps = sum(1 for b in res.beats if b.kind == harness.KP)
     assert len(res.frames) == len(PHOTOS) and kps > 100 and len(res.packets) > len(PHOTOS)
     assert exp.registers["matches_out"] > 0 and res.tready_low_cycles == 0
+
+
+def test_a_24_fps_camera_under_back_pressure_loses_nothing(exe: Path, tmp_path: Path) -> None:
+    """REQ-TOP-5: frames one camera period apart (24 frames/s at 2048x1088, the period
+    scaled to this sensor's pixels), the output stalled on half of the cycles: every
+    frame and every keypoint the model keeps arrives, no window is lost."""
+    cfg = PipelineConfig(width=W, height=H)
+    period = int(125e6 / 24 * (W * H) / (2048 * 1088))
+    cam = GvspCamera(cfg, payload_size=1464)
+    st = harness.Stimulus(seed=3, stall_percent=50)
+    for addr, value in regmap.pipeline_config_writes(cfg):
+        st.write_reg(addr, value)
+    packets: list[bytes] = []
+    for p in PHOTOS:
+        blk = cam.block(mosaic_rggb(fit_image(builtin_image(p), W, H)))
+        for eth in blk:
+            st.frame(eth)
+        st.idle(period - sum(len(e) for e in blk))
+        packets += blk
+    st.eos()
+    res = harness.run(exe, st, tmp_path, MAX_CYCLES)
+    exp = compare.predict(packets, cfg, PARAMS)
+    diff = compare.compare(exp, res)
+    assert diff is None, diff
+    got = compare.rtl_registers(res.registers)
+    assert got["frames_in"] == got["kp_frames"] == got["frames_out"] == len(PHOTOS)
+    assert sum(got[f"kp_lost_o{k}"] for k in range(4)) == 0 and got["err_kp_lost"] == 0
+    sofs = [f.sof_cycle for f in res.frames]
+    assert all(b - a >= period - 2 * W for a, b in itertools.pairwise(sofs))  # paced as asked
 
 
 def test_every_fault_class_equals_the_model(exe: Path, tmp_path: Path) -> None:
