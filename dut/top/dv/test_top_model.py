@@ -80,3 +80,28 @@ def test_summary_of_a_flagged_frame() -> None:
     r = exp.registers
     assert r["err_rx_flagged"] == 1 and r["frames_flagged"] == 1 and r["frames_in"] == 2
     assert r["last_frame_flags"] & 1 and r["err_kp_lost"] == r["err_abandoned"] == 0
+
+
+def test_real_time_budget_at_the_paper_size() -> None:
+    """REQ-TOP-5's arithmetic at 2048x1088 and the block's build: a frame's pixels at one
+    a clock, the matching core's whole search of a full bank and its packets through a
+    sink that takes a byte on half of the cycles fit in one 24 frames/s period with room
+    for the keypoint core's tail (the RTL runs it: test_siftqual_top.py, make bench)."""
+    from siftqual.model.tx import Transmitter
+    from siftqual.model.types import TxFrame
+
+    b = blocks.block("top").parameters
+    cfg = PipelineConfig()
+    limit = min(cfg.feature_limit, b["LimitMax"])
+    rng = np.random.default_rng(1)
+    full = TxFrame(
+        frame_count=0, block_id=1, flags=0,
+        records=rng.integers(0, 256, (limit, 225), dtype=np.uint8),
+        matches=np.zeros((limit, 7), np.int64), kp_in=limit, kp_suppressed=0,
+        kp_over_limit=0, prev_stored=limit,
+    )  # fmt: skip
+    out_bytes = sum(len(p) for p in Transmitter(cfg).send(full))
+    search = limit * (-(-limit // b["P"]) + 10)  # dut/match/README.md: cycles per slot
+    work = b["W"] * b["H"] + search + 2 * out_bytes
+    period = 125e6 / 24
+    assert work < 0.75 * period, (work, period)

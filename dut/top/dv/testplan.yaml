@@ -16,3 +16,6 @@ requirements:
 - id: REQ-TOP-4
   tests:
   - pytest:dut/top/dv/test_top_model.py::test_summary_of_a_flagged_frame
+- id: REQ-TOP-5
+  tests:
+  - pytest:dut/top/dv/test_top_model.py::test_real_time_budget_at_the_paper_size
