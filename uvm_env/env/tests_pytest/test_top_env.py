@@ -20,8 +20,11 @@ from siftqual.uvm_env.agents.sift_monitors import FAULT_VALUE
 from siftqual.uvm_env.env.runner import Result, run, run_once
 from siftqual.uvm_env.env.top_tests import SMALL
 
-#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).
-pytestmark = pytest.mark.sim
+#: Builds or simulates RTL: the sim tier (siftqual/ground/test_tiers.py).  Slow: a
+#: second build of the whole pipeline (cocotb's, minutes) that make test cannot
+#: spare; make test runs the same checks through the C++ harness
+#: (dut/top/dv/test_siftqual_top.py), the nightly profile runs uvm_top_smoke.
+pytestmark = [pytest.mark.sim, pytest.mark.slow]
 
 #: What the scoreboards name (top_compare's messages) of the monitors' faults.
 DESC = "record descriptor value "
