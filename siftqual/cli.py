@@ -264,6 +264,12 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("-P", "--ways", type=int, default=1, help="descriptors compared per clock (1)")
     s.add_argument("--stall", type=int, default=0, help="output backpressure, percent of cycles")
     s.add_argument("--seed", type=int, default=1, help="seed of the backpressure pattern")
+    s.add_argument(
+        "--line-rate",
+        action="store_true",
+        help="capture only: frames back to back at one byte per clock, not at the "
+        "capture's packet times",
+    )
     add_registers(s)
     s.set_defaults(func=cmd_sim)
 

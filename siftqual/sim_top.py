@@ -1,6 +1,7 @@
 """`siftqual sim CAPTURE.pcap -o OUTDIR`: the whole RTL pipeline on a capture.
 
-The capture's Ethernet frames go back to back at one byte per clock into
+The capture's Ethernet frames go at one byte per clock, each no earlier
+than its capture time at 125 MHz (``--line-rate``: back to back), into
 ``siftqual_top`` (built with the top's block parameters at the capture's
 sensor size), after the configuration registers are written through its
 one register port, in the plain Verilator C++ harness
@@ -178,19 +179,24 @@ def simulate(
     pixels: bool = False,
     stall_percent: int = 0,
     seed: int = 1,
+    times: list[float] | None = None,
 ) -> tuple[harness.Result, str | None]:
-    """The RTL pipeline on ``packets``; OUTDIR written; the first difference from the model."""
+    """The RTL pipeline on ``packets`` (at their capture ``times``, else back to back);
+    OUTDIR written; the first difference from the model."""
     from siftqual.ground import regmap
 
     exe = harness.build(params)
     stim = harness.stimulus_for(
         packets,
         regmap.pipeline_config_writes(cfg),
+        times=times,
         seed=seed,
         stall_percent=stall_percent,
         pixels=pixels,
     )
     budget = _CYCLES_PER_BYTE * (sum(len(p) for p in packets) + 4 * cfg.width * cfg.height)
+    if times:
+        budget += round((times[-1] - times[0]) * harness.CLOCK_HZ)
     res = harness.run(exe, stim, out / "work", max_cycles=budget + 1_000_000)
     write_outputs(out, cfg, params, res)
     expected = compare.predict(packets, cfg, params, pixels=pixels)
@@ -223,7 +229,12 @@ def run(args: argparse.Namespace) -> int:
     from siftqual.net.pcap import read_frames
 
     args.pcap = args.keypoints
-    packets = [d for _, d in read_frames(args.pcap)]
+    captured = list(read_frames(args.pcap))
+    packets = [d for _, d in captured]
+    # As the camera sent them (a 24 frames/s camera's idle link is idle input,
+    # REQ-TOP-5), unless asked for line rate; a packet stamped earlier than the
+    # one before it follows it at once.
+    times = None if args.line_rate else [float(t) for t, _ in captured]
     w, h = capture_size(args, packets)
     cfg = config(args, w, h)
     if not 0 <= args.stall < 100:
@@ -231,7 +242,7 @@ def run(args: argparse.Namespace) -> int:
     params = harness.build_parameters({"W": w, "H": h})
     res, difference = simulate(
         packets, args.output, cfg, params, pixels=args.dump_stages,
-        stall_percent=args.stall, seed=args.seed,
+        stall_percent=args.stall, seed=args.seed, times=times,
     )  # fmt: skip
     n_kp = sum(1 for b in res.beats if b.kind == harness.KP)
     print(

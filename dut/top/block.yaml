@@ -14,8 +14,10 @@ parameters: {W: 2048, H: 1088, NumBufs: 2, NE0: 12, NE1: 8, NE2: 4, NE3: 2, NR: 
 scoreboard: [frames, keypoints, tx_packets, registers]
 synthesis:
   # Mapped apart and counted per instance (siftqual/synth_parts.py), as the
-  # keypoint core is: its 26 engines and 4 detectors as black boxes.
-  parts: [sift_engine, sift_detect]
+  # keypoint core is: its 26 engines and 4 detectors, the pyramid and the
+  # matching core as black boxes (in one Yosys run the whole pipeline outgrows
+  # YoWASP's 4 GiB address space: "thrown Wasm exception" in ABC9's pass).
+  parts: [sift_engine, sift_detect, dog_pyramid, match_top]
   paper:
     pipeline_kintex7_410t:
       {label: T3 pipe, lut_percent: 90.0, ff: 57548, bram_percent: 61.0,

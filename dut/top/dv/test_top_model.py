@@ -105,3 +105,12 @@ def test_real_time_budget_at_the_paper_size() -> None:
     work = b["W"] * b["H"] + search + 2 * out_bytes
     period = 125e6 / 24
     assert work < 0.75 * period, (work, period)
+
+
+def test_capture_times_become_idle_input() -> None:
+    """REQ-TOP-5: a capture replayed at its packet times: a frame due later than the
+    link frees waits as idle cycles at 125 MHz; one stamped early follows at once."""
+    st = harness.stimulus_for([b"a" * 100, b"b" * 100, b"c" * 50], times=[0.0, 1e-5, 0.0])
+    idles = [op for op in st.ops if op[0] == 2]
+    assert len(idles) == 1 and int.from_bytes(idles[0][1:5], "little") == 1250 - 100
+    assert [op[0] for op in st.ops] == [1, 2, 1, 1, 3]

@@ -11,7 +11,7 @@ that dies with its parent.
 from __future__ import annotations
 
 import struct
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import ClassVar
@@ -152,20 +152,35 @@ def parse_result(data: bytes) -> Result:
     return res
 
 
+#: The clock of the pipeline (REQ-SYS-2): one byte of a 1 Gb/s link a clock.
+CLOCK_HZ = 125e6
+
+
 def stimulus_for(
     frames: Iterable[bytes],
     writes: Iterable[tuple[int, int]] = (),
     gap: int = 0,
+    times: Sequence[float] | None = None,
     **header: int | bool,
 ) -> Stimulus:
-    """The register ``writes`` (address, value), every frame of a capture back to back
-    (``gap`` idle cycles between), then the end-of-stream strobe, as the model's end
-    of capture (REQ-RX-17)."""
+    """The register ``writes`` (address, value), every frame of a capture, then the
+    end-of-stream strobe, as the model's end of capture (REQ-RX-17).  Frames go back
+    to back (``gap`` idle cycles between) or, with their capture ``times`` (seconds),
+    as the camera sent them: each frame no earlier than its time at 125 MHz (a
+    capture's idle link is idle input; its frames never overlap)."""
     st = Stimulus(**header)  # type: ignore[arg-type]
     for addr, value in writes:
         st.write_reg(addr, value)
-    for eth in frames:
+    t0 = times[0] if times else 0.0
+    cycle = 0
+    for n, eth in enumerate(frames):
+        if times is not None:
+            due = round((times[n] - t0) * CLOCK_HZ)
+            if due > cycle:
+                st.idle(due - cycle)
+                cycle = due
         st.frame(eth)
+        cycle += len(eth) + gap
         if gap:
             st.idle(gap)
     st.eos()
