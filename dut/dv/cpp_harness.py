@@ -245,6 +245,25 @@ class PixelStimulus(OpFile):
         self.op(2, "I", cycles)
 
 
+class EthOps(OpFile):
+    """The Ethernet-stream ops of sq_tb.h's ``EthOp`` (codes 1 to 4), which the front
+    end's and the whole pipeline's harnesses replay alike (``EthReplay``)."""
+
+    def frame(self, eth: bytes, mac_error: bool = False) -> None:
+        """One Ethernet frame, at one byte per clock while the receiver is ready."""
+        self.op(1, "BI", int(mac_error), len(eth), payload=bytes(eth))
+
+    def idle(self, cycles: int) -> None:
+        self.op(2, "I", cycles)
+
+    def eos(self) -> None:
+        """The end-of-stream strobe (REQ-RX-17)."""
+        self.op(3)
+
+    def reset(self, cycles: int = 4) -> None:
+        self.op(4, "I", cycles)
+
+
 def run(
     exe: Path,
     stim: OpFile,

@@ -29,7 +29,7 @@ COUNTER_NAMES = tuple(RxCounters.__dataclass_fields__)
 
 
 @dataclass
-class Stimulus(cpp_harness.OpFile):
+class Stimulus(cpp_harness.EthOps):
     """Ops of one harness run, in order (the configuration registers first)."""
 
     MAGIC: ClassVar[bytes] = b"SQETH001"
@@ -39,20 +39,6 @@ class Stimulus(cpp_harness.OpFile):
 
     def header(self) -> bytes:
         return struct.pack("<II", self.udp_port, self.max_payload)
-
-    def frame(self, eth: bytes, mac_error: bool = False) -> None:
-        """One Ethernet frame, at one byte per clock while the receiver is ready."""
-        self.op(1, "BI", int(mac_error), len(eth), payload=bytes(eth))
-
-    def idle(self, cycles: int) -> None:
-        self.op(2, "I", cycles)
-
-    def eos(self) -> None:
-        """The end-of-stream strobe (REQ-RX-17)."""
-        self.op(3)
-
-    def reset(self, cycles: int = 4) -> None:
-        self.op(4, "I", cycles)
 
 
 @dataclass

@@ -30,7 +30,7 @@ KP, SOF, EOF = 0, 1, 2
 
 
 @dataclass
-class Stimulus(cpp_harness.OpFile):
+class Stimulus(cpp_harness.EthOps):
     """Ops of one harness run, in order."""
 
     MAGIC: ClassVar[bytes] = b"SQTOP001"
@@ -41,20 +41,6 @@ class Stimulus(cpp_harness.OpFile):
 
     def header(self) -> bytes:
         return struct.pack("<III", self.seed, self.stall_percent, int(self.pixels))
-
-    def frame(self, eth: bytes, mac_error: bool = False) -> None:
-        """One Ethernet frame, at one byte per clock while the receiver is ready."""
-        self.op(1, "BI", int(mac_error), len(eth), payload=bytes(eth))
-
-    def idle(self, cycles: int) -> None:
-        self.op(2, "I", cycles)
-
-    def eos(self) -> None:
-        """The end-of-stream strobe (REQ-RX-17)."""
-        self.op(3)
-
-    def reset(self, cycles: int = 4) -> None:
-        self.op(4, "I", cycles)
 
     def write_reg(self, addr: int, value: int) -> None:
         """A write of ``value`` to the pipeline map's byte address ``addr``."""
